@@ -28,9 +28,11 @@ if(MOCAPSEG_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# One source file per pipeline stage; every stage has a header of the same name in include/mocapseg/.
-file(GLOB MOCAPSEG_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-file(GLOB MOCAPSEG_HEADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/include/mocapseg/*.hpp)
+# Layers as folders (io, features, stages, pipeline, outputs, eval), the same in include/mocapseg/ and
+# src/; src/detail/ holds private headers. One source file per stage.
+file(GLOB_RECURSE MOCAPSEG_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+file(GLOB_RECURSE MOCAPSEG_HEADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/include/mocapseg/*.hpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/*.hpp)
 
 add_library(mocapseg ${MOCAPSEG_SOURCES} ${MOCAPSEG_HEADERS})
 add_library(mocapseg::mocapseg ALIAS mocapseg)
@@ -38,7 +40,8 @@ target_compile_features(mocapseg PUBLIC cxx_std_17)
 target_compile_options(mocapseg PRIVATE ${MOCAPSEG_WARNINGS})
 target_include_directories(mocapseg PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # Spectra and nlohmann_json are header-only and used only inside src/, so consumers never need them.
 target_link_libraries(mocapseg PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:Spectra::Spectra> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 set_target_properties(mocapseg PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})

@@ -1,7 +1,7 @@
 #include "bench_input.hpp"
 
 #include "mocapseg/error.hpp"
-#include "mocapseg/synthetic.hpp"
+#include "mocapseg/io/synthetic.hpp"
 
 #include <cstdlib>
 #include <filesystem>

@@ -11,15 +11,15 @@
 // binary re-executed with the hidden --child option) so that its peak resident memory is its own.
 #include "bench_input.hpp"
 
-#include "mocapseg/amc.hpp"
-#include "mocapseg/asf.hpp"
-#include "mocapseg/embedding.hpp"
+#include "mocapseg/io/amc.hpp"
+#include "mocapseg/io/asf.hpp"
+#include "mocapseg/stages/embedding.hpp"
 #include "mocapseg/error.hpp"
-#include "mocapseg/features.hpp"
-#include "mocapseg/filters.hpp"
-#include "mocapseg/graph.hpp"
-#include "mocapseg/kmeans.hpp"
-#include "mocapseg/segmenter.hpp"
+#include "mocapseg/features/extractor.hpp"
+#include "mocapseg/stages/filters.hpp"
+#include "mocapseg/stages/graph.hpp"
+#include "mocapseg/stages/kmeans.hpp"
+#include "mocapseg/pipeline/segmenter.hpp"
 
 #include <CLI/CLI.hpp>
 #include <Eigen/Core>

@@ -22,10 +22,10 @@ get_filename_component(MOCAPSEG_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/.. ABSOLUTE)
 # assertions stay on; every sanitizer finding aborts, which is what libFuzzer counts as a crash.
 set(FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g -O1)
 
-file(GLOB MOCAPSEG_SOURCES CONFIGURE_DEPENDS ${MOCAPSEG_ROOT}/src/*.cpp)
+file(GLOB_RECURSE MOCAPSEG_SOURCES CONFIGURE_DEPENDS ${MOCAPSEG_ROOT}/src/*.cpp)
 add_library(mocapseg_fuzz_library OBJECT ${MOCAPSEG_SOURCES})
 target_compile_options(mocapseg_fuzz_library PRIVATE ${FUZZ_FLAGS})
-target_include_directories(mocapseg_fuzz_library PUBLIC ${MOCAPSEG_ROOT}/include)
+target_include_directories(mocapseg_fuzz_library PUBLIC ${MOCAPSEG_ROOT}/include PRIVATE ${MOCAPSEG_ROOT}/src)
 target_link_libraries(mocapseg_fuzz_library PUBLIC Eigen3::Eigen PRIVATE Spectra::Spectra nlohmann_json::nlohmann_json)
 
 file(GLOB HARNESSES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.cpp)

@@ -2,8 +2,8 @@
 // into well-formed frames, the same ones read_amc loads, or fail with mocapseg::Error.
 #include "fuzz_support.hpp"
 
-#include <mocapseg/amc.hpp>
-#include <mocapseg/asf.hpp>
+#include <mocapseg/io/amc.hpp>
+#include <mocapseg/io/asf.hpp>
 
 #include <cmath>
 #include <vector>

@@ -2,8 +2,8 @@
 // skeleton that parses is also handed to the AMC feature set-up, which trusts its structure.
 #include "fuzz_support.hpp"
 
-#include <mocapseg/asf.hpp>
-#include <mocapseg/features.hpp>
+#include <mocapseg/io/asf.hpp>
+#include <mocapseg/features/extractor.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -3,8 +3,8 @@
 // built-in joint maps and the feature set-up.
 #include "fuzz_support.hpp"
 
-#include <mocapseg/bvh.hpp>
-#include <mocapseg/features.hpp>
+#include <mocapseg/io/bvh.hpp>
+#include <mocapseg/features/extractor.hpp>
 
 #include <cmath>
 #include <vector>

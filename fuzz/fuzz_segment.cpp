@@ -5,7 +5,7 @@
 #include "fuzz_support.hpp"
 #include "invariants.hpp"
 
-#include <mocapseg/segmenter.hpp>
+#include <mocapseg/pipeline/segmenter.hpp>
 
 namespace {
 

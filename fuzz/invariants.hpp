@@ -2,8 +2,8 @@
 // What must hold whatever the input, shared by the fuzz harnesses and the tests: every
 // mocapseg::Result satisfies result_violation() == "" (which otherwise describes the first broken
 // rule), and every message is clean_text().
-#include <mocapseg/filters.hpp>
-#include <mocapseg/segmenter.hpp>
+#include <mocapseg/stages/filters.hpp>
+#include <mocapseg/pipeline/segmenter.hpp>
 
 #include <cmath>
 #include <cstddef>

@@ -9,6 +9,8 @@ foreach(source ${MOCAPSEG_TEST_SOURCES})
   add_executable(${target} ${source})
   target_link_libraries(${target} PRIVATE mocapseg::mocapseg Catch2::Catch2WithMain Spectra::Spectra nlohmann_json::nlohmann_json)
   target_compile_options(${target} PRIVATE ${MOCAPSEG_WARNINGS})
+  # Tests may reach the library's private headers (src/detail, test-only building blocks).
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_compile_definitions(${target} PRIVATE
     MOCAPSEG_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
     MOCAPSEG_SAMPLE_DATA="${PROJECT_SOURCE_DIR}/data"

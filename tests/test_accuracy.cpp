@@ -3,8 +3,8 @@
 // minus 0.01, so accuracy cannot silently regress.
 #include "test_support.hpp"
 
-#include <mocapseg/evaluation.hpp>
-#include <mocapseg/segmenter.hpp>
+#include <mocapseg/eval/evaluation.hpp>
+#include <mocapseg/pipeline/segmenter.hpp>
 
 namespace {
 

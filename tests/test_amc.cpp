@@ -1,7 +1,7 @@
 // Tests of the streaming AMC reader: a hand-written motion checked value by value, line endings,
 // chunk boundaries, every malformed-input error with its file:line, and the real CMU trial 86_01.
-#include "mocapseg/amc.hpp"
-#include "mocapseg/asf.hpp"
+#include "mocapseg/io/amc.hpp"
+#include "mocapseg/io/asf.hpp"
 #include "mocapseg/error.hpp"
 #include "test_support.hpp"
 

@@ -1,6 +1,6 @@
 // Tests of the ASF skeleton reader: a hand-written skeleton checked field by field, line endings,
 // every malformed-input error with its file:line, and the real CMU subject-86 skeleton.
-#include "mocapseg/asf.hpp"
+#include "mocapseg/io/asf.hpp"
 #include "mocapseg/error.hpp"
 #include "test_support.hpp"
 

@@ -1,6 +1,6 @@
 #include "test_support.hpp"
 
-#include "mocapseg/bvh.hpp"
+#include "mocapseg/io/bvh.hpp"
 #include "mocapseg/error.hpp"
 
 #include <cstdio>

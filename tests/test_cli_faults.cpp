@@ -7,8 +7,8 @@
 
 #include "../fuzz/invariants.hpp"
 
-#include <mocapseg/amc.hpp>
-#include <mocapseg/asf.hpp>
+#include <mocapseg/io/amc.hpp>
+#include <mocapseg/io/asf.hpp>
 
 #include <nlohmann/json.hpp>
 

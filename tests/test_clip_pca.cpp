@@ -1,4 +1,4 @@
-#include "mocapseg/clip_pca.hpp"
+#include "mocapseg/stages/clip_pca.hpp"
 #include "mocapseg/error.hpp"
 
 #include "test_support.hpp"

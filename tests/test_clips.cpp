@@ -1,4 +1,4 @@
-#include "mocapseg/clips.hpp"
+#include "mocapseg/stages/clips.hpp"
 #include "mocapseg/error.hpp"
 
 #include "test_support.hpp"

@@ -1,6 +1,6 @@
-#include "mocapseg/embedding.hpp"
+#include "mocapseg/stages/embedding.hpp"
 #include "mocapseg/error.hpp"
-#include "mocapseg/graph.hpp"
+#include "mocapseg/stages/graph.hpp"
 #include "test_support.hpp"
 
 #include <Eigen/Eigenvalues>

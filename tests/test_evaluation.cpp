@@ -1,5 +1,5 @@
 #include "mocapseg/error.hpp"
-#include "mocapseg/evaluation.hpp"
+#include "mocapseg/eval/evaluation.hpp"
 
 #include "test_support.hpp"
 

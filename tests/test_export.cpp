@@ -6,7 +6,7 @@
 #include "xml_reader.hpp"
 
 #include <mocapseg/error.hpp>
-#include <mocapseg/export.hpp>
+#include <mocapseg/outputs/formats.hpp>
 
 #include <nlohmann/json.hpp>
 

@@ -1,5 +1,5 @@
 #include "mocapseg/error.hpp"
-#include "mocapseg/features.hpp"
+#include "mocapseg/features/extractor.hpp"
 
 #include "test_support.hpp"
 

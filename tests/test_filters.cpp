@@ -1,5 +1,5 @@
 #include "mocapseg/error.hpp"
-#include "mocapseg/filters.hpp"
+#include "mocapseg/stages/filters.hpp"
 #include "test_support.hpp"
 
 #include <string>

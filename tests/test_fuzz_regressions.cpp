@@ -4,12 +4,12 @@
 // memory or an exception of another type.
 #include "test_support.hpp"
 
-#include <mocapseg/amc.hpp>
-#include <mocapseg/asf.hpp>
-#include <mocapseg/bvh.hpp>
+#include <mocapseg/io/amc.hpp>
+#include <mocapseg/io/asf.hpp>
+#include <mocapseg/io/bvh.hpp>
 #include <mocapseg/error.hpp>
-#include <mocapseg/export.hpp>
-#include <mocapseg/segmenter.hpp>
+#include <mocapseg/outputs/formats.hpp>
+#include <mocapseg/pipeline/segmenter.hpp>
 
 #include <nlohmann/json.hpp>
 

@@ -1,6 +1,6 @@
 #include "mocapseg/error.hpp"
-#include "mocapseg/graph.hpp"
-#include "mocapseg/similarity.hpp"
+#include "mocapseg/stages/graph.hpp"
+#include "mocapseg/stages/similarity.hpp"
 #include "test_support.hpp"
 
 #include <Eigen/QR>

@@ -1,5 +1,5 @@
 #include "mocapseg/error.hpp"
-#include "mocapseg/kmeans.hpp"
+#include "mocapseg/stages/kmeans.hpp"
 #include "test_support.hpp"
 
 #include <chrono>

@@ -9,8 +9,8 @@
 #include "../fuzz/invariants.hpp"
 
 #include <mocapseg/error.hpp>
-#include <mocapseg/features.hpp>
-#include <mocapseg/segmenter.hpp>
+#include <mocapseg/features/extractor.hpp>
+#include <mocapseg/pipeline/segmenter.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -6,8 +6,8 @@
 #include "xml_reader.hpp"
 
 #include <mocapseg/error.hpp>
-#include <mocapseg/filters.hpp>
-#include <mocapseg/report.hpp>
+#include <mocapseg/stages/filters.hpp>
+#include <mocapseg/outputs/report.hpp>
 
 #include <nlohmann/json.hpp>
 

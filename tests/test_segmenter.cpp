@@ -3,7 +3,7 @@
 #include "test_support.hpp"
 
 #include <mocapseg/error.hpp>
-#include <mocapseg/segmenter.hpp>
+#include <mocapseg/pipeline/segmenter.hpp>
 
 #include <cmath>
 #include <limits>

@@ -1,5 +1,5 @@
 #include "mocapseg/error.hpp"
-#include "mocapseg/similarity.hpp"
+#include "mocapseg/stages/similarity.hpp"
 
 #include "test_support.hpp"
 

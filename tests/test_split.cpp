@@ -4,12 +4,12 @@
 #include "cli_run.hpp"
 #include "test_support.hpp"
 
-#include <mocapseg/amc.hpp>
-#include <mocapseg/asf.hpp>
-#include <mocapseg/bvh.hpp>
+#include <mocapseg/io/amc.hpp>
+#include <mocapseg/io/asf.hpp>
+#include <mocapseg/io/bvh.hpp>
 #include <mocapseg/error.hpp>
-#include <mocapseg/segmenter.hpp>
-#include <mocapseg/split.hpp>
+#include <mocapseg/pipeline/segmenter.hpp>
+#include <mocapseg/outputs/split.hpp>
 
 #include <nlohmann/json.hpp>
 

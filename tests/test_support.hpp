@@ -1,6 +1,6 @@
 #pragma once
 // Shared helpers of the Catch2 tests: data locations and skipping when the CMU data is absent.
-#include <mocapseg/graph.hpp>
+#include <mocapseg/stages/graph.hpp>
 
 #include <catch2/catch.hpp>
 

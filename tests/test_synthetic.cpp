@@ -1,9 +1,9 @@
 #include "test_support.hpp"
 
-#include "mocapseg/amc.hpp"
-#include "mocapseg/asf.hpp"
+#include "mocapseg/io/amc.hpp"
+#include "mocapseg/io/asf.hpp"
 #include "mocapseg/error.hpp"
-#include "mocapseg/synthetic.hpp"
+#include "mocapseg/io/synthetic.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,7 +1,7 @@
 #pragma once
 // The subcommands of mocapseg-cli. Each registers its options on the CLI11 app and runs after parsing.
-#include <mocapseg/report.hpp>
-#include <mocapseg/segmenter.hpp>
+#include <mocapseg/outputs/report.hpp>
+#include <mocapseg/pipeline/segmenter.hpp>
 
 #include <CLI/CLI.hpp>
 

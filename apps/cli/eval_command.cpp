@@ -1,8 +1,8 @@
 #include "commands.hpp"
 
 #include <mocapseg/error.hpp>
-#include <mocapseg/evaluation.hpp>
-#include <mocapseg/export.hpp>
+#include <mocapseg/eval/evaluation.hpp>
+#include <mocapseg/outputs/formats.hpp>
 
 #include <nlohmann/json.hpp>
 

@@ -1,6 +1,6 @@
 #include "interrupt.hpp"
 
-#include <mocapseg/export.hpp>
+#include <mocapseg/outputs/formats.hpp>
 
 #include <csignal>
 #include <thread>

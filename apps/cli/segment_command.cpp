@@ -1,10 +1,10 @@
 #include "commands.hpp"
 
 #include <mocapseg/error.hpp>
-#include <mocapseg/evaluation.hpp>
-#include <mocapseg/export.hpp>
-#include <mocapseg/report.hpp>
-#include <mocapseg/split.hpp>
+#include <mocapseg/eval/evaluation.hpp>
+#include <mocapseg/outputs/formats.hpp>
+#include <mocapseg/outputs/report.hpp>
+#include <mocapseg/outputs/split.hpp>
 
 #include <algorithm>
 #include <atomic>

@@ -3,7 +3,7 @@
 //   mocapseg-synth --out-dir data                      # data/sample.asf, sample.amc, sample_truth.tsv
 //   mocapseg-synth --out-dir /tmp/long --frames 1000000 --seed 7 --sequence walk,squat,arm_circle
 #include "mocapseg/error.hpp"
-#include "mocapseg/synthetic.hpp"
+#include "mocapseg/io/synthetic.hpp"
 
 #include <CLI/CLI.hpp>
 

@@ -1,0 +1,52 @@
+#pragma once
+// Motion files as a stream of feature rows: opens an AMC (with its ASF skeleton) or a BVH file,
+// chosen by extension, and hands forward one feature row per frame without holding the motion.
+//
+//   mocapseg::MotionSource source("86_01.amc");        // finds 86.asf beside it
+//   Eigen::VectorXd row(source.dimension());
+//   while (source.next(row.data())) { ... }
+//   double fps = source.fps();
+#include "mocapseg/features/extractor.hpp"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace mocapseg {
+
+struct InputOptions {
+    std::string skeleton;                              // ASF for an AMC; empty: find_skeleton()
+    std::string joint_map;                             // BVH joint map file; empty: the built-in maps
+    double fps = 0.0;                                  // > 0 overrides the file's rate (AMC: 120, BVH: 1 / Frame Time)
+    std::vector<std::string> joints = default_joints();
+};
+
+/// The skeleton for `amc_path`: `SS.asf` beside `SS_TT.amc`, else the only .asf in that folder.
+/// Throws mocapseg::Error saying how to pass one (--asf) when neither exists.
+std::string find_skeleton(const std::string& amc_path);
+
+class MotionSource {
+public:
+    explicit MotionSource(const std::string& path, const InputOptions& options = {});
+    ~MotionSource();
+    MotionSource(MotionSource&&) noexcept;
+    MotionSource& operator=(MotionSource&&) noexcept;
+
+    double fps() const;
+    int dimension() const;            // 4 x number of joints
+    const std::string& path() const;
+    /// At most how many frames next() will deliver, from the file's size (and for BVH its declared
+    /// frame count): an upper bound to reserve memory by.
+    long max_frames() const;
+    /// Writes the next frame's features to `out` (dimension() values); false at the end.
+    bool next(double* out);
+    /// Seconds spent so far reading and parsing text, and turning values into features.
+    double read_seconds() const;
+    double feature_seconds() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mocapseg

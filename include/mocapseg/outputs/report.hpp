@@ -1,0 +1,50 @@
+#pragma once
+// A visual report of one segmentation: a single self-contained SVG (no external files or fonts)
+// that shows, on one time axis in seconds,
+//   - the banded clip-similarity matrix as a heat map (cells outside the band blank, diagonal 1),
+//     pooled to at most max_cells x max_cells so that hour-long recordings stay small;
+//   - the per-clip labels after k-means, after the median filter and after the mode filter and
+//     merging, as coloured bars: one <rect class="run clustered|median|final lN"> per run;
+//   - the cuts as vertical lines (<line class="cut" data-frame="...">);
+//   - with truth: the truth intervals (<rect class="truth-interval">) with their most likely cuts
+//     (<line class="truth-cut">), the truth segments when known, and A and F1 in the title;
+//   - a legend naming the label colours and the similarity scale.
+//
+//   mocapseg::ReportOptions report;
+//   report.truth = mocapseg::read_truth("truth.tsv").at(mocapseg::trial_name("86_01.amc"));
+//   mocapseg::write_file_atomically("86_01.svg", mocapseg::to_svg(result, options, "86_01.amc", report));
+#include "mocapseg/eval/evaluation.hpp"
+#include "mocapseg/stages/graph.hpp"
+#include "mocapseg/pipeline/segmenter.hpp"
+
+#include <Eigen/Core>
+
+#include <optional>
+#include <string>
+
+namespace mocapseg {
+
+/// The clip-similarity matrix pooled into square cells of `clips_per_cell` clips per side.
+struct HeatMap {
+    Eigen::MatrixXd cells;            // mean of the in-band entries a cell covers; NaN when it covers none
+    Eigen::Index clips_per_cell = 1;  // cell c covers clips [c * clips_per_cell, (c + 1) * clips_per_cell)
+};
+
+/// Entry (i, j) of the full matrix is band.at(min(i, j), |i - j|) for 1 <= |i - j| <= band.width,
+/// 1 on the diagonal and absent outside the band. clips_per_cell = ceil(clips / max_cells), so
+/// the map has at most max_cells (>= 1) cells per side. Mean pooling keeps a cell's colour
+/// independent of how many of its entries lie in the band.
+HeatMap similarity_heat_map(const SimilarityBand& band, Eigen::Index max_cells);
+
+struct ReportOptions {
+    Eigen::Index max_cells = 200;      // heat-map cells per side, at most (~15 bytes of SVG per cell)
+    std::optional<TrialTruth> truth;   // draws the truth and scores the cuts against it
+    EvalOptions evaluation;            // tolerance of the F1 in the title
+};
+
+/// The SVG report of `result` (segmented with `options`) of the file `input`. Throws
+/// mocapseg::Error if the truth and the result disagree on the frame count.
+std::string to_svg(const Result& result, const Options& options, const std::string& input,
+                   const ReportOptions& report = {});
+
+}  // namespace mocapseg

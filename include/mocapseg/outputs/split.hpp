@@ -1,0 +1,48 @@
+#pragma once
+// Per-segment motion files: each segment of a result written as its own file in the input's format,
+// so a behaviour can be opened on its own in any tool that reads AMC or BVH.
+//
+//   mocapseg::Result r = mocapseg::segment_file("86_01.amc", options);
+//   auto written = mocapseg::split_motion_file("86_01.amc", r.segments, "pieces");
+//   // pieces/86_01_seg01_label0_000001-000550.amc, pieces/86_01_seg02_label1_000551-001155.amc, ...
+//
+// An AMC piece is the input's header (every line before the first frame number) followed by the
+// segment's frame blocks, renumbered from 1; a BVH piece is the input's HIERARCHY and MOTION header
+// with `Frames:` set to the segment's length, followed by its motion lines. Everything but the frame
+// number (AMC) and the `Frames:` count (BVH) is copied byte for byte, line endings included, so the
+// pieces put back together are the input's frames exactly. The input is streamed: memory stays
+// bounded whatever the length of the recording or of a segment.
+#include "mocapseg/pipeline/segmenter.hpp"
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace mocapseg {
+
+/// The file name of segment `index` (0-based) of `input`:
+/// "<trial>_seg<NN>_label<L>_<first>-<last><ext>", NN from 01, first and last frame zero-padded to
+/// 6 digits, ext the input's extension, e.g. "86_01_seg03_label2_000551-001155.amc".
+std::string segment_file_name(const std::string& input, std::size_t index, const Segment& segment);
+
+/// The paths split_motion_file writes for `segments` of `input`, in segment order.
+std::vector<std::string> split_paths(const std::string& input, const std::vector<Segment>& segments,
+                                     const std::string& directory);
+
+/// Throws mocapseg::Error naming the first of `paths` that already exists.
+void require_absent(const std::vector<std::string>& paths);
+
+struct SplitOptions {
+    bool overwrite = false;  // replace existing files instead of refusing
+};
+
+/// Writes each of `segments` of `input` (.amc or .bvh) to `directory` (created if missing) and
+/// returns the paths written. The segments must be contiguous from frame 1 and cover the file's
+/// frames exactly. Unless `options.overwrite`, nothing is written when any target exists. Every
+/// piece goes to a temporary file first and all are renamed into place only when the whole input
+/// has been read, so a failure (malformed input, disk full) leaves no piece behind. Throws
+/// mocapseg::Error naming the file (and line) at fault.
+std::vector<std::string> split_motion_file(const std::string& input, const std::vector<Segment>& segments,
+                                           const std::string& directory, const SplitOptions& options = {});
+
+}  // namespace mocapseg

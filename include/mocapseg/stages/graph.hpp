@@ -1,0 +1,76 @@
+#pragma once
+// The clip graph: similarity inside a temporal band, a Gaussian temporal kernel, K nearest
+// neighbours, and the sparse Laplacian L = D - W. Nothing n x n dense is ever formed.
+//
+//   mocapseg::BandBuilder builder(mocapseg::band_width(sigma));
+//   for (auto& basis : bases) builder.push(std::move(basis));   // keeps only a window of bases
+//   mocapseg::SimilarityBand band = builder.finish();
+//   mocapseg::Graph g = mocapseg::build_graph(band, {sigma, neighbours});
+#include "mocapseg/stages/clip_pca.hpp"
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+#include <deque>
+#include <vector>
+
+namespace mocapseg {
+
+/// Half-width of the band in clips where the Gaussian exp(-d^2 / 2 sigma^2) is not negligible: ceil(3 sigma).
+int band_width(double sigma);
+
+/// Raw clip similarities inside the band: at(i, d) = clip_similarity(i, i + d) for d = 1..width
+/// (0 where i + d is past the last clip). The diagonal (d = 0) is not stored.
+///
+/// The values are held in one of two arrays of the same layout, clips x width, row-major
+/// ([i * width + (d - 1)]): `values` in double, or `compact_values` rounded to float, which halves
+/// the memory of long recordings (a million frames: 40 MB instead of 80). at() reads whichever is
+/// filled; the segmenter's band is compact.
+struct SimilarityBand {
+    int width = 0;
+    Eigen::Index clips = 0;
+    std::vector<double> values;
+    std::vector<float> compact_values;
+
+    bool compact() const { return !compact_values.empty(); }
+    /// How many values are stored (clips x width when the band is well-formed).
+    std::size_t stored() const { return compact() ? compact_values.size() : values.size(); }
+    double at(Eigen::Index i, int d) const {
+        const auto k = static_cast<std::size_t>(i * width + (d - 1));
+        return compact() ? compact_values[k] : values[k];
+    }
+};
+
+/// Builds a SimilarityBand from clip bases pushed in time order, keeping only the last `width` bases.
+class BandBuilder {
+public:
+    /// `compact`: store the similarities rounded to float (SimilarityBand::compact_values).
+    explicit BandBuilder(int width, bool compact = false);
+    /// Room for `clips` clips in the band.
+    void reserve(Eigen::Index clips);
+    void push(ClipBasis basis);
+    Eigen::Index clips() const { return band_.clips; }
+    SimilarityBand finish();
+
+private:
+    SimilarityBand band_;
+    bool compact_ = false;
+    std::deque<ClipBasis> window_;
+};
+
+struct GraphOptions {
+    double sigma = 50.0;   // temporal Gaussian width, in clips (the segmenter's default)
+    int neighbours = 10;   // K: edges kept per clip before symmetrising
+};
+
+struct Graph {
+    Eigen::SparseMatrix<double> weights;     // W: symmetric, zero diagonal, non-negative
+    Eigen::SparseMatrix<double> laplacian;   // L = D - W: symmetric, rows sum to 0
+};
+
+/// W_ij = similarity(i, j) * exp(-(i-j)^2 / 2 sigma^2) inside the band; each row keeps its K largest
+/// entries; an edge is kept if either end keeps it (W stays symmetric). Ties are broken toward the
+/// nearer clip, then the earlier one, so the result is deterministic.
+Graph build_graph(const SimilarityBand& band, const GraphOptions& options);
+
+}  // namespace mocapseg

@@ -1,0 +1,157 @@
+#include "mocapseg/features/motion_source.hpp"
+
+#include "mocapseg/io/amc.hpp"
+#include "mocapseg/io/asf.hpp"
+#include "mocapseg/io/bvh.hpp"
+#include "mocapseg/error.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <optional>
+
+namespace mocapseg {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double amc_default_fps = 120.0;  // the CMU database's capture rate; AMC files do not state it
+
+std::string lowercase_extension(const std::string& path) {
+    std::string ext = fs::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return ext;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+std::string find_skeleton(const std::string& amc_path) {
+    const fs::path amc(amc_path);
+    const fs::path folder = amc.has_parent_path() ? amc.parent_path() : fs::path(".");
+    // CMU names trials SS_TT.amc after the subject's SS.asf.
+    const std::string stem = amc.stem().string();
+    const fs::path subject = folder / (stem.substr(0, stem.find('_')) + ".asf");
+    std::error_code ec;
+    if (fs::is_regular_file(subject, ec)) return subject.string();
+
+    std::vector<fs::path> candidates;
+    for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec))
+        if (lowercase_extension(it->path().string()) == ".asf" && it->is_regular_file(ec)) candidates.push_back(it->path());
+    if (candidates.size() == 1) return candidates.front().string();
+    throw Error(amc_path, candidates.empty() ? "no skeleton found: expected " + subject.string() +
+                                                   " or one .asf file in that folder; pass one with --asf FILE"
+                                             : "several .asf files beside it and none named " + subject.filename().string() +
+                                                   "; pass one with --asf FILE");
+}
+
+// Frames are read, then turned into features, a batch at a time: timing each step per batch
+// rather than per frame keeps the clock's own cost out of the way.
+constexpr std::size_t kBatchFrames = 64;
+
+struct MotionSource::Impl {
+    std::string path;
+    double fps = 0.0;
+    std::optional<Skeleton> skeleton;   // AMC only; the reader refers to it
+    std::optional<AmcReader> amc;
+    std::vector<AmcFrame> amc_frames = std::vector<AmcFrame>(kBatchFrames);
+    bool amc_frame_pending = false;     // amc_frames[0], read early to learn which bones it carries
+    std::optional<BvhReader> bvh;
+    std::vector<std::vector<double>> bvh_values = std::vector<std::vector<double>>(kBatchFrames);
+    std::optional<FeatureExtractor> features;
+    std::vector<double> batch;          // feature rows of the current batch, back to back
+    std::size_t batch_rows = 0;
+    std::size_t next_row = 0;
+    double read_seconds = 0.0;
+    double feature_seconds = 0.0;
+
+    bool read_values(std::size_t slot) {
+        if (amc) {
+            const bool more = amc_frame_pending || amc->next(amc_frames[slot]);
+            amc_frame_pending = false;
+            return more;
+        }
+        return bvh->next(bvh_values[slot]);
+    }
+
+    const double* values(std::size_t slot) const { return amc ? amc_frames[slot].values.data() : bvh_values[slot].data(); }
+
+    // Reads up to a batch of frames and computes their features; false when none is left.
+    bool read_batch() {
+        const auto start = std::chrono::steady_clock::now();
+        batch_rows = 0;
+        while (batch_rows < kBatchFrames && read_values(batch_rows)) ++batch_rows;
+        const auto read_end = std::chrono::steady_clock::now();
+        read_seconds += std::chrono::duration<double>(read_end - start).count();
+        const auto dimension = static_cast<std::size_t>(features->dimension());
+        batch.resize(kBatchFrames * dimension);
+        for (std::size_t row = 0; row < batch_rows; ++row) features->extract(values(row), batch.data() + row * dimension);
+        feature_seconds += seconds_since(read_end);
+        next_row = 0;
+        return batch_rows > 0;
+    }
+};
+
+MotionSource::MotionSource(const std::string& path, const InputOptions& options) : impl_(std::make_unique<Impl>()) {
+    Impl& m = *impl_;
+    m.path = path;
+    const auto start = std::chrono::steady_clock::now();
+    const std::string ext = lowercase_extension(path);
+    if (ext == ".amc") {
+        const std::string asf = options.skeleton.empty() ? find_skeleton(path) : options.skeleton;
+        m.skeleton = read_asf(asf);
+        m.amc.emplace(path, *m.skeleton);
+        m.amc_frame_pending = m.amc->next(m.amc_frames[0]);
+        if (!m.amc_frame_pending) throw Error(path, "no frames");
+        m.features = FeatureExtractor::for_amc(*m.skeleton, m.amc->bones_present(), m.amc->degrees(), options.joints, path);
+        std::vector<int> feature_bones;   // the other bones' values are only checked, not converted
+        for (const std::string& joint : options.joints) feature_bones.push_back(m.skeleton->find(joint));
+        m.amc->convert_only(feature_bones);
+        m.fps = amc_default_fps;
+    } else if (ext == ".bvh") {
+        m.bvh.emplace(path);
+        const BvhJointMap map = options.joint_map.empty() ? builtin_bvh_joint_map(m.bvh->hierarchy(), path)
+                                                          : read_bvh_joint_map(options.joint_map);
+        m.features = FeatureExtractor::for_bvh(m.bvh->hierarchy(), map, options.joints, path);
+        m.fps = 1.0 / m.bvh->frame_time();
+    } else {
+        throw Error(path, "unknown motion file type '" + ext + "': expected .amc or .bvh");
+    }
+    if (options.fps > 0.0) m.fps = options.fps;
+    m.read_seconds = seconds_since(start);
+}
+
+MotionSource::~MotionSource() = default;
+MotionSource::MotionSource(MotionSource&&) noexcept = default;
+MotionSource& MotionSource::operator=(MotionSource&&) noexcept = default;
+
+double MotionSource::fps() const { return impl_->fps; }
+int MotionSource::dimension() const { return impl_->features->dimension(); }
+const std::string& MotionSource::path() const { return impl_->path; }
+long MotionSource::max_frames() const {
+    const Impl& m = *impl_;
+    if (m.amc) return static_cast<long>(m.amc->max_frames());
+    // Each value of a motion line takes at least a digit and a separator.
+    std::error_code error;
+    const std::uintmax_t file_bytes = fs::file_size(m.path, error);
+    const auto channels = static_cast<std::uintmax_t>(std::max(1, m.bvh->hierarchy().channel_count));
+    const long by_size = error ? m.bvh->frame_count() : static_cast<long>(file_bytes / (2 * channels) + 1);
+    return std::min(m.bvh->frame_count(), by_size);
+}
+
+double MotionSource::read_seconds() const { return impl_->read_seconds; }
+double MotionSource::feature_seconds() const { return impl_->feature_seconds; }
+
+bool MotionSource::next(double* out) {
+    Impl& m = *impl_;
+    if (m.next_row == m.batch_rows && !m.read_batch()) return false;
+    const auto dimension = static_cast<std::size_t>(m.features->dimension());
+    const double* row = m.batch.data() + m.next_row++ * dimension;
+    std::copy(row, row + dimension, out);
+    return true;
+}
+
+}  // namespace mocapseg

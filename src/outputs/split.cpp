@@ -1,0 +1,269 @@
+#include "mocapseg/outputs/split.hpp"
+
+#include "mocapseg/error.hpp"
+#include "mocapseg/eval/evaluation.hpp"
+#include "mocapseg/outputs/formats.hpp"
+#include "detail/text_scan.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <string_view>
+
+namespace mocapseg {
+namespace {
+
+namespace fs = std::filesystem;
+
+enum class Format { amc, bvh };
+
+Format format_of(const std::string& input) {
+    std::string extension = fs::path(input).extension().string();
+    std::transform(extension.begin(), extension.end(), extension.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (extension == ".amc") return Format::amc;
+    if (extension == ".bvh") return Format::bvh;
+    throw Error(input, "cannot split: expected a .amc or .bvh file, found extension " + text::in_quotes(extension));
+}
+
+// Lines with their line endings, so that copies are byte for byte (CRLF stays CRLF, a missing
+// final newline stays missing).
+class RawLines {
+public:
+    explicit RawLines(const std::string& path) : path_(path), in_(path, std::ios::binary) {
+        if (!in_) throw Error(path, "cannot open motion file");
+    }
+
+    bool next(std::string& line) {
+        if (!std::getline(in_, line)) {
+            if (in_.bad()) throw Error(path_, number_, "cannot read motion file");
+            return false;
+        }
+        ++number_;
+        if (!in_.eof()) line += '\n';
+        return true;
+    }
+
+    long number() const { return number_; }
+
+private:
+    std::string path_;
+    std::ifstream in_;
+    long number_ = 0;
+};
+
+// A line with its first token replaced by `number`; whatever surrounds the token is kept.
+std::string with_number(std::string_view line, long number) {
+    std::size_t first = 0;
+    while (first < line.size() && text::is_space(line[first])) ++first;
+    std::size_t last = first;
+    while (last < line.size() && !text::is_space(line[last]) && line[last] != '\n') ++last;
+    return std::string(line.substr(0, first)) + std::to_string(number) + std::string(line.substr(last));
+}
+
+// A line without its '\n' (text::is_space does not count it as space).
+std::string_view content_of(std::string_view line) { return line.substr(0, line.find('\n')); }
+
+std::string_view first_token(std::string_view line) {
+    std::string_view rest = content_of(line);
+    return text::next_token(rest);
+}
+
+bool is_amc_frame_number(std::string_view line) {
+    const std::optional<long> number = text::to_long(text::trim(content_of(line)));
+    return number && *number >= 0;
+}
+
+bool is_blank(std::string_view line) { return text::trim(content_of(line)).empty(); }
+
+void check_segments(const std::string& input, const std::vector<Segment>& segments) {
+    if (segments.empty()) throw Error(input, "cannot split: there are no segments");
+    long expected = 1;
+    for (std::size_t i = 0; i < segments.size(); ++i) {
+        const Segment& s = segments[i];
+        if (s.start_frame != expected || s.end_frame < s.start_frame)
+            throw Error(input, "cannot split: segment " + std::to_string(i + 1) + " covers frames " +
+                                   std::to_string(s.start_frame) + "-" + std::to_string(s.end_frame) +
+                                   ", expected segments contiguous from frame 1 (this one starting at " +
+                                   std::to_string(expected) + ")");
+        expected = s.end_frame + 1;
+    }
+}
+
+// The pieces being written, one per segment, in order. Finished pieces stay temporary files
+// until commit(), so that a failure anywhere leaves none of them behind.
+class Pieces {
+public:
+    Pieces(const std::string& input, const std::vector<Segment>& segments, const std::vector<std::string>& paths)
+        : input_(input), segments_(segments), paths_(paths) {}
+
+    // Starts frame `ordinal` (1-based) and returns its number within its piece. At the first frame
+    // of a segment it opens that segment's piece and writes `header(frames of the segment)` to it.
+    template <class Header>
+    long start_frame(long ordinal, long line, const Header& header) {
+        if (ordinal > segments_.back().end_frame)
+            throw Error(input_, line, "cannot split: the file has more frames than the segments cover (" +
+                                          std::to_string(segments_.back().end_frame) + ")");
+        if (!current_ || ordinal > segments_[index_].end_frame) {
+            if (current_) {
+                current_->close();
+                finished_.push_back(std::move(*current_));
+                ++index_;
+            }
+            current_.emplace(paths_[index_]);
+            const Segment& s = segments_[index_];
+            current_->write(header(s.end_frame - s.start_frame + 1));
+        }
+        return ordinal - segments_[index_].start_frame + 1;
+    }
+
+    bool started() const { return current_.has_value(); }
+    void write(std::string_view text) { current_->write(text); }
+
+    // Renames every piece into place once the input is read to the end (`frames` frames).
+    void commit(long frames) {
+        if (frames != segments_.back().end_frame)
+            throw Error(input_, "cannot split: the file has " + std::to_string(frames) + " frames, the segments cover " +
+                                    std::to_string(segments_.back().end_frame));
+        current_->close();
+        finished_.push_back(std::move(*current_));
+        current_.reset();
+        for (AtomicFile& piece : finished_) piece.commit();
+    }
+
+private:
+    const std::string& input_;
+    const std::vector<Segment>& segments_;
+    const std::vector<std::string>& paths_;
+    std::size_t index_ = 0;
+    std::optional<AtomicFile> current_;
+    std::vector<AtomicFile> finished_;
+};
+
+// AMC: the header is every line before the first frame number; a frame block is its number line
+// and every line up to the next one.
+void split_amc(const std::string& input, Pieces& pieces) {
+    RawLines lines(input);
+    std::string header;
+    std::string line;
+    long frames = 0;
+    const auto amc_header = [&header](long) -> const std::string& { return header; };
+    while (lines.next(line)) {
+        if (is_amc_frame_number(line)) {
+            const long number = pieces.start_frame(++frames, lines.number(), amc_header);
+            pieces.write(with_number(line, number));
+        } else if (pieces.started()) {
+            pieces.write(line);
+        } else {
+            header += line;
+        }
+    }
+    if (frames == 0) throw Error(input, lines.number(), "cannot split: no frame number found; expected AMC frames");
+    pieces.commit(frames);
+}
+
+// BVH: the header runs from HIERARCHY to the `Frame Time:` line, `Frames:` rewritten per piece;
+// every non-blank line after it is one frame (blank lines stay with the frame before them).
+void split_bvh(const std::string& input, Pieces& pieces) {
+    RawLines lines(input);
+    std::string before_count;  // up to and including "Frames:" and the space after it
+    std::string after_count;   // the rest of the Frames line and every header line after it
+    enum class Part { hierarchy, frames_line, frame_time, motion } part = Part::hierarchy;
+    std::string line;
+    long frames = 0;
+    const auto bvh_header = [&](long count) { return before_count + std::to_string(count) + after_count; };
+    while (lines.next(line)) {
+        const std::string_view token = first_token(line);
+        switch (part) {
+            case Part::hierarchy:
+                before_count += line;
+                if (token == "MOTION") part = Part::frames_line;
+                break;
+            case Part::frames_line:
+                if (token.empty()) {
+                    before_count += line;
+                } else if (token == "Frames:") {
+                    std::string_view rest = content_of(line);
+                    text::next_token(rest);
+                    const std::string_view count = text::next_token(rest);
+                    const std::size_t count_at = static_cast<std::size_t>(count.data() - line.data());
+                    before_count += line.substr(0, count_at);
+                    after_count += line.substr(count_at + count.size());
+                    part = Part::frame_time;
+                } else {
+                    throw Error(input, lines.number(), "cannot split: expected 'Frames: N' after MOTION, found " +
+                                                           text::in_quotes(token));
+                }
+                break;
+            case Part::frame_time:
+                after_count += line;
+                if (token == "Frame") part = Part::motion;
+                break;
+            case Part::motion:
+                if (is_blank(line) && pieces.started()) {
+                    pieces.write(line);
+                } else if (is_blank(line)) {
+                    after_count += line;
+                } else {
+                    pieces.start_frame(++frames, lines.number(), bvh_header);
+                    pieces.write(line);
+                }
+                break;
+        }
+    }
+    if (part != Part::motion || frames == 0)
+        throw Error(input, lines.number(), "cannot split: no motion lines found; expected MOTION, Frames:, Frame Time: and frames");
+    pieces.commit(frames);
+}
+
+std::string zero_padded(long value, int digits) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%0*ld", digits, value);
+    return buffer;
+}
+
+}  // namespace
+
+std::string segment_file_name(const std::string& input, std::size_t index, const Segment& segment) {
+    return trial_name(input) + "_seg" + zero_padded(static_cast<long>(index + 1), 2) + "_label" +
+           std::to_string(segment.label) + "_" + zero_padded(segment.start_frame, 6) + "-" +
+           zero_padded(segment.end_frame, 6) + fs::path(input).extension().string();
+}
+
+std::vector<std::string> split_paths(const std::string& input, const std::vector<Segment>& segments,
+                                     const std::string& directory) {
+    std::vector<std::string> paths;
+    for (std::size_t i = 0; i < segments.size(); ++i)
+        paths.push_back((fs::path(directory) / segment_file_name(input, i, segments[i])).string());
+    return paths;
+}
+
+void require_absent(const std::vector<std::string>& paths) {
+    for (const std::string& path : paths) {
+        std::error_code ec;
+        if (fs::exists(fs::symlink_status(path, ec)))
+            throw Error(path, "already exists; not overwriting it (use --force to replace existing files)");
+    }
+}
+
+std::vector<std::string> split_motion_file(const std::string& input, const std::vector<Segment>& segments,
+                                           const std::string& directory, const SplitOptions& options) {
+    const Format format = format_of(input);
+    check_segments(input, segments);
+    const std::vector<std::string> paths = split_paths(input, segments, directory);
+    if (!options.overwrite) require_absent(paths);
+    std::error_code ec;
+    fs::create_directories(directory, ec);
+    if (ec) throw Error(directory, "cannot create output directory: " + ec.message());
+    Pieces pieces(input, segments, paths);
+    if (format == Format::amc)
+        split_amc(input, pieces);
+    else
+        split_bvh(input, pieces);
+    return paths;
+}
+
+}  // namespace mocapseg
