@@ -11,21 +11,19 @@
 // binary re-executed with the hidden --child option) so that its peak resident memory is its own.
 #include "bench_input.hpp"
 
-#include "mocapseg/io/amc.hpp"
-#include "mocapseg/io/asf.hpp"
-#include "mocapseg/stages/embedding.hpp"
+#include "mocapseg/detail/format.hpp"
 #include "mocapseg/error.hpp"
-#include "mocapseg/features/extractor.hpp"
-#include "mocapseg/stages/filters.hpp"
-#include "mocapseg/stages/graph.hpp"
-#include "mocapseg/stages/kmeans.hpp"
+#include "mocapseg/pipeline/observer.hpp"
 #include "mocapseg/pipeline/segmenter.hpp"
+#include "mocapseg/stages/graph.hpp"
 
 #include <CLI/CLI.hpp>
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -110,18 +108,6 @@ json to_json(const Stats& s) {
     return {{"median_ms", s.median}, {"min_ms", s.min}, {"max_ms", s.max}, {"cpu_median_ms", s.cpu_median}, {"runs", s.runs}};
 }
 
-/// One warm-up call, then `runs` timed calls of `work`.
-Stats time_runs(int runs, const std::function<void()>& work) {
-    work();
-    Stopwatch watch;
-    for (int r = 0; r < runs; ++r) {
-        watch.start();
-        work();
-        watch.stop();
-    }
-    return watch.stats();
-}
-
 /// A number field of /proc/self/status ("Threads:", "VmHWM:" in KiB, ...); -1 if unreadable.
 long status_field(const std::string& name) {
     std::ifstream status("/proc/self/status");
@@ -158,130 +144,90 @@ mocapseg::InputOptions input_for(const bench::MotionFile& file) {
     return input;
 }
 
-// ---- the 10,616-frame case, stage by stage -------------------------------------------------------
+// ---- the 10,616-frame case, end to end and stage by stage ----------------------------------------
 
 struct StageResult {
     std::string name;
     Stats stats;
 };
 
-/// Each stage on its own, fed with the previous stage's output computed beforehand.
-std::vector<StageResult> time_stages(const bench::MotionFile& file, const mocapseg::Options& o, int runs) {
-    const mocapseg::Skeleton skeleton = mocapseg::read_asf(file.asf);
-    std::vector<StageResult> stages;
+/// Each stage's time as segment_file itself measures it, run after run: the product's own code
+/// and float band, told through the pipeline's observer rather than re-enacted here.
+class StageRecorder : public mocapseg::Observer {
+public:
+    std::vector<int> clustered;   // the k-means labels of the latest run
 
-    stages.push_back({"read (parse only)", time_runs(runs, [&] {
-                          mocapseg::AmcReader reader(file.amc, skeleton);
-                          mocapseg::AmcFrame frame;
-                          while (reader.next(frame)) {
-                          }
-                      })});
-
-    const mocapseg::AmcMotion motion = mocapseg::read_amc(file.amc, skeleton);
-    const auto extractor = mocapseg::FeatureExtractor::for_amc(skeleton, motion.bones_present, motion.degrees);
-    using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-    const RowMajor frame_values = motion.values;   // extract() wants each frame contiguous
-    RowMajor feature_rows(frame_values.rows(), extractor.dimension());
-    stages.push_back({"features", time_runs(runs, [&] {
-                          for (Eigen::Index f = 0; f < frame_values.rows(); ++f)
-                              extractor.extract(frame_values.row(f).data(), feature_rows.row(f).data());
-                      })});
-
-    const Eigen::MatrixXd features = feature_rows;
-    std::vector<mocapseg::ClipBasis> bases;
-    stages.push_back({"clip PCA", time_runs(runs, [&] {
-                          bases.clear();
-                          for (Eigen::Index first = 0; first < features.rows(); first += o.clip_length) {
-                              const Eigen::Index size = std::min<Eigen::Index>(o.clip_length, features.rows() - first);
-                              bases.push_back(mocapseg::clip_pca(features.middleRows(first, size), o.variance_kept));
-                          }
-                      })});
-
-    mocapseg::Graph graph;
-    {
-        // push() takes its basis by value; copies are made outside the timed part.
-        Stopwatch watch;
-        for (int r = 0; r <= runs; ++r) {
-            std::vector<mocapseg::ClipBasis> copies = bases;
-            watch.start();
-            mocapseg::BandBuilder builder(mocapseg::band_width(o.sigma));
-            for (mocapseg::ClipBasis& basis : copies) builder.push(std::move(basis));
-            graph = mocapseg::build_graph(builder.finish(), {o.sigma, o.neighbours});
-            if (r == 0) watch = Stopwatch{};   // r == 0 is the warm-up
-            else watch.stop();
+    void on_labels(mocapseg::LabelStage stage, const std::vector<int>& labels) override {
+        if (stage == mocapseg::LabelStage::clustered) clustered = labels;
+    }
+    void on_stage_time(mocapseg::Stage stage, double ms) override {
+        samples_[static_cast<std::size_t>(stage)].push_back(ms);
+    }
+    std::vector<StageResult> stages() const {
+        std::vector<StageResult> stages;
+        for (const mocapseg::Stage stage : mocapseg::all_stages) {
+            const std::vector<double>& ms = samples_[static_cast<std::size_t>(stage)];
+            Stats s;
+            s.runs = static_cast<int>(ms.size());
+            s.median = median_of(ms);
+            s.min = *std::min_element(ms.begin(), ms.end());
+            s.max = *std::max_element(ms.begin(), ms.end());
+            s.cpu_median = std::nan("");   // the segmenter measures wall time only
+            stages.push_back({mocapseg::stage_key(stage), s});
         }
-        stages.push_back({"similarity + graph", watch.stats()});
+        return stages;
+    }
+    mocapseg::StageTimes median_times() const {
+        mocapseg::StageTimes t;
+        for (const mocapseg::Stage stage : mocapseg::all_stages) t[stage] = median_of(samples_[static_cast<std::size_t>(stage)]);
+        return t;
     }
 
-    mocapseg::Embedding embedding;
-    stages.push_back({"eigenvectors", time_runs(runs, [&] {
-                          embedding = mocapseg::spectral_embedding(graph.laplacian, o.clusters);
-                      })});
-
-    mocapseg::KMeansOptions km;
-    km.clusters = o.clusters;
-    km.restarts = o.restarts;
-    km.seed = o.seed;
-    std::vector<int> labels;
-    stages.push_back({"k-means", time_runs(runs, [&] { labels = mocapseg::kmeans(embedding.vectors, km).labels; })});
-
-    stages.push_back({"filters", time_runs(runs, [&] {
-                          const auto median = mocapseg::adaptive_median_filter(labels, o.median_window);
-                          const auto mode = mocapseg::mode_filter(median, o.mode_window);
-                          const auto merged = mocapseg::merge_short_segments(mode, o.min_segment);
-                          if (merged.size() != labels.size()) throw mocapseg::Error("filters changed the clip count");
-                      })});
-    return stages;
-}
+private:
+    std::array<std::vector<double>, mocapseg::stage_count> samples_;
+};
 
 struct EndToEnd {
     Stats stats;
-    mocapseg::StageTimes median_times;   // the segmenter's own stage times, median of each
+    std::vector<StageResult> stages;      // inside segment_file, from its observer
+    mocapseg::StageTimes median_times;    // the median of each
     long clips = 0;
     std::size_t cuts = 0;
     bool deterministic = true;
 };
 
-std::vector<long> cut_frames(const mocapseg::Result& r) {
+std::vector<long> cut_frames(const mocapseg::Segmentation& s) {
     std::vector<long> frames;
-    for (const mocapseg::Cut& cut : r.cuts) frames.push_back(cut.frame);
+    for (const mocapseg::Cut& cut : s.cuts) frames.push_back(cut.frame);
     return frames;
 }
 
 EndToEnd time_end_to_end(const bench::MotionFile& file, const mocapseg::Options& options, int runs) {
     EndToEnd e;
-    const mocapseg::Result first = mocapseg::segment_file(file.amc, options, input_for(file));   // warm-up
-    e.clips = static_cast<long>(first.clips);
+    mocapseg::Trace first_trace(/*keep_band=*/false);
+    const mocapseg::Segmentation first = mocapseg::segment_file(file.amc, options, input_for(file), &first_trace);  // warm-up
+    e.clips = first.clips;
     e.cuts = first.cuts.size();
     Stopwatch watch;
-    std::vector<mocapseg::StageTimes> times;
+    StageRecorder recorder;
     for (int r = 0; r < runs; ++r) {
         watch.start();
-        const mocapseg::Result result = mocapseg::segment_file(file.amc, options, input_for(file));
+        const mocapseg::Segmentation result = mocapseg::segment_file(file.amc, options, input_for(file), &recorder);
         watch.stop();
-        times.push_back(result.times);
         e.deterministic = e.deterministic && cut_frames(result) == cut_frames(first) &&
-                          result.labels_clustered == first.labels_clustered;
+                          recorder.clustered == first_trace.labels(mocapseg::LabelStage::clustered);
     }
     e.stats = watch.stats();
-    auto median_stage = [&times](double mocapseg::StageTimes::*field) {
-        std::vector<double> values;
-        for (const auto& t : times) values.push_back(t.*field);
-        return median_of(values);
-    };
-    e.median_times.read = median_stage(&mocapseg::StageTimes::read);
-    e.median_times.features = median_stage(&mocapseg::StageTimes::features);
-    e.median_times.clip_pca = median_stage(&mocapseg::StageTimes::clip_pca);
-    e.median_times.graph = median_stage(&mocapseg::StageTimes::graph);
-    e.median_times.embedding = median_stage(&mocapseg::StageTimes::embedding);
-    e.median_times.kmeans = median_stage(&mocapseg::StageTimes::kmeans);
-    e.median_times.filters = median_stage(&mocapseg::StageTimes::filters);
+    e.stages = recorder.stages();
+    e.median_times = recorder.median_times();
     return e;
 }
 
 json to_json(const mocapseg::StageTimes& t) {
-    return {{"read", t.read},           {"features", t.features}, {"clip_pca", t.clip_pca}, {"graph", t.graph},
-            {"embedding", t.embedding}, {"kmeans", t.kmeans},     {"filters", t.filters},   {"total", t.total()}};
+    json j;
+    for (const mocapseg::Stage stage : mocapseg::all_stages) j[mocapseg::stage_key(stage)] = t[stage];
+    j["total"] = t.total();
+    return j;
 }
 
 // ---- the scaling sweep ---------------------------------------------------------------------------
@@ -292,11 +238,12 @@ json run_child_job(const std::string& amc, const std::string& asf, int runs) {
     file.amc = amc;
     file.asf = asf;
     Stopwatch watch;
-    mocapseg::Result result;
+    mocapseg::Segmentation result;
+    mocapseg::Trace trace(/*keep_band=*/false);
     double first_run_peak_mb = 0.0;
     for (int r = 0; r < runs; ++r) {
         watch.start();
-        result = mocapseg::segment_file(file.amc, mocapseg::Options{}, input_for(file));
+        result = mocapseg::segment_file(file.amc, mocapseg::Options{}, input_for(file), &trace);
         watch.stop();
         if (r == 0) first_run_peak_mb = peak_rss_mb();
     }
@@ -309,7 +256,7 @@ json run_child_job(const std::string& amc, const std::string& asf, int runs) {
             {"peak_rss_all_runs_mb", peak_rss_mb()},
             {"ru_maxrss_mb", ru_maxrss_mb()},
             {"threads", thread_count()},
-            {"stage_times_ms", to_json(result.times)}};
+            {"stage_times_ms", to_json(trace.times)}};
 }
 
 /// Runs this binary again with `args` and returns what it wrote to standard output.
@@ -379,11 +326,7 @@ std::vector<SweepRow> run_sweep(const bench::MotionWriter& writer, const bench::
 
 // ---- printing ------------------------------------------------------------------------------------
 
-std::string fixed(double value, int decimals) {
-    char text[64];
-    std::snprintf(text, sizeof text, "%.*f", decimals, value);
-    return text;
-}
+std::string fixed(double value, int decimals) { return std::isnan(value) ? "-" : mocapseg::detail::fixed(value, decimals); }
 
 std::string pad(const std::string& text, std::size_t width, bool left = false) {
     if (text.size() >= width) return text;
@@ -440,7 +383,7 @@ int main(int argc, char** argv) {
         const mocapseg::Options options;
 
         const EndToEnd end_to_end = time_end_to_end(case_file, options, runs);
-        const std::vector<StageResult> stages = time_stages(case_file, options, runs);
+        const std::vector<StageResult>& stages = end_to_end.stages;
         const int threads_after_case = thread_count();
         const std::vector<SweepRow> sweep = skip_scaling ? std::vector<SweepRow>{} : run_sweep(writer, dir, sizes, runs);
         const double load_after = load_average();
@@ -448,15 +391,15 @@ int main(int argc, char** argv) {
         std::cout << "mocapseg-bench: " << writer.description() << ", " << kCaseFrames << " frames ("
                   << fixed(static_cast<double>(case_file.bytes) / 1e6, 1) << " MB of AMC), " << end_to_end.clips
                   << " clips, " << end_to_end.cuts << " cuts\n"
-                  << "options: k = " << options.clip_length << ", m = " << options.clusters
-                  << ", sigma = " << options.sigma << " clips (band " << mocapseg::band_width(options.sigma)
-                  << "), K = " << options.neighbours << "; " << runs << " runs after 1 warm-up\n"
+                  << "options: k = " << options.clips.length << ", m = " << options.kmeans.clusters
+                  << ", sigma = " << options.graph.sigma << " clips (band " << mocapseg::band_width(options.graph.sigma)
+                  << "), K = " << options.graph.neighbours << "; " << runs << " runs after 1 warm-up\n"
                   << "threads: Eigen " << Eigen::nbThreads() << ", process " << threads_after_case
                   << "; load average " << fixed(load_before, 2) << " before, " << fixed(load_after, 2)
                   << " after (on a loaded machine trust min more than median)\n\n";
 
-        std::cout << pad("stage (on its own)", 28, true) << pad("median", 10) << pad("min", 10) << pad("max", 10)
-                  << pad("cpu", 10) << "   (ms; cpu = median thread CPU time)\n";
+        std::cout << pad("stage (in segment_file)", 28, true) << pad("median", 10) << pad("min", 10) << pad("max", 10)
+                  << pad("cpu", 10) << "   (ms, as the segmenter times them; cpu = median thread CPU time)\n";
         Stats sum;
         for (const StageResult& s : stages) {
             print_stage_line(s.name, s.stats);
@@ -469,19 +412,14 @@ int main(int argc, char** argv) {
         const bool case_ok = end_to_end.stats.median <= kCaseTargetMs;
         print_stage_line("end to end (segment_file)", end_to_end.stats,
                          std::string("target <= ") + fixed(kCaseTargetMs, 0) + " ms median: " + verdict(case_ok));
-        const mocapseg::StageTimes& t = end_to_end.median_times;
-        std::cout << "inside segment_file (medians, ms): read " << fixed(t.read, 2) << ", features "
-                  << fixed(t.features, 2) << ", clip PCA " << fixed(t.clip_pca, 2) << ", graph " << fixed(t.graph, 2)
-                  << ", eigenvectors " << fixed(t.embedding, 2) << ", k-means " << fixed(t.kmeans, 2) << ", filters "
-                  << fixed(t.filters, 2) << "\n"
-                  << "deterministic (same cuts and labels every run): " << (end_to_end.deterministic ? "yes" : "NO")
+        std::cout << "deterministic (same cuts and labels every run): " << (end_to_end.deterministic ? "yes" : "NO")
                   << "\n";
 
         json report = {
             {"input", {{"source", writer.description()}, {"frames", kCaseFrames}, {"amc_bytes", case_file.bytes},
                        {"clips", end_to_end.clips}, {"cuts", end_to_end.cuts}}},
-            {"options", {{"k", options.clip_length}, {"m", options.clusters}, {"sigma", options.sigma},
-                         {"K", options.neighbours}, {"band", mocapseg::band_width(options.sigma)}}},
+            {"options", {{"k", options.clips.length}, {"m", options.kmeans.clusters}, {"sigma", options.graph.sigma},
+                         {"K", options.graph.neighbours}, {"band", mocapseg::band_width(options.graph.sigma)}}},
             {"machine", {{"cpus", sysconf(_SC_NPROCESSORS_ONLN)}, {"eigen_threads", Eigen::nbThreads()},
                          {"process_threads", threads_after_case}, {"load_before", load_before},
                          {"load_after", load_after}}},

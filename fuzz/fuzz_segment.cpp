@@ -18,14 +18,14 @@ Choice choose(std::uint8_t format_byte, std::uint8_t options_byte) {
     Choice c;
     c.bvh = (format_byte & 1) != 0;
     mocapseg::Options& o = c.options;
-    o.clip_length = 2 + ((format_byte >> 1) & 3);                 // 2..5 frames
-    o.neighbours = 1 + ((format_byte >> 3) & 7);                  // 1..8
-    o.sigma = 0.5 * (1 << ((format_byte >> 6) & 3));              // 0.5, 1, 2, 4 clips
-    o.clusters = 1 + (options_byte & 3);                          // 1..4
-    o.min_segment = 1 + ((options_byte >> 2) & 3);                // 1..4
-    o.mode_window = 1 + 2 * ((options_byte >> 4) & 3);            // 1, 3, 5, 7
-    o.median_window = 3 + 2 * ((options_byte >> 6) & 1);          // 3, 5
-    o.restarts = 1 + ((options_byte >> 7) & 1);                   // 1, 2
+    o.clips.length = 2 + ((format_byte >> 1) & 3);                 // 2..5 frames
+    o.graph.neighbours = 1 + ((format_byte >> 3) & 7);                  // 1..8
+    o.graph.sigma = 0.5 * (1 << ((format_byte >> 6) & 3));              // 0.5, 1, 2, 4 clips
+    o.kmeans.clusters = 1 + (options_byte & 3);                          // 1..4
+    o.filters.min_segment = 1 + ((options_byte >> 2) & 3);                // 1..4
+    o.filters.mode_window = 1 + 2 * ((options_byte >> 4) & 3);            // 1, 3, 5, 7
+    o.filters.median_window = 3 + 2 * ((options_byte >> 6) & 1);          // 3, 5
+    o.kmeans.restarts = 1 + ((options_byte >> 7) & 1);                   // 1, 2
     return c;
 }
 
@@ -38,7 +38,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     mocapseg::InputOptions input;
     input.skeleton = MOCAPSEG_SAMPLE_ASF;
     fuzz::expect_only_mocapseg_errors([&] {
-        const mocapseg::Result result = mocapseg::segment_file(path, choice.options, input);
+        const invariants::Traced result = invariants::traced_segment_file(path, choice.options, input);
         const std::string problem = invariants::result_violation(result, choice.options);
         fuzz::check(problem.empty(), "result invariant broken: " + problem);
     });

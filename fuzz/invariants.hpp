@@ -1,9 +1,13 @@
 #pragma once
 // What must hold whatever the input, shared by the fuzz harnesses and the tests: every
-// mocapseg::Result satisfies result_violation() == "" (which otherwise describes the first broken
-// rule), and every message is clean_text().
-#include <mocapseg/stages/filters.hpp>
+// segmentation, together with what a mocapseg::Trace saw of its run, satisfies
+// result_violation() == "" (which otherwise describes the first broken rule), and every message is
+// clean_text().
+#include <mocapseg/pipeline/observer.hpp>
 #include <mocapseg/pipeline/segmenter.hpp>
+#include <mocapseg/stages/filters.hpp>
+
+#include <utility>
 
 #include <cmath>
 #include <cstddef>
@@ -11,6 +15,48 @@
 #include <vector>
 
 namespace invariants {
+
+/// A segmentation and what the pipeline showed of its run, side by side: all the invariants look at.
+struct Traced {
+    long frames = 0;
+    double fps = 0.0;
+    long clips = 0;
+    std::vector<mocapseg::Cut> cuts;
+    std::vector<mocapseg::Segment> segments;
+    std::vector<int> labels_clustered, labels_median, labels_mode, labels_final;
+    mocapseg::SimilarityBand band;
+    mocapseg::StageTimes times;
+};
+
+inline Traced traced(mocapseg::Segmentation s, mocapseg::Trace trace) {
+    using mocapseg::LabelStage;
+    Traced t;
+    t.frames = s.frames;
+    t.fps = s.fps;
+    t.clips = s.clips;
+    t.cuts = std::move(s.cuts);
+    t.segments = std::move(s.segments);
+    t.labels_clustered = trace.labels(LabelStage::clustered);
+    t.labels_median = trace.labels(LabelStage::median);
+    t.labels_mode = trace.labels(LabelStage::mode);
+    t.labels_final = trace.labels(LabelStage::final);
+    t.band = std::move(trace.band);
+    t.times = trace.times;
+    return t;
+}
+
+inline Traced traced_segment(const Eigen::MatrixXd& features, double fps, const mocapseg::Options& options) {
+    mocapseg::Trace trace;
+    mocapseg::Segmentation s = mocapseg::segment(features, fps, options, &trace);
+    return traced(std::move(s), std::move(trace));
+}
+
+inline Traced traced_segment_file(const std::string& path, const mocapseg::Options& options,
+                                  const mocapseg::InputOptions& input = {}) {
+    mocapseg::Trace trace;
+    mocapseg::Segmentation s = mocapseg::segment_file(path, options, input, &trace);
+    return traced(std::move(s), std::move(trace));
+}
 
 /// Well-formed UTF-8 without control characters other than line feeds: text that prints as it is
 /// on a terminal, in a log and in JSON.
@@ -41,7 +87,7 @@ inline std::string labels_violation(const std::vector<int>& labels, Eigen::Index
     return "";
 }
 
-inline std::string segments_violation(const mocapseg::Result& r, const mocapseg::Options& o) {
+inline std::string segments_violation(const Traced& r, const mocapseg::Options& o) {
     const std::vector<mocapseg::Segment>& segments = r.segments;
     if (segments.empty()) return "no segments";
     if (segments.front().start_frame != 1) return "the first segment does not start at frame 1";
@@ -52,24 +98,24 @@ inline std::string segments_violation(const mocapseg::Result& r, const mocapseg:
         if (g.start_frame > g.end_frame) return at + "starts after it ends";
         if (s > 0 && g.start_frame != segments[s - 1].end_frame + 1) return at + "does not start right after the previous one";
         if (s > 0 && g.label == segments[s - 1].label) return at + "has the label of the previous one";
-        if ((g.start_frame - 1) % o.clip_length != 0) return at + "does not start on a clip boundary";
-        if (g.label < 0 || g.label >= o.clusters) return at + "label outside [0, m)";
+        if ((g.start_frame - 1) % o.clips.length != 0) return at + "does not start on a clip boundary";
+        if (g.label < 0 || g.label >= o.kmeans.clusters) return at + "label outside [0, m)";
         if (!std::isfinite(g.start_s) || !std::isfinite(g.end_s)) return at + "times are not finite";
         if (g.start_s != static_cast<double>(g.start_frame - 1) / r.fps || g.end_s != static_cast<double>(g.end_frame) / r.fps)
             return at + "times do not match its frames";
-        const Eigen::Index first_clip = (g.start_frame - 1) / o.clip_length;
-        for (long f = g.start_frame; f <= g.end_frame; f += o.clip_length)
-            if (r.labels_final[static_cast<std::size_t>(first_clip + (f - g.start_frame) / o.clip_length)] != g.label)
+        const Eigen::Index first_clip = (g.start_frame - 1) / o.clips.length;
+        for (long f = g.start_frame; f <= g.end_frame; f += o.clips.length)
+            if (r.labels_final[static_cast<std::size_t>(first_clip + (f - g.start_frame) / o.clips.length)] != g.label)
                 return at + "label differs from labels_final";
     }
     // Merging stops only when no segment is short or one segment is left.
     if (segments.size() > 1)
         for (const mocapseg::LabelRun& run : mocapseg::label_runs(r.labels_final))
-            if (run.size < o.min_segment) return "a segment shorter than min_segment survived the merge";
+            if (run.size < o.filters.min_segment) return "a segment shorter than min_segment survived the merge";
     return "";
 }
 
-inline std::string cuts_violation(const mocapseg::Result& r) {
+inline std::string cuts_violation(const Traced& r) {
     if (r.cuts.size() + 1 != r.segments.size()) return "cuts and segments disagree in number";
     for (std::size_t c = 0; c < r.cuts.size(); ++c) {
         const mocapseg::Cut& cut = r.cuts[c];
@@ -95,15 +141,15 @@ inline std::string band_violation(const mocapseg::SimilarityBand& band, Eigen::I
     return "";
 }
 
-inline std::string result_violation(const mocapseg::Result& r, const mocapseg::Options& o) {
+inline std::string result_violation(const Traced& r, const mocapseg::Options& o) {
     if (r.frames < 1) return "no frames";
     if (!(r.fps > 0.0) || !std::isfinite(r.fps)) return "fps is not a positive number";
-    if (r.clips != (r.frames + o.clip_length - 1) / o.clip_length) return "clip count is not ceil(frames / k)";
+    if (r.clips != (r.frames + o.clips.length - 1) / o.clips.length) return "clip count is not ceil(frames / k)";
     for (const auto& [labels, which] : {std::make_pair(&r.labels_clustered, "labels_clustered"),
                                         std::make_pair(&r.labels_median, "labels_median"),
                                         std::make_pair(&r.labels_mode, "labels_mode"),
                                         std::make_pair(&r.labels_final, "labels_final")}) {
-        const std::string problem = labels_violation(*labels, r.clips, o.clusters, which);
+        const std::string problem = labels_violation(*labels, r.clips, o.kmeans.clusters, which);
         if (!problem.empty()) return problem;
     }
     int next_new = 0;  // k-means labels are numbered in order of first appearance

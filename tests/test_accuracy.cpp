@@ -3,7 +3,8 @@
 // minus 0.01, so accuracy cannot silently regress.
 #include "test_support.hpp"
 
-#include <mocapseg/eval/evaluation.hpp>
+#include <mocapseg/eval/metrics.hpp>
+#include <mocapseg/eval/truth.hpp>
 #include <mocapseg/pipeline/segmenter.hpp>
 
 namespace {

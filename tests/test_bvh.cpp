@@ -1,5 +1,6 @@
 #include "test_support.hpp"
 
+#include "mocapseg/features/joint_map.hpp"
 #include "mocapseg/io/bvh.hpp"
 #include "mocapseg/error.hpp"
 

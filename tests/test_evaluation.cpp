@@ -1,7 +1,9 @@
 #include "mocapseg/error.hpp"
-#include "mocapseg/eval/evaluation.hpp"
+#include "mocapseg/eval/metrics.hpp"
+#include "mocapseg/eval/truth.hpp"
 
 #include "test_support.hpp"
+#include "eval/assignment.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -397,7 +399,7 @@ TEST_CASE("evaluate gives one row per trial and their plain mean", "[evaluation]
 }
 
 TEST_CASE("to_prediction and trial_name take what a segmentation gives", "[evaluation]") {
-    mocapseg::Result result;
+    mocapseg::Segmentation result;
     result.frames = 1000;
     result.fps = 60.0;
     result.cuts = {{151, 2.5}, {591, 9.8}};

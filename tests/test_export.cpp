@@ -6,6 +6,7 @@
 #include "xml_reader.hpp"
 
 #include <mocapseg/error.hpp>
+#include <mocapseg/outputs/atomic_file.hpp>
 #include <mocapseg/outputs/formats.hpp>
 
 #include <nlohmann/json.hpp>
@@ -31,8 +32,8 @@ mocapseg::Segment segment(long start, long end, double fps, int label) {
 }
 
 // 1501 frames at 120 fps in three segments; the last ends at 1501 / 120 = 12.508333 s.
-mocapseg::Result three_segments() {
-    mocapseg::Result r;
+mocapseg::Segmentation three_segments() {
+    mocapseg::Segmentation r;
     r.frames = 1501;
     r.fps = 120.0;
     r.segments = {segment(1, 600, 120.0, 0), segment(601, 1200, 120.0, 2), segment(1201, 1501, 120.0, 1)};
@@ -108,7 +109,7 @@ TEST_CASE("EAF document: ELAN 3.0 structure linked to the media file") {
 }
 
 TEST_CASE("EAF time slots ascend and each segment is one annotation at its times") {
-    const mocapseg::Result r = three_segments();
+    const mocapseg::Segmentation r = three_segments();
     const Document d = xml_reader::parse(mocapseg::to_eaf(r, "take.amc", "2024-01-02T03:04:05Z"));
     std::map<std::string, long> slot_ms;
     long previous = -1;
@@ -147,7 +148,7 @@ TEST_CASE("EAF date defaults to the current UTC time") {
 }
 
 TEST_CASE("Audacity labels: start, end and label per segment, six decimals") {
-    const mocapseg::Result r = three_segments();
+    const mocapseg::Segmentation r = three_segments();
     const std::string labels = mocapseg::to_labels(r);
     std::vector<std::string> lines = split(labels, '\n');
     REQUIRE(lines.back().empty());   // every line ends with a newline

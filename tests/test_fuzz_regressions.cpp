@@ -8,6 +8,7 @@
 #include <mocapseg/io/asf.hpp>
 #include <mocapseg/io/bvh.hpp>
 #include <mocapseg/error.hpp>
+#include <mocapseg/outputs/atomic_file.hpp>
 #include <mocapseg/outputs/formats.hpp>
 #include <mocapseg/pipeline/segmenter.hpp>
 
@@ -84,19 +85,19 @@ TEST_CASE("overlong lines are refused in bounded memory") {
 
 TEST_CASE("a BVH Frame Time of 1e308 s is refused instead of giving infinite segment times") {
     mocapseg::Options options;
-    options.clip_length = 2;
-    options.clusters = 2;
+    options.clips.length = 2;
+    options.kmeans.clusters = 2;
     const std::string path = test_data("fuzz_frame_time_huge.bvh");
     REQUIRE_THROWS_WITH(mocapseg::segment_file(path, options),
                         Catch::Contains(path + ": frame rate 1e-308 is too small: the times of 10 frames overflow"));
 }
 
 TEST_CASE("JSON output of an input whose name is not UTF-8 is valid JSON, not an exception") {
-    mocapseg::Result result;
+    mocapseg::Segmentation result;
     result.frames = 30;
     result.fps = 120.0;
     result.clips = 2;
     result.segments.push_back({1, 30, 0.0, 0.25, 0});
-    const std::string json = mocapseg::to_json(result, mocapseg::Options{}, "caf\xE9.amc");
+    const std::string json = mocapseg::to_json(result, mocapseg::parameters(mocapseg::Options{}), "caf\xE9.amc");
     CHECK(nlohmann::json::parse(json).at("input") == "caf\xEF\xBF\xBD.amc");  // U+FFFD REPLACEMENT CHARACTER
 }

@@ -85,16 +85,16 @@ Eigen::MatrixXd features_of(const Eigen::MatrixXd& angles) {
 
 mocapseg::Options random_options(Random& random) {
     mocapseg::Options o;
-    o.clip_length = random.between(2, 20);
-    o.clusters = random.between(1, 8);
-    o.neighbours = random.between(1, 12);
-    o.sigma = random.uniform(0.3, 20.0);
-    o.variance_kept = random.uniform(0.5, 1.0);
-    o.median_window = random.odd_between(3, 9);
-    o.mode_window = random.odd_between(1, 9);
-    o.min_segment = random.between(1, 10);
-    o.restarts = random.between(1, 3);
-    o.seed = random.next();
+    o.clips.length = random.between(2, 20);
+    o.kmeans.clusters = random.between(1, 8);
+    o.graph.neighbours = random.between(1, 12);
+    o.graph.sigma = random.uniform(0.3, 20.0);
+    o.pca.variance_kept = random.uniform(0.5, 1.0);
+    o.filters.median_window = random.odd_between(3, 9);
+    o.filters.mode_window = random.odd_between(1, 9);
+    o.filters.min_segment = random.between(1, 10);
+    o.kmeans.restarts = random.between(1, 3);
+    o.kmeans.seed = random.next();
     return o;
 }
 
@@ -116,9 +116,9 @@ std::vector<double> band_entries(const mocapseg::SimilarityBand& band) {
 // for too few clips / more clusters than clips. Returns whether a result came out.
 bool segments_validly(const Eigen::MatrixXd& features, const mocapseg::Options& options) {
     const long frames = static_cast<long>(features.rows());
-    const long clips = clips_of(frames, options.clip_length);
-    INFO("frames " << frames << ", k " << options.clip_length << ", m " << options.clusters << ", K "
-                   << options.neighbours << ", sigma " << options.sigma << ", min_segment " << options.min_segment);
+    const long clips = clips_of(frames, options.clips.length);
+    INFO("frames " << frames << ", k " << options.clips.length << ", m " << options.kmeans.clusters << ", K "
+                   << options.graph.neighbours << ", sigma " << options.graph.sigma << ", min_segment " << options.filters.min_segment);
     if (clips < 2) {
         REQUIRE_THROWS_AS(mocapseg::segment(features, 120.0, options), mocapseg::Error);
         REQUIRE_THROWS_WITH(mocapseg::segment(features, 120.0, options),
@@ -126,14 +126,14 @@ bool segments_validly(const Eigen::MatrixXd& features, const mocapseg::Options& 
                                             std::to_string(clips) + " clip(s)"));
         return false;
     }
-    if (options.clusters > clips) {
+    if (options.kmeans.clusters > clips) {
         REQUIRE_THROWS_AS(mocapseg::segment(features, 120.0, options), mocapseg::Error);
         REQUIRE_THROWS_WITH(mocapseg::segment(features, 120.0, options),
-                            Catch::Contains("clusters m = " + std::to_string(options.clusters) +
+                            Catch::Contains("clusters m = " + std::to_string(options.kmeans.clusters) +
                                             " is larger than the number of clips (" + std::to_string(clips) + ")"));
         return false;
     }
-    const mocapseg::Result r = mocapseg::segment(features, 120.0, options);
+    const invariants::Traced r = invariants::traced_segment(features, 120.0, options);
     REQUIRE(r.frames == frames);
     REQUIRE(r.clips == clips);
     const std::string problem = invariants::result_violation(r, options);
@@ -150,7 +150,7 @@ TEST_CASE("random motions of awkward lengths give a valid result or the document
     int errors = 0;
     for (int trial = 0; trial < 40; ++trial) {
         const mocapseg::Options options = random_options(random);
-        for (const long frames : awkward_lengths(random, options.clip_length)) {
+        for (const long frames : awkward_lengths(random, options.clips.length)) {
             const Eigen::MatrixXd features = features_of(motion_angles(random, frames, 30.0));
             (segments_validly(features, options) ? results : errors) += 1;
         }
@@ -162,35 +162,35 @@ TEST_CASE("random motions of awkward lengths give a valid result or the document
 
 TEST_CASE("the edges of the clip arithmetic, by hand") {
     mocapseg::Options options;
-    options.clip_length = 15;
-    options.clusters = 2;
-    options.min_segment = 1;
+    options.clips.length = 15;
+    options.kmeans.clusters = 2;
+    options.filters.min_segment = 1;
     Random random(7);
     const auto features = [&](long frames) { return features_of(motion_angles(random, frames, 30.0)); };
     REQUIRE_THROWS_WITH(mocapseg::segment(features(1), 120.0, options), Catch::Contains("1 frames make 1 clip(s) of 15"));
     REQUIRE_THROWS_WITH(mocapseg::segment(features(14), 120.0, options), Catch::Contains("14 frames make 1 clip(s) of 15"));
     REQUIRE_THROWS_WITH(mocapseg::segment(features(15), 120.0, options), Catch::Contains("15 frames make 1 clip(s) of 15"));
     // 16 frames: a clip of 15 and a clip of 1 (a single frame has no variance: an empty basis).
-    const mocapseg::Result r = mocapseg::segment(features(16), 120.0, options);
+    const invariants::Traced r = invariants::traced_segment(features(16), 120.0, options);
     CHECK(r.clips == 2);
     CHECK(r.segments.front().start_frame == 1);
     CHECK(r.segments.back().end_frame == 16);
     CHECK(invariants::result_violation(r, options).empty());
-    options.clusters = 3;
+    options.kmeans.clusters = 3;
     REQUIRE_THROWS_WITH(mocapseg::segment(features(30), 120.0, options),
                         Catch::Contains("clusters m = 3 is larger than the number of clips (2)"));
-    CHECK(invariants::result_violation(mocapseg::segment(features(31), 120.0, options), options).empty());
+    CHECK(invariants::result_violation(invariants::traced_segment(features(31), 120.0, options), options).empty());
 }
 
 TEST_CASE("a sigma whose band width would not fit an int is refused, not undefined behaviour") {
     Random random(13);
     const Eigen::MatrixXd features = features_of(motion_angles(random, 90, 30.0));
     mocapseg::Options options;
-    options.clusters = 2;
-    options.sigma = 1e10;  // ceil(3 sigma) is far above INT_MAX
+    options.kmeans.clusters = 2;
+    options.graph.sigma = 1e10;  // ceil(3 sigma) is far above INT_MAX
     REQUIRE_THROWS_WITH(mocapseg::segment(features, 120.0, options),
                         Catch::Contains("sigma must be a positive number of clips, at most 1e6, got 1e+10"));
-    options.sigma = std::numeric_limits<double>::quiet_NaN();
+    options.graph.sigma = std::numeric_limits<double>::quiet_NaN();
     REQUIRE_THROWS_WITH(mocapseg::segment(features, 120.0, options), Catch::Contains("got nan"));
 }
 
@@ -198,8 +198,8 @@ TEST_CASE("held poses: a motion that never moves, or moves between still poses")
     Random random(99);
     for (int trial = 0; trial < 6; ++trial) {
         mocapseg::Options options = random_options(random);
-        options.clusters = std::min(options.clusters, 3);
-        const long frames = random.between(4 * options.clip_length, 30 * options.clip_length);
+        options.kmeans.clusters = std::min(options.kmeans.clusters, 3);
+        const long frames = random.between(4 * options.clips.length, 30 * options.clips.length);
         Eigen::MatrixXd angles = motion_angles(random, frames, 30.0);
         const long still_until = trial % 2 == 0 ? frames : frames / 2;  // all still, or the first half
         for (long f = 1; f < still_until; ++f) angles.row(f) = angles.row(0);
@@ -207,7 +207,7 @@ TEST_CASE("held poses: a motion that never moves, or moves between still poses")
         REQUIRE(segments_validly(features, options));
         if (still_until == frames) {
             // Every clip of a still motion is alike: every band entry is the similarity 1.
-            const mocapseg::Result r = mocapseg::segment(features, 120.0, options);
+            const invariants::Traced r = invariants::traced_segment(features, 120.0, options);
             for (Eigen::Index i = 0; i < r.band.clips; ++i)
                 for (int d = 1; d <= r.band.width && i + d < r.band.clips; ++d) CHECK(r.band.at(i, d) == 1.0);
         }
@@ -234,7 +234,7 @@ TEST_CASE("huge angles (1e6 degrees and beyond) give unit quaternions and valid 
     Random random(1000000);
     for (int trial = 0; trial < 6; ++trial) {
         mocapseg::Options options = random_options(random);
-        const long frames = random.between(3 * options.clip_length, 30 * options.clip_length);
+        const long frames = random.between(3 * options.clips.length, 30 * options.clips.length);
         segments_validly(features_of(motion_angles(random, frames, 1e6)), options);
     }
 }
@@ -243,7 +243,7 @@ TEST_CASE("non-finite features, and frame rates that would make times non-finite
     Random random(3);
     Eigen::MatrixXd features = features_of(motion_angles(random, 60, 30.0));
     mocapseg::Options options;
-    options.clusters = 2;
+    options.kmeans.clusters = 2;
     for (const double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
         Eigen::MatrixXd broken = features;
         broken(41, 5) = bad;
@@ -261,20 +261,22 @@ TEST_CASE("streaming and in-memory segmentation agree, and every run is the same
     Random random(11);
     for (int trial = 0; trial < 4; ++trial) {
         mocapseg::Options options = random_options(random);
-        options.clusters = std::min(options.clusters, 4);
-        const long frames = random.between(8 * options.clip_length, 40 * options.clip_length);
+        options.kmeans.clusters = std::min(options.kmeans.clusters, 4);
+        const long frames = random.between(8 * options.clips.length, 40 * options.clips.length);
         const Eigen::MatrixXd features = features_of(motion_angles(random, frames, 30.0));
-        const mocapseg::Result whole = mocapseg::segment(features, 120.0, options);
-        mocapseg::Segmenter streaming(options, static_cast<int>(features.cols()));
+        const invariants::Traced whole = invariants::traced_segment(features, 120.0, options);
+        mocapseg::Trace trace;
+        mocapseg::Segmenter streaming(options, static_cast<int>(features.cols()), &trace);
         for (Eigen::Index f = 0; f < features.rows(); ++f) {
             const Eigen::VectorXd row = features.row(f).transpose();
             streaming.push(row.data());
         }
-        const mocapseg::Result streamed = streaming.finish(120.0);
+        mocapseg::Segmentation segmentation = streaming.finish(120.0);
+        const invariants::Traced streamed = invariants::traced(std::move(segmentation), trace);
         CHECK(streamed.labels_clustered == whole.labels_clustered);
         CHECK(streamed.labels_final == whole.labels_final);
         CHECK(band_entries(streamed.band) == band_entries(whole.band));
-        CHECK(mocapseg::segment(features, 120.0, options).labels_final == whole.labels_final);
+        CHECK(invariants::traced_segment(features, 120.0, options).labels_final == whole.labels_final);
     }
 }
 
@@ -313,9 +315,9 @@ TEST_CASE("files with huge angles and held poses go through the readers to a val
     mocapseg::InputOptions input;
     input.skeleton = test_support::sample_data("sample.asf");
     mocapseg::Options options;
-    options.clip_length = 5;
-    options.clusters = 2;
-    options.min_segment = 2;
+    options.clips.length = 5;
+    options.kmeans.clusters = 2;
+    options.filters.min_segment = 2;
     Random random(5);
     for (const double scale : {1e6, 0.0}) {
         Eigen::MatrixXd angles = motion_angles(random, 200, scale);
@@ -324,7 +326,7 @@ TEST_CASE("files with huge angles and held poses go through the readers to a val
         const fs::path path = folder / (scale > 0 ? "huge.amc" : "still.amc");
         std::ofstream(path, std::ios::binary) << amc_text(angles);
         INFO(path.string());
-        const mocapseg::Result r = mocapseg::segment_file(path.string(), options, input);
+        const invariants::Traced r = invariants::traced_segment_file(path.string(), options, input);
         CHECK(r.frames == 200);
         CHECK(invariants::result_violation(r, options).empty());
     }

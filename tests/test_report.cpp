@@ -4,6 +4,7 @@
 #include "cli_run.hpp"
 #include "test_support.hpp"
 #include "xml_reader.hpp"
+#include "../fuzz/invariants.hpp"
 
 #include <mocapseg/error.hpp>
 #include <mocapseg/stages/filters.hpp>
@@ -28,9 +29,9 @@ std::vector<int> from_runs(const std::vector<std::pair<int, int>>& runs) {  // (
 }
 
 // A result as the segmenter would make it from `final_labels`, with clip_length frames per clip.
-mocapseg::Result make_result(long frames, double fps, int clip_length, std::vector<int> clustered,
+invariants::Traced make_result(long frames, double fps, int clip_length, std::vector<int> clustered,
                              std::vector<int> median, std::vector<int> final_labels) {
-    mocapseg::Result r;
+    invariants::Traced r;
     r.frames = frames;
     r.fps = fps;
     r.clips = static_cast<Eigen::Index>(final_labels.size());
@@ -52,17 +53,30 @@ mocapseg::Result make_result(long frames, double fps, int clip_length, std::vect
 }
 
 // 100 frames at 10 fps in 10 clips of 10 frames: a 10 s recording.
-mocapseg::Result small_result() {
-    mocapseg::Result r = make_result(100, 10.0, 10, from_runs({{0, 2}, {1, 1}, {0, 1}, {1, 2}, {2, 4}}),
+invariants::Traced small_result() {
+    invariants::Traced r = make_result(100, 10.0, 10, from_runs({{0, 2}, {1, 1}, {0, 1}, {1, 2}, {2, 4}}),
                                      from_runs({{0, 3}, {1, 3}, {2, 4}}), from_runs({{0, 4}, {1, 6}}));
     r.band = make_band(10, 3, [](Eigen::Index i, int d) { return 0.1 * static_cast<double>((i + d) % 10); });
     return r;
 }
 
+// The report of `r` as the CLI draws it: the segmentation, the trace of its run, the parameters.
+std::string to_svg(const invariants::Traced& r, const mocapseg::Options& o, const std::string& input,
+                   const mocapseg::ReportOptions& report = {}) {
+    mocapseg::Segmentation s{r.frames, r.fps, r.clips, r.cuts, r.segments};
+    mocapseg::Trace trace;
+    trace.on_band(r.band, o.clips.length);
+    trace.on_labels(mocapseg::LabelStage::clustered, r.labels_clustered);
+    trace.on_labels(mocapseg::LabelStage::median, r.labels_median);
+    trace.on_labels(mocapseg::LabelStage::mode, r.labels_mode);
+    trace.on_labels(mocapseg::LabelStage::final, r.labels_final);
+    return mocapseg::to_svg(s, trace, mocapseg::parameters(o), input, report);
+}
+
 mocapseg::Options small_options() {
     mocapseg::Options o;
-    o.clip_length = 10;
-    o.clusters = 3;
+    o.clips.length = 10;
+    o.kmeans.clusters = 3;
     return o;
 }
 
@@ -143,8 +157,8 @@ TEST_CASE("heat map pooling takes the mean of the in-band entries of each cell")
 }
 
 TEST_CASE("report is well-formed, self-contained SVG with one bar per label run") {
-    const mocapseg::Result r = small_result();
-    const std::string text = mocapseg::to_svg(r, small_options(), "take.amc");
+    const invariants::Traced r = small_result();
+    const std::string text = to_svg(r, small_options(), "take.amc");
     const Document svg = xml_reader::parse(text);
     REQUIRE(svg.root().name == "svg");
     CHECK(svg.root().attribute("xmlns") == "http://www.w3.org/2000/svg");
@@ -180,11 +194,11 @@ TEST_CASE("report is well-formed, self-contained SVG with one bar per label run"
 }
 
 TEST_CASE("report marks every cut where its segment starts") {
-    mocapseg::Result r = make_result(100, 10.0, 10, from_runs({{0, 10}}), from_runs({{0, 10}}),
+    invariants::Traced r = make_result(100, 10.0, 10, from_runs({{0, 10}}), from_runs({{0, 10}}),
                                      from_runs({{0, 3}, {1, 2}, {2, 4}, {0, 1}}));
     r.band = make_band(10, 3, [](Eigen::Index, int) { return 0.5; });
     REQUIRE(r.cuts.size() == 3);
-    const Document svg = xml_reader::parse(mocapseg::to_svg(r, small_options(), "take.amc"));
+    const Document svg = xml_reader::parse(to_svg(r, small_options(), "take.amc"));
     const std::vector<const Element*> cuts = svg.with_classes("line", {"cut"});
     const std::vector<const Element*> final_bars = svg.with_classes("rect", {"run", "final"});
     REQUIRE(cuts.size() == r.cuts.size());
@@ -197,14 +211,14 @@ TEST_CASE("report marks every cut where its segment starts") {
 }
 
 TEST_CASE("report with truth draws intervals and most likely cuts and scores A and F1") {
-    mocapseg::Result r = small_result();   // one cut, at frame 41 (boundary 40)
+    invariants::Traced r = small_result();   // one cut, at frame 41 (boundary 40)
     mocapseg::ReportOptions report;
     mocapseg::TrialTruth truth;
     truth.has_cuts = true;
     truth.frames = 100;
     truth.cuts = {{35, 40, 45, "walk & <run>"}};
     report.truth = truth;
-    const Document svg = xml_reader::parse(mocapseg::to_svg(r, small_options(), "take.amc", report));
+    const Document svg = xml_reader::parse(to_svg(r, small_options(), "take.amc", report));
     const std::vector<const Element*> intervals = svg.with_classes("rect", {"truth-interval"});
     REQUIRE(intervals.size() == 1);
     REQUIRE(svg.with_classes("line", {"truth-cut"}).size() == 1);
@@ -222,7 +236,7 @@ TEST_CASE("report with truth draws intervals and most likely cuts and scores A a
     // Boundary 40 is 30 frames before [70, 80], its nearest interval: a = 0.3, e = 0 (not missed),
     // and no hit within 0.5 s (5 frames).
     report.truth->cuts = {{70, 75, 80, "walk"}};
-    const Document far = xml_reader::parse(mocapseg::to_svg(r, small_options(), "take.amc", report));
+    const Document far = xml_reader::parse(to_svg(r, small_options(), "take.amc", report));
     CHECK(visible_title(far).find("A 0.700, F1 (0.5 s) 0.000") != std::string::npos);
 }
 
@@ -232,13 +246,13 @@ TEST_CASE("report refuses truth of another length, naming the input") {
     truth.has_cuts = true;
     truth.frames = 99;
     report.truth = truth;
-    CHECK_THROWS_WITH(mocapseg::to_svg(small_result(), small_options(), "take.amc", report),
+    CHECK_THROWS_WITH(to_svg(small_result(), small_options(), "take.amc", report),
                       Catch::Contains("take.amc: cannot score the report") && Catch::Contains("99"));
 }
 
 TEST_CASE("report escapes the file name") {
     const std::string name = "runs/a&b <1>.amc";
-    const std::string text = mocapseg::to_svg(small_result(), small_options(), name);
+    const std::string text = to_svg(small_result(), small_options(), name);
     CHECK(text.find("a&b") == std::string::npos);
     const Document svg = xml_reader::parse(text);
     CHECK(document_title(svg).rfind(name + " | ", 0) == 0);
@@ -264,10 +278,10 @@ TEST_CASE("report of a one-hour recording stays small") {
         labels.resize(static_cast<std::size_t>(clips));
         return labels;
     };
-    mocapseg::Result r = make_result(frames, 120.0, 15, runs_of(1, 30), runs_of(10, 60), runs_of(100, 600));
+    invariants::Traced r = make_result(frames, 120.0, 15, runs_of(1, 30), runs_of(10, 60), runs_of(100, 600));
     r.band = make_band(clips, 150, [](Eigen::Index i, int d) { return 0.5 + 0.5 * std::sin(0.37 * static_cast<double>(i) + d); });
     mocapseg::Options o;
-    const std::string text = mocapseg::to_svg(r, o, "hour.amc");
+    const std::string text = to_svg(r, o, "hour.amc");
     CHECK(text.size() < 2'000'000);
     const Document svg = xml_reader::parse(text);
     check_row(svg, "clustered", r.labels_clustered, frames, 15);

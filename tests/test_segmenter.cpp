@@ -1,6 +1,7 @@
 // The whole pipeline: determinism, errors for input that cannot be segmented, and cuts that land
 // where a hand-made motion changes.
 #include "test_support.hpp"
+#include "../fuzz/invariants.hpp"
 
 #include <mocapseg/error.hpp>
 #include <mocapseg/pipeline/segmenter.hpp>
@@ -23,15 +24,15 @@ Eigen::MatrixXd two_behaviours(int frames, int change) {
 
 mocapseg::Options small_options() {
     mocapseg::Options o;
-    o.clusters = 2;
-    o.min_segment = 5;
+    o.kmeans.clusters = 2;
+    o.filters.min_segment = 5;
     return o;
 }
 
 }  // namespace
 
 TEST_CASE("a motion that changes once is cut once, at the change") {
-    const mocapseg::Result r = mocapseg::segment(two_behaviours(1500, 750), 120.0, small_options());
+    const invariants::Traced r = invariants::traced_segment(two_behaviours(1500, 750), 120.0, small_options());
     REQUIRE(r.frames == 1500);
     REQUIRE(r.clips == 100);
     REQUIRE(r.cuts.size() == 1);
@@ -47,7 +48,7 @@ TEST_CASE("a motion that changes once is cut once, at the change") {
 }
 
 TEST_CASE("the last clip is shorter and the segments cover every frame exactly once") {
-    const mocapseg::Result r = mocapseg::segment(two_behaviours(1507, 700), 120.0, small_options());
+    const invariants::Traced r = invariants::traced_segment(two_behaviours(1507, 700), 120.0, small_options());
     REQUIRE(r.clips == 101);  // 100 full clips and one of 7 frames
     REQUIRE_FALSE(r.segments.empty());
     CHECK(r.segments.front().start_frame == 1);
@@ -60,9 +61,9 @@ TEST_CASE("the last clip is shorter and the segments cover every frame exactly o
 TEST_CASE("the same input and options give the same result") {
     const Eigen::MatrixXd x = two_behaviours(3000, 1300);
     mocapseg::Options o;
-    o.clusters = 4;
-    const mocapseg::Result a = mocapseg::segment(x, 120.0, o);
-    const mocapseg::Result b = mocapseg::segment(x, 120.0, o);
+    o.kmeans.clusters = 4;
+    const invariants::Traced a = invariants::traced_segment(x, 120.0, o);
+    const invariants::Traced b = invariants::traced_segment(x, 120.0, o);
     CHECK(a.labels_clustered == b.labels_clustered);
     CHECK(a.labels_final == b.labels_final);
     REQUIRE(a.cuts.size() == b.cuts.size());
@@ -71,11 +72,13 @@ TEST_CASE("the same input and options give the same result") {
 
 TEST_CASE("the streaming segmenter equals the matrix entry point") {
     const Eigen::MatrixXd x = two_behaviours(900, 450);
-    mocapseg::Segmenter s(small_options(), 8);
+    mocapseg::Trace trace;
+    mocapseg::Segmenter s(small_options(), 8, &trace);
     const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows = x;
     for (Eigen::Index f = 0; f < rows.rows(); ++f) s.push(rows.row(f).data());
-    const mocapseg::Result streamed = s.finish(120.0);
-    const mocapseg::Result whole = mocapseg::segment(x, 120.0, small_options());
+    mocapseg::Segmentation segmentation = s.finish(120.0);
+    const invariants::Traced streamed = invariants::traced(std::move(segmentation), trace);
+    const invariants::Traced whole = invariants::traced_segment(x, 120.0, small_options());
     CHECK(streamed.labels_final == whole.labels_final);
     CHECK(streamed.band.values == whole.band.values);
     CHECK(streamed.band.compact_values == whole.band.compact_values);
@@ -89,7 +92,7 @@ TEST_CASE("input that cannot be segmented is refused with a clear error") {
         REQUIRE_THROWS_WITH(mocapseg::segment(two_behaviours(15, 15), 120.0, o), Contains("too few frames") && Contains("1 clip"));
     }
     SECTION("more clusters than clips") {
-        o.clusters = 11;
+        o.kmeans.clusters = 11;
         REQUIRE_THROWS_WITH(mocapseg::segment(two_behaviours(150, 75), 120.0, o),
                             Contains("clusters m = 11") && Contains("number of clips (10)"));
     }
@@ -99,7 +102,7 @@ TEST_CASE("input that cannot be segmented is refused with a clear error") {
         REQUIRE_THROWS_WITH(mocapseg::segment(x, 120.0, o), Contains("frame 38"));
     }
     SECTION("clip length below 2") {
-        o.clip_length = 1;
+        o.clips.length = 1;
         REQUIRE_THROWS_WITH(mocapseg::segment(two_behaviours(300, 150), 120.0, o), Contains("clip length k"));
     }
     SECTION("a non-positive frame rate") {
@@ -110,23 +113,23 @@ TEST_CASE("input that cannot be segmented is refused with a clear error") {
 TEST_CASE("option validation names the option") {
     using Catch::Contains;
     mocapseg::Options o;
-    o.median_window = 4;
+    o.filters.median_window = 4;
     CHECK_THROWS_WITH(mocapseg::validate(o), Contains("median window"));
     o = {};
-    o.mode_window = 0;
+    o.filters.mode_window = 0;
     CHECK_THROWS_WITH(mocapseg::validate(o), Contains("mode window"));
     o = {};
-    o.variance_kept = 1.5;
+    o.pca.variance_kept = 1.5;
     CHECK_THROWS_WITH(mocapseg::validate(o), Contains("variance"));
     o = {};
-    o.sigma = -1;
+    o.graph.sigma = -1;
     CHECK_THROWS_WITH(mocapseg::validate(o), Contains("sigma"));
     CHECK_NOTHROW(mocapseg::validate(mocapseg::Options{}));
 }
 
 TEST_CASE("segment_file names the file in pipeline errors") {
     mocapseg::Options o;
-    o.clusters = 1000;  // the sample has 240 clips
+    o.kmeans.clusters = 1000;  // the sample has 240 clips
     REQUIRE_THROWS_WITH(mocapseg::segment_file(test_support::sample_data("sample.amc"), o),
                         Catch::Contains("sample.amc") && Catch::Contains("clusters m = 1000"));
 }

@@ -192,7 +192,7 @@ TEST_CASE("a BVH file splits into pieces with the hierarchy and Frames updated")
 
 TEST_CASE("pieces of a segmented recording read back as the original frames") {
     const std::string input = test_support::sample_data("sample.amc");
-    const mocapseg::Result r = mocapseg::segment_file(input, {});
+    const mocapseg::Segmentation r = mocapseg::segment_file(input, {});
     REQUIRE(r.segments.size() > 2);
     const auto dir = cli_run::scratch("split-sample");
     const auto written = mocapseg::split_motion_file(input, r.segments, (dir / "new" / "folder").string());

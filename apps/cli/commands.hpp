@@ -1,7 +1,8 @@
 #pragma once
 // The subcommands of mocapseg-cli. Each registers its options on the CLI11 app and runs after parsing.
 #include <mocapseg/outputs/report.hpp>
-#include <mocapseg/pipeline/segmenter.hpp>
+#include <mocapseg/pipeline/options.hpp>
+#include <mocapseg/features/motion_source.hpp>
 
 #include <CLI/CLI.hpp>
 
@@ -68,7 +69,7 @@ void add_pipeline_options(CLI::App& app, mocapseg::Options& options, mocapseg::I
 /// Writes `content` atomically to `path`, or to stdout when `path` is empty; throws mocapseg::Error.
 void write_output(const std::string& path, const std::string& content);
 
-/// Runs `task(i)` for i in [0, count) on up to `jobs` threads (0: all cores).
+/// Runs `task(i)` for i in [0, count) on up to `jobs` threads (0: all cores), taking i in order.
 void parallel_for(std::size_t count, int jobs, const std::function<void(std::size_t)>& task);
 
 }  // namespace cli

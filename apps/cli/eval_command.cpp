@@ -1,8 +1,10 @@
 #include "commands.hpp"
 
+#include <mocapseg/detail/format.hpp>
 #include <mocapseg/error.hpp>
-#include <mocapseg/eval/evaluation.hpp>
-#include <mocapseg/outputs/formats.hpp>
+#include <mocapseg/eval/metrics.hpp>
+#include <mocapseg/io/motion_format.hpp>
+#include <mocapseg/pipeline/segmenter.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -16,11 +18,6 @@ namespace cli {
 namespace {
 
 using Predictions = std::map<std::string, mocapseg::Prediction>;
-
-bool is_motion_file(const std::string& path) {
-    const std::string ext = path.size() >= 4 ? path.substr(path.size() - 4) : "";
-    return ext == ".amc" || ext == ".AMC" || ext == ".bvh" || ext == ".BVH";
-}
 
 mocapseg::Prediction prediction_from_json(const nlohmann::json& j, const std::string& file) {
     mocapseg::Prediction p;
@@ -59,28 +56,26 @@ void read_results(const std::string& file, Predictions& predictions) {
     }
 }
 
-std::string number(double value, const char* format) {
-    if (std::isnan(value)) return "-";
-    char buffer[32];
-    std::snprintf(buffer, sizeof buffer, format, value);
-    return buffer;
+// A metric in the table: `decimals` after the point and `unit`, or "-" when it could not be computed.
+std::string number(double value, int decimals, const char* unit = "") {
+    return std::isnan(value) ? "-" : mocapseg::detail::fixed(value, decimals) + unit;
 }
 
 std::string table(const mocapseg::Evaluation& evaluation, double tolerance_s) {
     char header[256];
     std::snprintf(header, sizeof header, "%-8s %7s %9s %7s %7s %7s %6s %6s %9s %9s %8s %8s\n", "trial", "frames",
-                  "cuts p/t", "A", "a", "e", "P", "R", "F1 0s", ("F1 " + number(tolerance_s, "%.2g") + "s").c_str(),
+                  "cuts p/t", "A", "a", "e", "P", "R", "F1 0s", ("F1 " + mocapseg::detail::shortest(tolerance_s) + "s").c_str(),
                   "offset", "frameacc");
     std::string out = header;
     const auto row = [&](const std::string& name, const mocapseg::TrialMetrics& m) {
         char line[256];
         std::snprintf(line, sizeof line, "%-8s %7ld %9s %7s %7s %7s %6s %6s %9s %9s %8s %8s\n", name.c_str(), m.frames,
                       (std::to_string(m.predicted_cuts) + "/" + std::to_string(m.truth_cuts)).c_str(),
-                      number(m.accuracy, "%.4f").c_str(), number(m.false_alarm, "%.4f").c_str(),
-                      number(m.missed, "%.4f").c_str(), number(m.tolerant.precision, "%.3f").c_str(),
-                      number(m.tolerant.recall, "%.3f").c_str(), number(m.strict.f1, "%.3f").c_str(),
-                      number(m.tolerant.f1, "%.3f").c_str(), number(m.tolerant.mean_offset_s, "%.2fs").c_str(),
-                      number(m.frame_accuracy, "%.3f").c_str());
+                      number(m.accuracy, 4).c_str(), number(m.false_alarm, 4).c_str(),
+                      number(m.missed, 4).c_str(), number(m.tolerant.precision, 3).c_str(),
+                      number(m.tolerant.recall, 3).c_str(), number(m.strict.f1, 3).c_str(),
+                      number(m.tolerant.f1, 3).c_str(), number(m.tolerant.mean_offset_s, 2, "s").c_str(),
+                      number(m.frame_accuracy, 3).c_str());
         out += line;
     };
     for (const auto& t : evaluation.trials) row(t.trial, t.metrics);
@@ -150,7 +145,7 @@ int EvalCommand::run() {
         for (const std::string& file : truth_files_) truth = mocapseg::merge_truth(std::move(truth), mocapseg::read_truth(file));
         std::vector<std::string> motions;
         for (const std::string& file : predictions_) {
-            if (is_motion_file(file)) motions.push_back(file);
+            if (mocapseg::motion_format(file)) motions.push_back(file);
             else read_results(file, predictions);
         }
         std::vector<std::optional<mocapseg::Prediction>> segmented(motions.size());

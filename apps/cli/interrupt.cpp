@@ -1,6 +1,6 @@
 #include "interrupt.hpp"
 
-#include <mocapseg/outputs/formats.hpp>
+#include <mocapseg/outputs/atomic_file.hpp>
 
 #include <csignal>
 #include <thread>

@@ -7,6 +7,8 @@
 #include "commands.hpp"
 #include "interrupt.hpp"
 
+#include <mocapseg/error.hpp>
+
 #include <CLI/CLI.hpp>
 
 #include <iostream>
@@ -35,6 +37,9 @@ int main(int argc, char** argv) {
         if (eval.selected()) return eval.run();
         return segment.run();
     } catch (const cli::UsageError& e) {
+        std::cerr << "mocapseg-cli: " << e.what() << " (run with --help for usage)\n";
+        return cli::exit_usage;
+    } catch (const mocapseg::OptionError& e) {  // e.g. --median-window 4
         std::cerr << "mocapseg-cli: " << e.what() << " (run with --help for usage)\n";
         return cli::exit_usage;
     } catch (const std::exception& e) {  // e.g. out of memory: still one line and exit 1, not an abort

@@ -1,14 +1,17 @@
 #include "commands.hpp"
 
 #include <mocapseg/error.hpp>
-#include <mocapseg/eval/evaluation.hpp>
+#include <mocapseg/eval/truth.hpp>
+#include <mocapseg/outputs/atomic_file.hpp>
 #include <mocapseg/outputs/formats.hpp>
 #include <mocapseg/outputs/report.hpp>
 #include <mocapseg/outputs/split.hpp>
+#include <mocapseg/pipeline/segmenter.hpp>
 
 #include <algorithm>
 #include <atomic>
 #include <iostream>
+#include <mutex>
 #include <optional>
 #include <sstream>
 #include <thread>
@@ -16,17 +19,11 @@
 namespace cli {
 
 void add_pipeline_options(CLI::App& app, mocapseg::Options& o, mocapseg::InputOptions& input) {
-    app.add_option("--k", o.clip_length, "frames per clip")->capture_default_str()->check(CLI::Range(2, 100000));
-    app.add_option("--m", o.clusters, "number of clusters (eigenvectors)")->capture_default_str()->check(CLI::Range(1, 100000));
-    app.add_option("--variance", o.variance_kept, "share of a clip's variance its PCA axes keep")
-        ->capture_default_str()->check(CLI::Range(1e-9, 1.0));
-    app.add_option("--sigma", o.sigma, "temporal Gaussian width, in clips")->capture_default_str()->check(CLI::Range(1e-6, 1e6));
-    app.add_option("--neighbours", o.neighbours, "graph edges kept per clip (K)")->capture_default_str()->check(CLI::Range(1, 100000));
-    app.add_option("--median-window", o.median_window, "largest adaptive-median window (odd)")->capture_default_str()->check(CLI::Range(3, 10001));
-    app.add_option("--mode-window", o.mode_window, "most-frequent filter window in clips (odd)")->capture_default_str()->check(CLI::Range(1, 10001));
-    app.add_option("--min-segment", o.min_segment, "merge segments shorter than this many clips")->capture_default_str()->check(CLI::Range(1, 1000000));
-    app.add_option("--seed", o.seed, "k-means++ seed")->capture_default_str();
-    app.add_option("--restarts", o.restarts, "k-means++ restarts")->capture_default_str()->check(CLI::Range(1, 10000));
+    // One flag per field of the options' one list; validate() checks the values (exit 2 if one cannot work).
+    mocapseg::Options::fields(o, [&app](auto& value, const mocapseg::OptionField& field) {
+        const std::string rule = *field.rule ? std::string(" (") + field.rule + ")" : "";
+        app.add_option(std::string("--") + field.flag, value, field.help + rule)->capture_default_str();
+    });
     app.add_option("--fps", input.fps, "frame rate override (AMC default 120, BVH from Frame Time)")->check(CLI::Range(1e-6, 1e6));
     app.add_option("--asf", input.skeleton, "ASF skeleton for AMC input (default: SS.asf beside SS_TT.amc)");
     app.add_option("--joint-map", input.joint_map, "BVH joint map file: lines 'feature_joint bvh_joint'");
@@ -65,7 +62,7 @@ std::string with_input_column(const std::string& csv, const std::string& input, 
     return out;
 }
 
-using Results = std::vector<std::optional<mocapseg::Result>>;
+using Segments = std::vector<std::optional<std::vector<mocapseg::Segment>>>;
 
 // The truth of `input`'s trial from the merged truth files.
 mocapseg::TrialTruth truth_of(const std::string& input, const std::vector<std::string>& truth_files) {
@@ -79,11 +76,11 @@ mocapseg::TrialTruth truth_of(const std::string& input, const std::vector<std::s
 }
 
 // Checks every target of every input before writing any, so that a refusal writes nothing.
-void split_all(const std::vector<std::string>& files, const Results& results, const std::string& folder, bool force) {
+void split_all(const std::vector<std::string>& files, const Segments& segments, const std::string& folder, bool force) {
     std::vector<std::string> targets;
     for (std::size_t i = 0; i < files.size(); ++i)
-        if (results[i]) {
-            const std::vector<std::string> paths = mocapseg::split_paths(files[i], results[i]->segments, folder);
+        if (segments[i]) {
+            const std::vector<std::string> paths = mocapseg::split_paths(files[i], *segments[i], folder);
             targets.insert(targets.end(), paths.begin(), paths.end());
         }
     if (!force) mocapseg::require_absent(targets);
@@ -92,7 +89,7 @@ void split_all(const std::vector<std::string>& files, const Results& results, co
     if (twice != targets.end())
         throw mocapseg::Error(*twice, "would be written for two inputs; split inputs with the same trial name separately");
     for (std::size_t i = 0; i < files.size(); ++i)
-        if (results[i]) mocapseg::split_motion_file(files[i], results[i]->segments, folder, {force});
+        if (segments[i]) mocapseg::split_motion_file(files[i], *segments[i], folder, {force});
 }
 
 }  // namespace
@@ -134,51 +131,85 @@ int SegmentCommand::run() {
         return exit_failed;
     }
 
-    std::vector<std::optional<mocapseg::Result>> results(files_.size());
-    std::vector<std::string> errors(files_.size());
+    const std::vector<mocapseg::Parameter> parameters = mocapseg::parameters(options_);
+    // Writes that can be refused (--split targets, --report) are all checked before any output is
+    // written, so then the outputs wait for the end; otherwise each file's output goes to stdout as
+    // soon as it and every file before it are done, and its memory is released.
+    const bool stream = output_.empty() && split_folder_.empty() && report_.empty();
+    struct Done {
+        bool ready = false;
+        std::optional<mocapseg::Segmentation> segmentation;
+        mocapseg::StageTimes times;
+        std::string error;
+    };
+    std::vector<Done> done(files_.size());
+    Segments segments(files_.size());          // for --split
+    std::optional<mocapseg::Segmentation> first;  // for --report
+    mocapseg::Trace report_trace;
+    std::mutex mutex;
+    std::size_t next_out = 0;
+    std::string out;                          // formatted, not yet written
+    bool written_any = false;
+    bool failed = false;
+    bool stdout_failed = false;
+
+    // Formats file i's outcome; called under `mutex`, in input order.
+    const auto emit = [&](std::size_t i) {
+        Done& d = done[i];
+        if (!d.segmentation) {
+            std::cerr << "mocapseg-cli: " << d.error << "\n";
+            failed = true;
+            return;
+        }
+        const mocapseg::Segmentation& s = *d.segmentation;
+        if (format_ == "json") {
+            if (several) out += written_any ? ",\n" : "[\n";
+            out += mocapseg::to_json(s, parameters, files_[i], timing_ ? &d.times : nullptr);
+        } else if (format_ == "csv") {
+            out += several ? with_input_column(mocapseg::to_csv(s), files_[i], !written_any) : mocapseg::to_csv(s);
+        } else if (format_ == "eaf") {
+            out += mocapseg::to_eaf(s, media_.empty() ? files_[i] : media_);
+        } else if (format_ == "labels") {
+            out += mocapseg::to_labels(s);
+        } else {
+            out += mocapseg::to_text(s, files_[i]);
+        }
+        written_any = true;
+        if (!split_folder_.empty()) segments[i] = s.segments;
+        if (!report_.empty()) first = std::move(d.segmentation);
+        d = Done{};
+    };
+
     parallel_for(files_.size(), jobs_, [&](std::size_t i) {
+        Done d;
+        mocapseg::Trace timing(/*keep_band=*/false);
+        mocapseg::Trace* observer = !report_.empty() ? &report_trace : timing_ ? &timing : nullptr;
         try {
-            results[i] = mocapseg::segment_file(files_[i], options_, input_);
+            d.segmentation = mocapseg::segment_file(files_[i], options_, input_, observer);
+            if (observer) d.times = observer->times;
         } catch (const mocapseg::Error& e) {
-            errors[i] = e.what();
+            d.error = e.what();
         } catch (const std::exception& e) {
-            errors[i] = files_[i] + ": " + e.what();
+            d.error = files_[i] + ": " + e.what();
+        }
+        const std::lock_guard<std::mutex> lock(mutex);
+        done[i] = std::move(d);
+        done[i].ready = true;
+        while (next_out < files_.size() && done[next_out].ready) emit(next_out++);
+        if (stream && !out.empty() && !stdout_failed) {
+            std::cout << out << std::flush;
+            stdout_failed = !std::cout;
+            out.clear();
         }
     });
 
-    std::string out;
-    if (format_ == "json" && several) out += "[\n";
-    bool first = true;
-    for (std::size_t i = 0; i < files_.size(); ++i) {
-        if (!results[i]) continue;
-        const mocapseg::Result& r = *results[i];
-        if (format_ == "json") {
-            if (several && !first) out += ",\n";
-            out += mocapseg::to_json(r, options_, files_[i], timing_);
-        } else if (format_ == "csv") {
-            out += several ? with_input_column(mocapseg::to_csv(r), files_[i], first) : mocapseg::to_csv(r);
-        } else if (format_ == "eaf") {
-            out += mocapseg::to_eaf(r, media_.empty() ? files_[i] : media_);
-        } else if (format_ == "labels") {
-            out += mocapseg::to_labels(r);
-        } else {
-            out += mocapseg::to_text(r, files_[i]);
-        }
-        first = false;
-    }
+    if (!written_any) return exit_failed;   // nothing succeeded: write no output at all
     if (format_ == "json" && several) out += "]\n";
-
-    bool failed = false;
-    for (const std::string& error : errors)
-        if (!error.empty()) {
-            std::cerr << "mocapseg-cli: " << error << "\n";
-            failed = true;
-        }
-    if (first) return exit_failed;   // nothing succeeded: write no output at all
     try {
+        if (stdout_failed) throw mocapseg::Error("<stdout>", "cannot write output");
         // Everything that can be refused is checked before the first file is written.
-        const std::string svg = report_.empty() ? "" : mocapseg::to_svg(*results.front(), options_, files_.front(), report_options_);
-        if (!split_folder_.empty()) split_all(files_, results, split_folder_, force_);
+        const std::string svg = report_.empty() ? "" : mocapseg::to_svg(*first, report_trace, parameters, files_.front(), report_options_);
+        if (!split_folder_.empty()) split_all(files_, segments, split_folder_, force_);
         if (!report_.empty()) mocapseg::write_file_atomically(report_, svg);
         write_output(output_, out);
     } catch (const mocapseg::Error& e) {

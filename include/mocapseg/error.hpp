@@ -3,6 +3,9 @@
 // input, options that cannot work, a solver that does not converge -- is an mocapseg::Error whose
 // what() is a single line "FILE:LINE: message" (or "FILE: message" when no line applies, or just
 // "message" when no file is involved), so a command-line tool can print it as it is.
+//
+// An OptionError is the Error of a setting that cannot work (`--median-window 4`): the caller's
+// mistake rather than the input's, which a command-line tool reports as a usage error (exit 2).
 #include <stdexcept>
 #include <string>
 
@@ -22,6 +25,12 @@ private:
     std::string file_;
     long line_ = 0;
     std::string message_;
+};
+
+/// An option that cannot work, found by validate() before any input is read.
+class OptionError : public Error {
+public:
+    using Error::Error;
 };
 
 }  // namespace mocapseg

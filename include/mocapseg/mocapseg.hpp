@@ -1,22 +1,36 @@
 #pragma once
-// Umbrella header: everything mocapseg offers.
+// Umbrella header: the stable API of mocapseg, layer by layer in the order data flows (see the
+// README's ARCHITECTURE section). What is not API lives in mocapseg/detail/ and src/.
+#include "mocapseg/error.hpp"
+#include "mocapseg/result.hpp"
+
 #include "mocapseg/io/amc.hpp"
 #include "mocapseg/io/asf.hpp"
 #include "mocapseg/io/bvh.hpp"
+#include "mocapseg/io/motion_format.hpp"
+#include "mocapseg/io/skeleton.hpp"
+#include "mocapseg/io/synthetic.hpp"
+
+#include "mocapseg/features/extractor.hpp"
+#include "mocapseg/features/joint_map.hpp"
+#include "mocapseg/features/motion_source.hpp"
+
 #include "mocapseg/stages/clip_pca.hpp"
 #include "mocapseg/stages/clips.hpp"
 #include "mocapseg/stages/embedding.hpp"
-#include "mocapseg/error.hpp"
-#include "mocapseg/outputs/formats.hpp"
-#include "mocapseg/features/extractor.hpp"
 #include "mocapseg/stages/filters.hpp"
 #include "mocapseg/stages/graph.hpp"
-#include "mocapseg/features/motion_source.hpp"
 #include "mocapseg/stages/kmeans.hpp"
-#include "mocapseg/outputs/report.hpp"
-#include "mocapseg/pipeline/segmenter.hpp"
 #include "mocapseg/stages/similarity.hpp"
-#include "mocapseg/eval/evaluation.hpp"
-#include "mocapseg/io/skeleton.hpp"
+
+#include "mocapseg/pipeline/observer.hpp"
+#include "mocapseg/pipeline/options.hpp"
+#include "mocapseg/pipeline/segmenter.hpp"
+
+#include "mocapseg/outputs/atomic_file.hpp"
+#include "mocapseg/outputs/formats.hpp"
+#include "mocapseg/outputs/report.hpp"
 #include "mocapseg/outputs/split.hpp"
-#include "mocapseg/io/synthetic.hpp"
+
+#include "mocapseg/eval/metrics.hpp"
+#include "mocapseg/eval/truth.hpp"

@@ -11,6 +11,7 @@
 #include <string>
 #include <string_view>
 #include <system_error>
+#include <vector>
 
 namespace mocapseg::text {
 
@@ -33,6 +34,12 @@ inline std::string_view next_token(std::string_view& rest) {
     const std::string_view token = rest.substr(first, last - first);
     rest.remove_prefix(last);
     return token;
+}
+
+/// The whitespace-separated tokens of `line`, into `tokens` (cleared first).
+inline void split_tokens(std::string_view line, std::vector<std::string_view>& tokens) {
+    tokens.clear();
+    for (std::string_view token = next_token(line); !token.empty(); token = next_token(line)) tokens.push_back(token);
 }
 
 inline bool equals_ignoring_case(std::string_view a, std::string_view b) {

@@ -1,6 +1,7 @@
 #include "mocapseg/features/extractor.hpp"
 
 #include "mocapseg/error.hpp"
+#include "detail/math.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,8 +11,6 @@
 
 namespace mocapseg {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 /// Left-multiplies `q` by the rotation of `angle` radians about the fixed axis `axis` (0 = x, 1 = y,
 /// 2 = z), i.e. applies that rotation after `q`. This runs for every angle of every frame, so the
@@ -33,7 +32,7 @@ Eigen::Quaterniond with_nonnegative_w(const Eigen::Quaterniond& q) {
     return q.w() < 0.0 ? Eigen::Quaterniond(-q.coeffs()) : q;
 }
 
-double angle_in_radians(double angle, bool degrees) { return degrees ? angle * (kPi / 180.0) : angle; }
+double angle_in_radians(double angle, bool degrees) { return degrees ? angle * (detail::pi / 180.0) : angle; }
 
 /// The rotations about `axes` (applied in order) by the angles angle_at(0), angle_at(1), ...
 template <typename AngleAt>

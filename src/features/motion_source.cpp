@@ -1,9 +1,11 @@
 #include "mocapseg/features/motion_source.hpp"
 
+#include "mocapseg/error.hpp"
 #include "mocapseg/io/amc.hpp"
 #include "mocapseg/io/asf.hpp"
 #include "mocapseg/io/bvh.hpp"
-#include "mocapseg/error.hpp"
+#include "mocapseg/io/motion_format.hpp"
+#include "detail/paths.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -16,12 +18,6 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr double amc_default_fps = 120.0;  // the CMU database's capture rate; AMC files do not state it
-
-std::string lowercase_extension(const std::string& path) {
-    std::string ext = fs::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    return ext;
-}
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -40,7 +36,7 @@ std::string find_skeleton(const std::string& amc_path) {
 
     std::vector<fs::path> candidates;
     for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec))
-        if (lowercase_extension(it->path().string()) == ".asf" && it->is_regular_file(ec)) candidates.push_back(it->path());
+        if (detail::lowercase_extension(it->path().string()) == ".asf" && it->is_regular_file(ec)) candidates.push_back(it->path());
     if (candidates.size() == 1) return candidates.front().string();
     throw Error(amc_path, candidates.empty() ? "no skeleton found: expected " + subject.string() +
                                                    " or one .asf file in that folder; pass one with --asf FILE"
@@ -99,8 +95,8 @@ MotionSource::MotionSource(const std::string& path, const InputOptions& options)
     Impl& m = *impl_;
     m.path = path;
     const auto start = std::chrono::steady_clock::now();
-    const std::string ext = lowercase_extension(path);
-    if (ext == ".amc") {
+    const std::optional<MotionFormat> format = motion_format(path);
+    if (format == MotionFormat::amc) {
         const std::string asf = options.skeleton.empty() ? find_skeleton(path) : options.skeleton;
         m.skeleton = read_asf(asf);
         m.amc.emplace(path, *m.skeleton);
@@ -111,14 +107,14 @@ MotionSource::MotionSource(const std::string& path, const InputOptions& options)
         for (const std::string& joint : options.joints) feature_bones.push_back(m.skeleton->find(joint));
         m.amc->convert_only(feature_bones);
         m.fps = amc_default_fps;
-    } else if (ext == ".bvh") {
+    } else if (format == MotionFormat::bvh) {
         m.bvh.emplace(path);
         const BvhJointMap map = options.joint_map.empty() ? builtin_bvh_joint_map(m.bvh->hierarchy(), path)
                                                           : read_bvh_joint_map(options.joint_map);
         m.features = FeatureExtractor::for_bvh(m.bvh->hierarchy(), map, options.joints, path);
         m.fps = 1.0 / m.bvh->frame_time();
     } else {
-        throw Error(path, "unknown motion file type '" + ext + "': expected .amc or .bvh");
+        throw Error(path, "unknown motion file type '" + detail::lowercase_extension(path) + "': expected .amc or .bvh");
     }
     if (options.fps > 0.0) m.fps = options.fps;
     m.read_seconds = seconds_since(start);

@@ -17,4 +17,10 @@ int Skeleton::find(std::string_view name) const {
     return -1;
 }
 
+int BvhHierarchy::find(const std::string& name) const {
+    for (std::size_t i = 0; i < joints.size(); ++i)
+        if (joints[i].name == name) return static_cast<int>(i);
+    return -1;
+}
+
 }  // namespace mocapseg

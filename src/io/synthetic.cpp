@@ -1,6 +1,7 @@
 #include "mocapseg/io/synthetic.hpp"
 
 #include "mocapseg/error.hpp"
+#include "detail/math.hpp"
 
 #include <algorithm>
 #include <array>
@@ -16,7 +17,7 @@
 namespace mocapseg {
 namespace {
 
-constexpr double pi = 3.14159265358979323846;
+using detail::pi;
 
 // Every value of an AMC frame, in the order the AMC lists them (the bone order of `bone_specs`).
 enum Channel : int {

@@ -1,5 +1,6 @@
 #include "mocapseg/outputs/report.hpp"
 
+#include "mocapseg/detail/format.hpp"
 #include "mocapseg/error.hpp"
 #include "mocapseg/stages/filters.hpp"
 #include "detail/xml_text.hpp"
@@ -11,6 +12,8 @@
 #include <filesystem>
 #include <limits>
 #include <string>
+#include <type_traits>
+#include <variant>
 #include <vector>
 
 namespace mocapseg {
@@ -27,19 +30,11 @@ constexpr double row_gap = 6;
 constexpr double legend_step = 74;
 constexpr int heat_levels = 32;  // quantised colours, so that equal neighbours share one path
 
-std::string number(double value, int decimals) {
-    char buffer[64];
-    std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
-    return buffer;
-}
+using detail::shortest;
+
+std::string number(double value, int decimals) { return detail::fixed(value, decimals); }
 
 std::string px(double value) { return number(value, 3); }
-
-std::string shortest(double value) {
-    char buffer[64];
-    std::snprintf(buffer, sizeof buffer, "%g", value);
-    return buffer;
-}
 
 std::string hex_colour(double r, double g, double b) {
     const auto channel = [](double v) { return static_cast<int>(std::lround(std::clamp(v, 0.0, 1.0) * 255.0)); };
@@ -246,11 +241,27 @@ double draw_legend(Svg& svg, int labels, double y, bool with_heat_map) {
     return row_y + 12 - y;
 }
 
-int label_count(const Result& r, const Options& o) {
-    int labels = o.clusters;
-    for (const std::vector<int>* row : {&r.labels_clustered, &r.labels_median, &r.labels_final})
-        for (const int label : *row) labels = std::max(labels, label + 1);
+int label_count(const Trace& trace) {
+    int labels = 0;
+    for (const std::vector<int>& row : trace.label_rows)
+        for (const int label : row) labels = std::max(labels, label + 1);
     return labels;
+}
+
+// The subtitle's settings, "k 15, variance 0.9, ...", from the one list of options.
+std::string parameter_text(const std::vector<Parameter>& parameters) {
+    std::string text;
+    for (const Parameter& p : parameters) {
+        text += text.empty() ? "" : ", ";
+        text += p.key + " ";
+        std::visit(
+            [&text](auto value) {
+                if constexpr (std::is_floating_point_v<decltype(value)>) text += shortest(value);
+                else text += std::to_string(value);
+            },
+            p.value);
+    }
+    return text;
 }
 
 }  // namespace
@@ -281,11 +292,13 @@ HeatMap similarity_heat_map(const SimilarityBand& band, Eigen::Index max_cells) 
     return map;
 }
 
-std::string to_svg(const Result& r, const Options& o, const std::string& input, const ReportOptions& report) {
+std::string to_svg(const Segmentation& r, const Trace& trace, const std::vector<Parameter>& parameters,
+                   const std::string& input, const ReportOptions& report) {
     if (r.frames < 1 || !(r.fps > 0)) throw Error(input, "cannot draw a report: the result has no frames");
-    const Timeline timeline{static_cast<double>(r.frames) / r.fps, r.frames, o.clip_length, r.fps};
-    const bool with_heat_map = r.band.clips > 0;
-    const int labels = label_count(r, o);
+    if (trace.clip_length < 1) throw Error(input, "cannot draw a report: the trace has no clips (did it watch the run?)");
+    const Timeline timeline{static_cast<double>(r.frames) / r.fps, r.frames, trace.clip_length, r.fps};
+    const bool with_heat_map = trace.band.clips > 0;
+    const int labels = label_count(trace);
 
     // The page shows the file name (a long path would not fit); the document title has all of it.
     const std::string counts = std::to_string(r.frames) + " frames at " + shortest(r.fps) + " fps, " +
@@ -302,25 +315,23 @@ std::string to_svg(const Result& r, const Options& o, const std::string& input, 
                  metric(m.tolerant.f1);
     }
     const std::string title = std::filesystem::path(input).filename().string() + " | " + counts + scores;
-    const HeatMap map = with_heat_map ? similarity_heat_map(r.band, report.max_cells) : HeatMap{};
-    const std::string parameters =
-        "k " + std::to_string(o.clip_length) + ", m " + std::to_string(o.clusters) + ", sigma " + shortest(o.sigma) +
-        ", K " + std::to_string(o.neighbours) + ", median " + std::to_string(o.median_window) + ", mode " +
-        std::to_string(o.mode_window) + ", min segment " + std::to_string(o.min_segment) +
+    const HeatMap map = with_heat_map ? similarity_heat_map(trace.band, report.max_cells) : HeatMap{};
+    const std::string subtitle =
+        parameter_text(parameters) +
         (with_heat_map ? "; heat map: mean similarity of " + std::to_string(map.clips_per_cell) + "x" +
                              std::to_string(map.clips_per_cell) + " clips per cell"
                        : "");
 
     Svg body;
     body.label("title", margin_left, 22, title);
-    body.label("subtitle", margin_left, 40, parameters);
+    body.label("subtitle", margin_left, 40, subtitle);
     if (with_heat_map) draw_heat_map(body, map, timeline);
 
     const double rows_top = (with_heat_map ? heat_top + plot_width : heat_top) + 14;
     const double row_pitch = row_height + row_gap;
-    draw_label_row(body, r.labels_clustered, "clustered", "k-means", rows_top, timeline);
-    draw_label_row(body, r.labels_median, "median", "median filter", rows_top + row_pitch, timeline);
-    draw_label_row(body, r.labels_final, "final", "mode + merge", rows_top + 2 * row_pitch, timeline);
+    draw_label_row(body, trace.labels(LabelStage::clustered), "clustered", "k-means", rows_top, timeline);
+    draw_label_row(body, trace.labels(LabelStage::median), "median", "median filter", rows_top + row_pitch, timeline);
+    draw_label_row(body, trace.labels(LabelStage::final), "final", "mode + merge", rows_top + 2 * row_pitch, timeline);
     double rows_bottom = rows_top + 2 * row_pitch + row_height;
     if (report.truth) {
         draw_truth_row(body, *report.truth, rows_top + 3 * row_pitch, timeline);

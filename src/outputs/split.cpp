@@ -1,8 +1,10 @@
 #include "mocapseg/outputs/split.hpp"
 
 #include "mocapseg/error.hpp"
-#include "mocapseg/eval/evaluation.hpp"
-#include "mocapseg/outputs/formats.hpp"
+#include "mocapseg/eval/truth.hpp"
+#include "mocapseg/io/motion_format.hpp"
+#include "mocapseg/outputs/atomic_file.hpp"
+#include "detail/paths.hpp"
 #include "detail/text_scan.hpp"
 
 #include <algorithm>
@@ -18,15 +20,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-enum class Format { amc, bvh };
-
-Format format_of(const std::string& input) {
-    std::string extension = fs::path(input).extension().string();
-    std::transform(extension.begin(), extension.end(), extension.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    if (extension == ".amc") return Format::amc;
-    if (extension == ".bvh") return Format::bvh;
-    throw Error(input, "cannot split: expected a .amc or .bvh file, found extension " + text::in_quotes(extension));
+MotionFormat format_of(const std::string& input) {
+    if (const std::optional<MotionFormat> format = motion_format(input)) return *format;
+    throw Error(input, "cannot split: expected a .amc or .bvh file, found extension " +
+                           text::in_quotes(detail::lowercase_extension(input)));
 }
 
 // Lines with their line endings, so that copies are byte for byte (CRLF stays CRLF, a missing
@@ -251,7 +248,7 @@ void require_absent(const std::vector<std::string>& paths) {
 
 std::vector<std::string> split_motion_file(const std::string& input, const std::vector<Segment>& segments,
                                            const std::string& directory, const SplitOptions& options) {
-    const Format format = format_of(input);
+    const MotionFormat format = format_of(input);
     check_segments(input, segments);
     const std::vector<std::string> paths = split_paths(input, segments, directory);
     if (!options.overwrite) require_absent(paths);
@@ -259,7 +256,7 @@ std::vector<std::string> split_motion_file(const std::string& input, const std::
     fs::create_directories(directory, ec);
     if (ec) throw Error(directory, "cannot create output directory: " + ec.message());
     Pieces pieces(input, segments, paths);
-    if (format == Format::amc)
+    if (format == MotionFormat::amc)
         split_amc(input, pieces);
     else
         split_bvh(input, pieces);

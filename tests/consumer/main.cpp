@@ -14,9 +14,9 @@ int main() {
             features(f, c) = active < 4 ? std::sin(0.2 * f + c) + 0.01 * std::cos(1.7 * f * (c + 1)) : 0.01 * std::sin(1.3 * f + c);
         }
     mocapseg::Options options;
-    options.clusters = 2;
-    options.min_segment = 5;
-    const mocapseg::Result result = mocapseg::segment(features, 120.0, options);
+    options.kmeans.clusters = 2;
+    options.filters.min_segment = 5;
+    const mocapseg::Segmentation result = mocapseg::segment(features, 120.0, options);
     std::printf("consumer: %zu cut(s)", result.cuts.size());
     for (const mocapseg::Cut& cut : result.cuts) std::printf(" at frame %ld", cut.frame);
     std::printf("\n");

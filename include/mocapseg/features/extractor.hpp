@@ -12,8 +12,7 @@
 //   mocapseg::AmcMotion motion = mocapseg::read_amc("86_01.amc", skeleton);
 //   auto features = mocapseg::FeatureExtractor::for_amc(skeleton, motion.bones_present, motion.degrees);
 //   Eigen::MatrixXd x = features.extract_all(motion.values);   // frames x 56
-#include "mocapseg/io/amc.hpp"
-#include "mocapseg/io/bvh.hpp"
+#include "mocapseg/features/joint_map.hpp"
 #include "mocapseg/io/skeleton.hpp"
 
 #include <Eigen/Core>

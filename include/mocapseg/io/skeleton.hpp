@@ -1,8 +1,9 @@
 #pragma once
-// The skeleton model shared by the readers: bones, their degrees of freedom, and the hierarchy.
+// The skeleton models the readers fill and the features read: an ASF Skeleton (bones, their degrees
+// of freedom, the hierarchy) and a BVH hierarchy (joints, offsets, channels).
 //
 // An ASF skeleton becomes a Skeleton whose bone 0 is the root (name "root", dofs from `:root order`);
-// the other bones follow in file order. A BVH hierarchy is described by bvh.hpp's own types.
+// the other bones follow in file order.
 #include <Eigen/Core>
 
 #include <string>
@@ -43,6 +44,24 @@ struct Skeleton {
 
     /// Index of the bone called `name` in `bones`, or -1 when there is none.
     int find(std::string_view name) const;
+};
+
+enum class BvhChannel { Xposition, Yposition, Zposition, Xrotation, Yrotation, Zrotation };
+
+struct BvhJoint {
+    std::string name;                 // "End Site" joints are not listed
+    int parent = -1;                  // index into BvhHierarchy::joints; -1 for the root
+    Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+    std::vector<BvhChannel> channels; // in file order
+    int first_channel = 0;            // index of this joint's first value in a motion line
+};
+
+struct BvhHierarchy {
+    std::vector<BvhJoint> joints;     // in file order; joints[0] is the root
+    int channel_count = 0;
+
+    /// Index of the joint called `name`, or -1.
+    int find(const std::string& name) const;
 };
 
 }  // namespace mocapseg

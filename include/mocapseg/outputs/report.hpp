@@ -10,17 +10,24 @@
 //     (<line class="truth-cut">), the truth segments when known, and A and F1 in the title;
 //   - a legend naming the label colours and the similarity scale.
 //
+// The band and the label rows are not part of a Segmentation: the report takes them from a
+// mocapseg::Trace that watched the segmenter run.
+//
+//   mocapseg::Trace trace;
+//   mocapseg::Segmentation s = mocapseg::segment_file("86_01.amc", options, {}, &trace);
 //   mocapseg::ReportOptions report;
 //   report.truth = mocapseg::read_truth("truth.tsv").at(mocapseg::trial_name("86_01.amc"));
-//   mocapseg::write_file_atomically("86_01.svg", mocapseg::to_svg(result, options, "86_01.amc", report));
-#include "mocapseg/eval/evaluation.hpp"
-#include "mocapseg/stages/graph.hpp"
-#include "mocapseg/pipeline/segmenter.hpp"
+//   mocapseg::write_file_atomically("86_01.svg",
+//       mocapseg::to_svg(s, trace, mocapseg::parameters(options), "86_01.amc", report));
+#include "mocapseg/eval/metrics.hpp"
+#include "mocapseg/pipeline/observer.hpp"
+#include "mocapseg/result.hpp"
 
 #include <Eigen/Core>
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace mocapseg {
 
@@ -42,9 +49,10 @@ struct ReportOptions {
     EvalOptions evaluation;            // tolerance of the F1 in the title
 };
 
-/// The SVG report of `result` (segmented with `options`) of the file `input`. Throws
-/// mocapseg::Error if the truth and the result disagree on the frame count.
-std::string to_svg(const Result& result, const Options& options, const std::string& input,
-                   const ReportOptions& report = {});
+/// The SVG report of `segmentation` of the file `input`, with the band and labels `trace` recorded
+/// and `parameters` in the subtitle. Throws mocapseg::Error if the truth and the segmentation
+/// disagree on the frame count.
+std::string to_svg(const Segmentation& segmentation, const Trace& trace, const std::vector<Parameter>& parameters,
+                   const std::string& input, const ReportOptions& report = {});
 
 }  // namespace mocapseg

@@ -2,8 +2,8 @@
 // Per-segment motion files: each segment of a result written as its own file in the input's format,
 // so a behaviour can be opened on its own in any tool that reads AMC or BVH.
 //
-//   mocapseg::Result r = mocapseg::segment_file("86_01.amc", options);
-//   auto written = mocapseg::split_motion_file("86_01.amc", r.segments, "pieces");
+//   mocapseg::Segmentation s = mocapseg::segment_file("86_01.amc", options);
+//   auto written = mocapseg::split_motion_file("86_01.amc", s.segments, "pieces");
 //   // pieces/86_01_seg01_label0_000001-000550.amc, pieces/86_01_seg02_label1_000551-001155.amc, ...
 //
 // An AMC piece is the input's header (every line before the first frame number) followed by the
@@ -12,7 +12,7 @@
 // number (AMC) and the `Frames:` count (BVH) is copied byte for byte, line endings included, so the
 // pieces put back together are the input's frames exactly. The input is streamed: memory stays
 // bounded whatever the length of the recording or of a segment.
-#include "mocapseg/pipeline/segmenter.hpp"
+#include "mocapseg/result.hpp"
 
 #include <cstddef>
 #include <string>

@@ -8,9 +8,22 @@
 //
 //   mocapseg::ClipBasis b = mocapseg::clip_pca(features.middleRows(0, 15), 0.90);
 //   // b.axes: 56 x r, orthonormal columns; b.weights: r values, decreasing, summing to 1
+#include "mocapseg/detail/option_field.hpp"
+
 #include <Eigen/Core>
 
 namespace mocapseg {
+
+/// The clip PCA stage's setting.
+struct PcaOptions {
+    double variance_kept = 0.90;   // share of a clip's variance its axes keep
+
+    template <class Self, class Visit>
+    static void fields(Self& self, Visit&& visit) {
+        visit(self.variance_kept, OptionField{"variance", "variance", "share of a clip's variance its PCA axes keep",
+                                              "variance kept", "in (0, 1]", 0, 1, true});
+    }
+};
 
 struct ClipBasis {
     Eigen::MatrixXd axes;      // dimensions x r, orthonormal columns, leading axis first
@@ -23,7 +36,7 @@ enum class PcaMethod {
     covariance   // eigenvectors of the dimensions x dimensions covariance matrix
 };
 
-ClipBasis clip_pca(const Eigen::Ref<const Eigen::MatrixXd>& frames, double variance_kept = 0.90,
+ClipBasis clip_pca(const Eigen::Ref<const Eigen::MatrixXd>& frames, double variance_kept = PcaOptions{}.variance_kept,
                    PcaMethod method = PcaMethod::gram);
 
 }  // namespace mocapseg

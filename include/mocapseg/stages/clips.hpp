@@ -3,11 +3,23 @@
 // (a last clip of 0 frames does not exist, so there are ceil(N/k) clips).
 //
 //   auto clips = mocapseg::clip_ranges(40, 15);   // {0,15} {15,15} {30,10}
+#include "mocapseg/detail/option_field.hpp"
+
 #include <Eigen/Core>
 
 #include <vector>
 
 namespace mocapseg {
+
+/// The clip stage's setting.
+struct ClipOptions {
+    int length = 15;   // k: frames per clip
+
+    template <class Self, class Visit>
+    static void fields(Self& self, Visit&& visit) {
+        visit(self.length, OptionField{"k", "k", "frames per clip", "clip length k", "from 2 to 100000", 2, 100000});
+    }
+};
 
 struct Clip {
     Eigen::Index first = 0;   // 0-based index of the clip's first frame

@@ -5,11 +5,30 @@
 //   auto a = mocapseg::adaptive_median_filter(labels, 7);
 //   auto b = mocapseg::mode_filter(a, 5);
 //   auto c = mocapseg::merge_short_segments(b, 20);
+#include "mocapseg/detail/option_field.hpp"
+
 #include <Eigen/Core>
 
 #include <vector>
 
 namespace mocapseg {
+
+/// The filter stage's settings, in clips.
+struct FilterOptions {
+    int median_window = 7;   // largest window of the adaptive median filter (odd)
+    int mode_window = 9;     // window of the "most frequent" filter (odd)
+    int min_segment = 20;    // segments shorter than this are merged away
+
+    template <class Self, class Visit>
+    static void fields(Self& self, Visit&& visit) {
+        visit(self.median_window, OptionField{"median_window", "median-window", "largest adaptive-median window (odd)",
+                                              "median window", "odd, from 3 to 10001", 3, 10001, false, true});
+        visit(self.mode_window, OptionField{"mode_window", "mode-window", "most-frequent filter window in clips (odd)",
+                                            "mode window", "odd, from 1 to 10001", 1, 10001, false, true});
+        visit(self.min_segment, OptionField{"min_segment", "min-segment", "merge segments shorter than this many clips",
+                                            "minimum segment", "from 1 to 1000000 clips", 1, 1000000});
+    }
+};
 
 /// A run of equal labels: clips [first, first + size).
 struct LabelRun {

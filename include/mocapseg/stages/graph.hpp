@@ -58,9 +58,19 @@ private:
     std::deque<ClipBasis> window_;
 };
 
+/// The graph stage's settings.
 struct GraphOptions {
-    double sigma = 50.0;   // temporal Gaussian width, in clips (the segmenter's default)
+    double sigma = 50.0;   // temporal Gaussian width, in clips (see README, "Choosing the defaults")
     int neighbours = 10;   // K: edges kept per clip before symmetrising
+
+    template <class Self, class Visit>
+    static void fields(Self& self, Visit&& visit) {
+        // The band is ceil(3 sigma) clips wide: beyond 1e6 its width no longer fits an int.
+        visit(self.sigma, OptionField{"sigma", "sigma", "temporal Gaussian width, in clips", "sigma",
+                                      "a positive number of clips, at most 1e6", 0, 1e6, true});
+        visit(self.neighbours, OptionField{"neighbours", "neighbours", "graph edges kept per clip (K)", "neighbours K",
+                                           "from 1 to 100000", 1, 100000});
+    }
 };
 
 struct Graph {

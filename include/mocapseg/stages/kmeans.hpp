@@ -4,6 +4,8 @@
 //
 //   mocapseg::KMeansResult r = mocapseg::kmeans(embedding.vectors, {10, 10, 1});
 //   // r.labels[i] in [0, 10): cluster of row i, numbered in order of first appearance
+#include "mocapseg/detail/option_field.hpp"
+
 #include <Eigen/Core>
 
 #include <cstdint>
@@ -11,11 +13,23 @@
 
 namespace mocapseg {
 
+/// The k-means stage's settings; `clusters` is also the number of eigenvectors of the embedding.
 struct KMeansOptions {
-    int clusters = 10;            // k
+    int clusters = 10;            // m
     int restarts = 10;            // independent k-means++ seedings; the lowest inertia wins
     std::uint64_t seed = 1;
     int max_iterations = 300;     // Lloyd iterations per restart
+
+    template <class Self, class Visit>
+    static void fields(Self& self, Visit&& visit) {
+        visit(self.clusters, OptionField{"m", "m", "number of clusters (eigenvectors)", "clusters m", "from 1 to 100000",
+                                         1, 100000});
+        visit(self.restarts, OptionField{"restarts", "restarts", "k-means++ restarts", "k-means restarts",
+                                         "from 1 to 10000", 1, 10000});
+        visit(self.seed, OptionField{"seed", "seed", "k-means++ seed", "seed", "", 0, 0, false, false, false});
+        visit(self.max_iterations, OptionField{"max_iterations", "max-iterations", "Lloyd iterations per k-means restart",
+                                               "k-means iterations", "from 1 to 100000", 1, 100000});
+    }
 };
 
 struct KMeansResult {

@@ -1,0 +1,15 @@
+#pragma once
+// Which reader a motion file needs, from its extension (in any case): the one place that decides.
+//
+//   if (mocapseg::motion_format("take.BVH") == mocapseg::MotionFormat::bvh) { ... }
+#include <optional>
+#include <string>
+
+namespace mocapseg {
+
+enum class MotionFormat { amc, bvh };
+
+/// MotionFormat::amc for ".amc", MotionFormat::bvh for ".bvh" (any case); nullopt for anything else.
+std::optional<MotionFormat> motion_format(const std::string& path);
+
+}  // namespace mocapseg

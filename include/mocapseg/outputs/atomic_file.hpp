@@ -1,0 +1,58 @@
+#pragma once
+// Output files that no reader ever sees half-written: content goes to a temporary file beside the
+// target, which is renamed over it only when complete.
+//
+//   mocapseg::write_file_atomically("86_01.json", json);
+//
+//   mocapseg::AtomicFile out("piece.amc");      // piece by piece, in bounded memory
+//   out.write(header); out.write(frame_block); ...
+//   out.commit();
+#include <string>
+#include <string_view>
+
+namespace mocapseg {
+
+/// Writes `content` to a temporary file beside `path`, then renames it over `path`, so `path` is
+/// either absent/unchanged or complete. Throws mocapseg::Error naming `path` on any failure.
+void write_file_atomically(const std::string& path, const std::string& content);
+
+/// Deletes the temporary file of every AtomicFile that is neither committed nor destroyed: for a
+/// program told to stop (SIGTERM) that exits without running their destructors. Thread-safe; call
+/// it from an ordinary thread (e.g. one waiting in sigwait), not from a signal handler.
+void remove_uncommitted_files() noexcept;
+
+/// write_file_atomically for content produced piece by piece (bounded memory): a temporary file
+/// beside `path` that only commit() renames over `path`. Destroying an uncommitted AtomicFile
+/// removes the temporary file, so on any failure `path` is absent/unchanged.
+///
+///   mocapseg::AtomicFile out("piece.amc");
+///   out.write(header); out.write(frame_block); ...
+///   out.commit();
+class AtomicFile {
+public:
+    /// Creates the temporary file; throws mocapseg::Error naming `path`.
+    explicit AtomicFile(const std::string& path);
+    ~AtomicFile();
+    AtomicFile(AtomicFile&& other) noexcept;
+    AtomicFile& operator=(AtomicFile&& other) noexcept;
+    AtomicFile(const AtomicFile&) = delete;
+    AtomicFile& operator=(const AtomicFile&) = delete;
+
+    void write(std::string_view data);
+    /// Flushes, syncs and closes the temporary file (idempotent); the file stays invisible at `path`.
+    void close();
+    /// close(), then renames the temporary file over `path`.
+    void commit();
+    const std::string& path() const { return path_; }
+
+private:
+    void flush();
+    void discard() noexcept;
+
+    std::string path_;
+    std::string temp_;
+    int fd_ = -1;
+    std::string buffer_;
+};
+
+}  // namespace mocapseg

@@ -1,0 +1,122 @@
+#include "mocapseg/features/joint_map.hpp"
+
+#include "mocapseg/error.hpp"
+#include "mocapseg/features/extractor.hpp"
+#include "detail/text_scan.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace mocapseg {
+namespace {
+
+// The CMU ASF bone names: what a feature joint can be called.
+bool is_feature_joint(const std::string& name) {
+    static const std::array<const char*, 31> bones{
+        "root",      "lhipjoint", "lfemur",    "ltibia",    "lfoot",    "ltoes",    "rhipjoint", "rfemur",
+        "rtibia",    "rfoot",     "rtoes",     "lowerback", "upperback", "thorax",   "lowerneck", "upperneck",
+        "head",      "lclavicle", "lhumerus",  "lradius",   "lwrist",   "lhand",    "lfingers",  "lthumb",
+        "rclavicle", "rhumerus",  "rradius",   "rwrist",    "rhand",    "rfingers", "rthumb"};
+    return std::find(bones.begin(), bones.end(), name) != bones.end();
+}
+
+// Pairs (feature joint, BVH joint) in skeleton order, so that messages list joints in that order.
+using JointPairs = std::vector<std::pair<std::string, std::string>>;
+
+struct BuiltinRig {
+    std::string name;
+    JointPairs joints;
+};
+
+JointPairs identity_pairs(const std::vector<std::string>& joints) {
+    JointPairs pairs;
+    for (const std::string& joint : joints) pairs.emplace_back(joint, joint);
+    return pairs;
+}
+
+const std::vector<BuiltinRig>& builtin_rigs() {
+    static const std::vector<BuiltinRig> rigs{
+        {"the CMU BVH conversion (cgspeed)",
+         {{"lowerback", "LowerBack"},
+          {"upperback", "Spine"},
+          {"thorax", "Spine1"},
+          {"lowerneck", "Neck"},
+          {"upperneck", "Neck1"},
+          {"head", "Head"},
+          {"rhumerus", "RightArm"},
+          {"rradius", "RightForeArm"},
+          {"lhumerus", "LeftArm"},
+          {"lradius", "LeftForeArm"},
+          {"rfemur", "RightUpLeg"},
+          {"rtibia", "RightLeg"},
+          {"lfemur", "LeftUpLeg"},
+          {"ltibia", "LeftLeg"}}},
+        // Conversions such as amc2bvh keep the ASF bone names.
+        {"the ASF bone names", identity_pairs(default_joints())},
+    };
+    return rigs;
+}
+
+std::vector<std::string> missing_joints(const BvhHierarchy& hierarchy, const JointPairs& joints) {
+    std::vector<std::string> missing;
+    for (const auto& entry : joints)
+        if (hierarchy.find(entry.second) < 0) missing.push_back(entry.second);
+    return missing;
+}
+
+std::string joined(const std::vector<std::string>& names) {
+    std::string text;
+    for (const std::string& name : names) text += (text.empty() ? "" : ", ") + name;
+    return text;
+}
+
+}  // namespace
+
+BvhJointMap builtin_bvh_joint_map(const BvhHierarchy& hierarchy, const std::string& source) {
+    const BuiltinRig* closest = nullptr;
+    std::vector<std::string> closest_missing;
+    for (const BuiltinRig& rig : builtin_rigs()) {
+        std::vector<std::string> missing = missing_joints(hierarchy, rig.joints);
+        if (missing.empty()) return BvhJointMap(rig.joints.begin(), rig.joints.end());
+        if (!closest || missing.size() < closest_missing.size()) {
+            closest = &rig;
+            closest_missing = std::move(missing);
+        }
+    }
+    throw Error(source, "no built-in BVH joint map fits this hierarchy: the closest, " + closest->name +
+                            ", needs joints not found: " + joined(closest_missing) +
+                            "; pass a joint map file (--joint-map FILE) with lines 'feature_joint bvh_joint'");
+}
+
+BvhJointMap read_bvh_joint_map(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw Error(path, std::string("cannot open joint map file: ") + std::strerror(errno));
+    BvhJointMap map;
+    std::string line;
+    std::vector<std::string_view> names;
+    for (long line_number = 1; std::getline(in, line); ++line_number) {
+        text::split_tokens(std::string_view(line).substr(0, line.find('#')), names);
+        if (names.empty()) continue;
+        if (names.size() != 2)
+            throw Error(path, line_number,
+                        "expected 'feature_joint bvh_joint', found " + std::to_string(names.size()) + " names");
+        const std::string feature(names[0]);
+        if (!is_feature_joint(feature))
+            throw Error(path, line_number,
+                        "unknown feature joint " + text::in_quotes(feature) + ", expected an ASF bone name such as lowerback or rhumerus");
+        const auto [entry, inserted] = map.emplace(feature, std::string(names[1]));
+        if (!inserted)
+            throw Error(path, line_number,
+                        "feature joint " + text::in_quotes(feature) + " is mapped twice (already to " + text::in_quotes(entry->second) + ")");
+    }
+    if (map.empty()) throw Error(path, "no 'feature_joint bvh_joint' lines in the joint map");
+    return map;
+}
+
+}  // namespace mocapseg
