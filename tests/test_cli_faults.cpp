@@ -199,7 +199,7 @@ TEST_CASE("a directory as input is one clean error") {
     const Run bvh = cli({(dir / "take.bvh").string()});
     CHECK(bvh.status == 1);
     CHECK(lines(bvh.err) == 1);
-    CHECK(bvh.err.find((dir / "take.bvh").string() + ": cannot read file: Is a directory") != std::string::npos);
+    CHECK(bvh.err.find((dir / "take.bvh").string() + ":1: cannot read file: Is a directory") != std::string::npos);
     const Run plain = cli({(dir / "take").string()});
     CHECK(plain.status == 1);
     CHECK(plain.err.find("unknown motion file type") != std::string::npos);

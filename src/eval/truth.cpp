@@ -2,6 +2,7 @@
 
 #include "mocapseg/error.hpp"
 #include "detail/text_scan.hpp"
+#include "io/line_reader.hpp"
 
 #include <algorithm>
 #include <filesystem>
@@ -34,15 +35,14 @@ struct Line {
     std::string text; // without the line ending and trailing blanks
 };
 
-std::vector<Line> read_lines(std::istream& in) {
+std::vector<Line> read_lines(std::istream& in, const std::string& name) {
     std::vector<Line> lines;
-    std::string text;
-    long number = 0;
-    while (std::getline(in, text)) {
+    io::LineReader reader(in, name);
+    std::string_view text;
+    while (reader.next(text)) {
         std::size_t end = text.size();
-        while (end > 0 && text::is_space(text[end - 1])) --end;  // CR and trailing blanks
-        text.resize(end);
-        lines.push_back({++number, text});
+        while (end > 0 && text::is_space(text[end - 1])) --end;  // trailing blanks
+        lines.push_back({reader.line_number(), std::string(text.substr(0, end))});
     }
     return lines;
 }
@@ -243,7 +243,7 @@ void require_same(const T& a, const T& b, const std::string& what, const std::st
 }  // namespace
 
 TruthSet read_truth(std::istream& in, const std::string& name) {
-    const std::vector<Line> lines = read_lines(in);
+    const std::vector<Line> lines = read_lines(in, name);
     const auto first = std::find_if(lines.begin(), lines.end(), [](const Line& line) { return !line.text.empty(); });
     if (first == lines.end()) throw Error(name, "expected ground truth, found an empty file");
     const auto header = static_cast<std::size_t>(first - lines.begin());

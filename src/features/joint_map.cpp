@@ -3,12 +3,10 @@
 #include "mocapseg/error.hpp"
 #include "mocapseg/features/extractor.hpp"
 #include "detail/text_scan.hpp"
+#include "io/line_reader.hpp"
 
 #include <algorithm>
 #include <array>
-#include <cerrno>
-#include <cstring>
-#include <fstream>
 #include <string_view>
 #include <utility>
 #include <vector>
@@ -95,13 +93,13 @@ BvhJointMap builtin_bvh_joint_map(const BvhHierarchy& hierarchy, const std::stri
 }
 
 BvhJointMap read_bvh_joint_map(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw Error(path, std::string("cannot open joint map file: ") + std::strerror(errno));
+    io::LineReader lines(path, "joint map file");
     BvhJointMap map;
-    std::string line;
+    std::string_view line;
     std::vector<std::string_view> names;
-    for (long line_number = 1; std::getline(in, line); ++line_number) {
-        text::split_tokens(std::string_view(line).substr(0, line.find('#')), names);
+    while (lines.next(line)) {
+        const long line_number = lines.line_number();
+        text::split_tokens(line.substr(0, line.find('#')), names);
         if (names.empty()) continue;
         if (names.size() != 2)
             throw Error(path, line_number,

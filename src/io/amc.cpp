@@ -1,6 +1,7 @@
 #include "mocapseg/io/amc.hpp"
 
 #include "mocapseg/error.hpp"
+#include "io/line_reader.hpp"
 #include "detail/line_scan.hpp"
 #include "detail/text_scan.hpp"
 
@@ -22,91 +23,9 @@ using text::is_digit;
 using text::is_space;
 using text::in_quotes;
 
-// Large enough that a CMU trial takes a handful of reads; also the longest line accepted.
-constexpr std::size_t chunk_size = std::size_t{1} << 20;
-struct FileCloser {
-    void operator()(std::FILE* file) const { std::fclose(file); }
-};
-
-/// The lines of a file, read in fixed-size chunks so that memory stays bounded whatever the file's
-/// length. A delivered line is a view into the chunk, valid until the next call. Lines come one at a
-/// time (next) or as the block of all whole lines in the chunk (whole_lines), for fast scanning.
-class ChunkedLines {
-public:
-    // One byte beyond a chunk holds the line ending given to a last line that lacks one; the fast
-    // scanner may read (and ignore) line_scan::padding bytes beyond that.
-    explicit ChunkedLines(const std::string& path)
-        : path_(path), file_(std::fopen(path.c_str(), "rb")), buffer_(chunk_size + 1 + line_scan::padding) {
-        if (!file_) throw Error(path, std::string("cannot open AMC file: ") + std::strerror(errno));
-    }
-
-    /// The next line without its line ending (LF or CRLF); false at the end of the file.
-    bool next(std::string_view& line) {
-        const std::string_view block = whole_lines();
-        if (block.empty()) return false;
-        const auto length = static_cast<std::size_t>(static_cast<const char*>(std::memchr(block.data(), '\n', block.size())) -
-                                                     block.data());
-        consume(length + 1, 1);
-        line = block.substr(0, length);
-        if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-        return true;
-    }
-
-    /// The unread whole lines in the chunk, each with its line ending (the last line of the file gets
-    /// a '\n' if it has none); empty at the end of the file. Valid until the next next() or whole_lines().
-    std::string_view whole_lines() {
-        while (begin_ == complete_) {
-            if (at_end_) return {};
-            refill();
-        }
-        return {buffer_.data() + begin_, complete_ - begin_};
-    }
-
-    /// Marks the first `length` bytes of whole_lines(), which are `lines` whole lines, as read.
-    void consume(std::size_t length, long lines) {
-        begin_ += length;
-        line_ += lines;
-    }
-
-    /// 1-based number of the line last delivered (0 before the first).
-    long line_number() const { return line_; }
-
-private:
-    // Keeps the unfinished line, moved to the front, and appends the next chunk after it. Called only
-    // when no whole line is left, so the kept part holds no line ending.
-    void refill() {
-        std::memmove(buffer_.data(), buffer_.data() + begin_, end_ - begin_);
-        end_ -= begin_;
-        begin_ = 0;
-        complete_ = 0;
-        if (end_ == chunk_size)
-            throw Error(path_, line_ + 1, "expected lines shorter than 1 MiB, found a longer one");
-        const std::size_t read = std::fread(buffer_.data() + end_, 1, chunk_size - end_, file_.get());
-        // A NUL byte means binary or corrupt data; saying so beats "unknown bone" or "line too long".
-        if (const void* nul = std::memchr(buffer_.data() + end_, '\0', read)) {
-            const auto before = std::count(static_cast<const char*>(buffer_.data()), static_cast<const char*>(nul), '\n');
-            throw Error(path_, line_ + 1 + static_cast<long>(before), "expected text, found a NUL byte (binary data?)");
-        }
-        if (read == 0) {
-            if (std::ferror(file_.get()))
-                throw Error(path_, line_ + 1, std::string("cannot read AMC file: ") + std::strerror(errno));
-            at_end_ = true;
-            if (end_ > 0) buffer_[end_++] = '\n';  // the last line has no line ending
-        }
-        end_ += read;
-        complete_ = end_;
-        while (complete_ > 0 && buffer_[complete_ - 1] != '\n') --complete_;
-    }
-
-    std::string path_;
-    std::unique_ptr<std::FILE, FileCloser> file_;
-    std::vector<char> buffer_;
-    std::size_t begin_ = 0;     // start of the unread part of buffer_
-    std::size_t complete_ = 0;  // end of the last whole line in buffer_
-    std::size_t end_ = 0;       // end of the valid data in buffer_
-    bool at_end_ = false;
-    long line_ = 0;
-};
+// The fast scanner reads up to line_scan::padding bytes past a line's start, which the reader's
+// whole_lines() guarantees.
+static_assert(io::LineReader::padding >= line_scan::padding);
 
 std::vector<int> dof_offsets(const Skeleton& skeleton) {
     std::vector<int> offsets{0};
@@ -124,7 +43,7 @@ std::size_t count_tokens(std::string_view rest) {
 
 struct AmcReader::Impl {
     Impl(const std::string& file_path, const Skeleton& skeleton)
-        : path(file_path), lines(file_path), offsets(dof_offsets(skeleton)), seen_in_frame(skeleton.bones.size(), 0),
+        : path(file_path), lines(file_path, "AMC file"), offsets(dof_offsets(skeleton)), seen_in_frame(skeleton.bones.size(), 0),
           in_first_frame(skeleton.bones.size(), false), converted(skeleton.bones.size(), 1) {
         for (const Bone& bone : skeleton.bones) names.push_back(bone.name);
         for (std::size_t b = 0; b < names.size(); ++b) by_name.emplace_back(names[b], static_cast<int>(b));
@@ -338,7 +257,7 @@ struct AmcReader::Impl {
     }
 
     std::string path;
-    ChunkedLines lines;
+    io::LineReader lines;
     std::vector<std::string> names;                        // skeleton bone names, by index
     std::vector<std::pair<std::string_view, int>> by_name;  // views into `names`, sorted
     std::vector<int> offsets;                              // as AmcFrame::offsets

@@ -1,6 +1,7 @@
 #include "mocapseg/io/asf.hpp"
 
 #include "mocapseg/error.hpp"
+#include "io/line_reader.hpp"
 #include "detail/text_scan.hpp"
 
 #include <array>
@@ -44,16 +45,16 @@ std::optional<std::string> axis_order(std::string_view order) {
 /// Parses ASF text line by line; each section keyword switches how the following lines are read.
 class AsfParser {
 public:
-    AsfParser(std::istream& in, const std::string& source) : in_(in), source_(source) {
+    AsfParser(std::istream& in, const std::string& source) : lines_(in, source), source_(source) {
         Bone root;
         root.name = "root";
         skeleton_.bones.push_back(root);
     }
 
     Skeleton parse() {
-        std::string raw;
-        while (next_line(raw)) {
-            std::string_view line(raw);
+        std::string_view line;
+        while (lines_.next(line)) {
+            line_ = lines_.line_number();
             line = text::trim(line.substr(0, line.find('#')));
             if (line.empty()) continue;
             if (line.front() == ':')
@@ -71,23 +72,6 @@ public:
 
 private:
     [[noreturn]] void fail(const std::string& message) const { throw Error(source_, line_, message); }
-
-    // Like std::getline, but memory stays bounded whatever the stream holds, and a NUL byte (binary
-    // or corrupt data) is reported on its line instead of ending up in a bone name.
-    bool next_line(std::string& line) {
-        static constexpr std::size_t max_line = std::size_t{1} << 20;
-        line.clear();
-        std::streambuf& buffer = *in_.rdbuf();
-        int c = buffer.sbumpc();
-        if (c == std::char_traits<char>::eof()) return false;
-        ++line_;
-        for (; c != std::char_traits<char>::eof() && c != '\n'; c = buffer.sbumpc()) {
-            if (c == '\0') fail("expected text, found a NUL byte (binary data?)");
-            if (line.size() == max_line) fail("expected lines shorter than 1 MiB, found a longer one");
-            line.push_back(static_cast<char>(c));
-        }
-        return true;
-    }
 
     double number(std::string_view& rest, const std::string& what) {
         const std::string_view token = next_token(rest);
@@ -347,7 +331,7 @@ private:
         }
     }
 
-    std::istream& in_;
+    io::LineReader lines_;
     const std::string& source_;
     long line_ = 0;
     Section section_ = Section::none;

@@ -1,6 +1,7 @@
 #include "mocapseg/io/bvh.hpp"
 
 #include "mocapseg/error.hpp"
+#include "io/line_reader.hpp"
 #include "detail/text_scan.hpp"
 
 #include <algorithm>
@@ -42,85 +43,11 @@ std::optional<BvhChannel> channel_from_name(std::string_view name) {
     return std::nullopt;
 }
 
-// Lines of a file through one large buffer: a line is a view into the buffer, valid until the next
-// call, without its line ending (LF or CRLF). Only a line longer than the buffer makes it grow.
-class LineReader {
-public:
-    explicit LineReader(const std::string& path)
-        : path_(path), file_(std::fopen(path.c_str(), "rb"), &std::fclose), buffer_(1 << 20) {
-        if (!file_) throw Error(path, std::string("cannot open file: ") + std::strerror(errno));
-    }
-
-    /// False at the end of the file.
-    bool next(std::string_view& line) {
-        for (;;) {
-            const char* begin = buffer_.data() + start_;
-            const std::size_t available = filled_ - start_;
-            if (const void* newline = std::memchr(begin, '\n', available)) {
-                const auto length = static_cast<std::size_t>(static_cast<const char*>(newline) - begin);
-                start_ += length + 1;
-                line = trimmed_cr(std::string_view(begin, length));
-                ++line_number_;
-                return true;
-            }
-            if (at_end_) {
-                if (available == 0) return false;
-                start_ = filled_;
-                line = trimmed_cr(std::string_view(begin, available));
-                ++line_number_;
-                return true;
-            }
-            refill();
-        }
-    }
-
-    /// Number of the line last returned by next() (0 before the first).
-    long line_number() const { return line_number_; }
-
-private:
-    static std::string_view trimmed_cr(std::string_view line) {
-        if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-        return line;
-    }
-
-    void refill() {
-        std::memmove(buffer_.data(), buffer_.data() + start_, filled_ - start_);
-        filled_ -= start_;
-        start_ = 0;
-        if (filled_ == buffer_.size()) {
-            // Memory stays bounded whatever the file holds (e.g. gigabytes without a line break).
-            if (buffer_.size() >= max_line_bytes)
-                throw Error(path_, line_number_ + 1, "expected lines shorter than 64 MiB, found a longer one");
-            buffer_.resize(2 * buffer_.size());
-        }
-        const std::size_t got = std::fread(buffer_.data() + filled_, 1, buffer_.size() - filled_, file_.get());
-        if (std::ferror(file_.get()))
-            throw Error(path_, line_number_, std::string("cannot read file: ") + std::strerror(errno));
-        // A NUL byte means binary or corrupt data; saying so beats a confusing parse error later on.
-        if (const void* nul = std::memchr(buffer_.data() + filled_, '\0', got)) {
-            const auto before = std::count(static_cast<const char*>(buffer_.data()), static_cast<const char*>(nul), '\n');
-            throw Error(path_, line_number_ + 1 + static_cast<long>(before), "expected text, found a NUL byte (binary data?)");
-        }
-        filled_ += got;
-        at_end_ = got == 0;
-    }
-
-    static constexpr std::size_t max_line_bytes = std::size_t{64} << 20;
-
-    std::string path_;
-    std::unique_ptr<std::FILE, decltype(&std::fclose)> file_;
-    std::vector<char> buffer_;
-    std::size_t start_ = 0;   // first unread byte
-    std::size_t filled_ = 0;  // end of the valid bytes
-    bool at_end_ = false;
-    long line_number_ = 0;
-};
-
 // Whitespace-separated tokens of the header, across lines, for a parser that sometimes needs to know
 // what is left on the current line (CHANNELS and OFFSET take the rest of their line).
 class HeaderTokens {
 public:
-    explicit HeaderTokens(LineReader& lines) : lines_(lines) {}
+    explicit HeaderTokens(io::LineReader& lines) : lines_(lines) {}
 
     /// Next token, reading further lines as needed; false at the end of the file.
     bool next(std::string_view& token) {
@@ -153,7 +80,7 @@ public:
     long line() const { return lines_.line_number(); }
 
 private:
-    LineReader& lines_;
+    io::LineReader& lines_;
     std::string line_;
     std::vector<std::string_view> tokens_;
     std::size_t index_ = 0;
@@ -169,7 +96,7 @@ struct BvhHeader {
 // Parses HIERARCHY ... MOTION / Frames: / Frame Time:, leaving the line reader at the first motion line.
 class HeaderParser {
 public:
-    HeaderParser(const std::string& path, LineReader& lines) : path_(path), tokens_(lines) {}
+    HeaderParser(const std::string& path, io::LineReader& lines) : path_(path), tokens_(lines) {}
 
     BvhHeader parse() {
         expect_first_keyword();
@@ -342,10 +269,10 @@ private:
 }  // namespace
 
 struct BvhReader::Impl {
-    explicit Impl(const std::string& file) : path(file), lines(file), header(HeaderParser(path, lines).parse()) {}
+    explicit Impl(const std::string& file) : path(file), lines(file, "file", io::max_bvh_line), header(HeaderParser(path, lines).parse()) {}
 
     std::string path;
-    LineReader lines;
+    io::LineReader lines;
     BvhHeader header;
     long frames_read = 0;
 

@@ -6,12 +6,12 @@
 #include "mocapseg/outputs/atomic_file.hpp"
 #include "detail/paths.hpp"
 #include "detail/text_scan.hpp"
+#include "io/line_reader.hpp"
 
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <optional>
 #include <string_view>
 
@@ -26,31 +26,9 @@ MotionFormat format_of(const std::string& input) {
                            text::in_quotes(detail::lowercase_extension(input)));
 }
 
-// Lines with their line endings, so that copies are byte for byte (CRLF stays CRLF, a missing
-// final newline stays missing).
-class RawLines {
-public:
-    explicit RawLines(const std::string& path) : path_(path), in_(path, std::ios::binary) {
-        if (!in_) throw Error(path, "cannot open motion file");
-    }
-
-    bool next(std::string& line) {
-        if (!std::getline(in_, line)) {
-            if (in_.bad()) throw Error(path_, number_, "cannot read motion file");
-            return false;
-        }
-        ++number_;
-        if (!in_.eof()) line += '\n';
-        return true;
-    }
-
-    long number() const { return number_; }
-
-private:
-    std::string path_;
-    std::ifstream in_;
-    long number_ = 0;
-};
+// Lines with their line endings (next_raw), so that copies are byte for byte: CRLF stays CRLF, a
+// missing final newline stays missing. BVH motion lines may be long.
+io::LineReader raw_lines(const std::string& path) { return io::LineReader(path, "motion file", io::max_bvh_line); }
 
 // A line with its first token replaced by `number`; whatever surrounds the token is kept.
 std::string with_number(std::string_view line, long number) {
@@ -143,14 +121,14 @@ private:
 // AMC: the header is every line before the first frame number; a frame block is its number line
 // and every line up to the next one.
 void split_amc(const std::string& input, Pieces& pieces) {
-    RawLines lines(input);
+    io::LineReader lines = raw_lines(input);
     std::string header;
-    std::string line;
+    std::string_view line;
     long frames = 0;
     const auto amc_header = [&header](long) -> const std::string& { return header; };
-    while (lines.next(line)) {
+    while (lines.next_raw(line)) {
         if (is_amc_frame_number(line)) {
-            const long number = pieces.start_frame(++frames, lines.number(), amc_header);
+            const long number = pieces.start_frame(++frames, lines.line_number(), amc_header);
             pieces.write(with_number(line, number));
         } else if (pieces.started()) {
             pieces.write(line);
@@ -158,21 +136,21 @@ void split_amc(const std::string& input, Pieces& pieces) {
             header += line;
         }
     }
-    if (frames == 0) throw Error(input, lines.number(), "cannot split: no frame number found; expected AMC frames");
+    if (frames == 0) throw Error(input, lines.line_number(), "cannot split: no frame number found; expected AMC frames");
     pieces.commit(frames);
 }
 
 // BVH: the header runs from HIERARCHY to the `Frame Time:` line, `Frames:` rewritten per piece;
 // every non-blank line after it is one frame (blank lines stay with the frame before them).
 void split_bvh(const std::string& input, Pieces& pieces) {
-    RawLines lines(input);
+    io::LineReader lines = raw_lines(input);
     std::string before_count;  // up to and including "Frames:" and the space after it
     std::string after_count;   // the rest of the Frames line and every header line after it
     enum class Part { hierarchy, frames_line, frame_time, motion } part = Part::hierarchy;
-    std::string line;
+    std::string_view line;
     long frames = 0;
     const auto bvh_header = [&](long count) { return before_count + std::to_string(count) + after_count; };
-    while (lines.next(line)) {
+    while (lines.next_raw(line)) {
         const std::string_view token = first_token(line);
         switch (part) {
             case Part::hierarchy:
@@ -191,7 +169,7 @@ void split_bvh(const std::string& input, Pieces& pieces) {
                     after_count += line.substr(count_at + count.size());
                     part = Part::frame_time;
                 } else {
-                    throw Error(input, lines.number(), "cannot split: expected 'Frames: N' after MOTION, found " +
+                    throw Error(input, lines.line_number(), "cannot split: expected 'Frames: N' after MOTION, found " +
                                                            text::in_quotes(token));
                 }
                 break;
@@ -205,14 +183,14 @@ void split_bvh(const std::string& input, Pieces& pieces) {
                 } else if (is_blank(line)) {
                     after_count += line;
                 } else {
-                    pieces.start_frame(++frames, lines.number(), bvh_header);
+                    pieces.start_frame(++frames, lines.line_number(), bvh_header);
                     pieces.write(line);
                 }
                 break;
         }
     }
     if (part != Part::motion || frames == 0)
-        throw Error(input, lines.number(), "cannot split: no motion lines found; expected MOTION, Frames:, Frame Time: and frames");
+        throw Error(input, lines.line_number(), "cannot split: no motion lines found; expected MOTION, Frames:, Frame Time: and frames");
     pieces.commit(frames);
 }
 
