@@ -104,16 +104,21 @@ void expect_header(const Line& line, const std::vector<std::string>& columns, co
                     "expected the tab-separated header '" + joined(columns) + "', found " + text::in_quotes(line.text));
 }
 
+// Calls row(line, fields) for each non-blank row after the header of a table with `columns`.
+template <class Row>
+void for_each_row(const std::vector<Line>& lines, std::size_t header, const std::vector<std::string>& columns,
+                  const std::string& file, Row&& row) {
+    expect_header(lines[header], columns, file);
+    for (std::size_t i = header + 1; i < lines.size(); ++i)
+        if (!lines[i].text.empty()) row(lines[i], table_row(lines[i], columns.size(), file));
+}
+
 // Rows `trial cut_index earliest most_likely latest label_before_cut`.
 TruthSet read_cut_table(const std::vector<Line>& lines, std::size_t header, const std::string& file) {
     static const std::vector<std::string> columns{"trial",       "cut_index", "earliest",
                                                   "most_likely", "latest",    "label_before_cut"};
-    expect_header(lines[header], columns, file);
     TruthSet truth;
-    for (std::size_t i = header + 1; i < lines.size(); ++i) {
-        const Line& line = lines[i];
-        if (line.text.empty()) continue;
-        const auto fields = table_row(line, columns.size(), file);
+    for_each_row(lines, header, columns, file, [&](const Line& line, const std::vector<std::string>& fields) {
         TrialTruth& trial = truth[fields[0]];
         trial.has_cuts = true;
         expect_index(fields[1], static_cast<long>(trial.cuts.size()) + 1, "cut_index", file, line.number);
@@ -123,19 +128,15 @@ TruthSet read_cut_table(const std::vector<Line>& lines, std::size_t header, cons
         cut.latest = parse_frame(fields[4], "latest", file, line.number);
         cut.label_before = fields[5];
         trial.cuts.push_back(cut);
-    }
+    });
     return truth;
 }
 
 // Rows `trial segment_index label start_frame end_frame`, contiguous from frame 1.
 TruthSet read_segment_table(const std::vector<Line>& lines, std::size_t header, const std::string& file) {
     static const std::vector<std::string> columns{"trial", "segment_index", "label", "start_frame", "end_frame"};
-    expect_header(lines[header], columns, file);
     TruthSet truth;
-    for (std::size_t i = header + 1; i < lines.size(); ++i) {
-        const Line& line = lines[i];
-        if (line.text.empty()) continue;
-        const auto fields = table_row(line, columns.size(), file);
+    for_each_row(lines, header, columns, file, [&](const Line& line, const std::vector<std::string>& fields) {
         TrialTruth& trial = truth[fields[0]];
         expect_index(fields[1], static_cast<long>(trial.segments.size()) + 1, "segment_index", file, line.number);
         TruthSegment segment;
@@ -152,7 +153,7 @@ TruthSet read_segment_table(const std::vector<Line>& lines, std::size_t header, 
                             std::to_string(segment.end_frame));
         trial.frames = segment.end_frame;
         trial.segments.push_back(segment);
-    }
+    });
     return truth;
 }
 
