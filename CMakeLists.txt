@@ -12,6 +12,7 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(MOCAPSEG_BUILD_TESTS "Build the Catch2 tests" ON)
 option(MOCAPSEG_BUILD_APPS "Build mocapseg-cli, mocapseg-synth and the benchmark" ON)
+option(MOCAPSEG_BUILD_PYTHON "Build the Python package (needs nanobind; pip install . turns it on)" OFF)
 option(MOCAPSEG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 include(GNUInstallDirs)
@@ -54,6 +55,10 @@ endif()
 if(MOCAPSEG_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(MOCAPSEG_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 # Installable package: find_package(mocapseg) then link mocapseg::mocapseg.

@@ -4,17 +4,29 @@ BUILD ?= build
 ASAN_BUILD ?= build-asan
 JOBS ?= $(shell nproc)
 CLI = $(BUILD)/apps/mocapseg-cli
+# The Python package is built and tested in a virtual environment with nanobind from PyPI.
+VENV ?= $(BUILD)/venv
 
-.PHONY: deps build demo test sanitize fuzz bench clean
+.PHONY: deps python-deps configure build demo test sanitize fuzz bench clean
 
 deps:
 	@scripts/install-deps.sh
 
-build: deps
+python-deps: deps
+	@scripts/python-venv.sh $(VENV)
+
+configure: deps
 	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release >/dev/null
+
+# Everything: library, CLI, tests, benchmark and the Python package.
+build: python-deps
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DMOCAPSEG_BUILD_PYTHON=ON \
+	  -DPython_EXECUTABLE=$(abspath $(VENV))/bin/python -DPython3_EXECUTABLE=$(abspath $(VENV))/bin/python >/dev/null
 	@cmake --build $(BUILD) -j $(JOBS)
 
-demo: build
+# Only what the demo runs: the library and mocapseg-cli.
+demo: configure
+	@cmake --build $(BUILD) -j $(JOBS) --target mocapseg-cli
 	$(CLI) --format text data/sample.amc
 	$(CLI) data/sample.amc
 	$(CLI) eval --truth data/sample_truth.tsv data/sample.amc

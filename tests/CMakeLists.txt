@@ -22,11 +22,17 @@ foreach(source ${MOCAPSEG_TEST_SOURCES})
   catch_discover_tests(${target} TEST_PREFIX "${stage}: ")
 endforeach()
 
-# The Blender add-on's parsing and frame mapping, tested with plain Python on a result made by the CLI.
+# The Blender add-on's parsing and frame mapping, tested with plain Python on a result made by the CLI
+# (and, with MOCAPSEG_BUILD_PYTHON, its use of the package built in <build>/python).
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
+set(MOCAPSEG_PACKAGE_PATH "")
+if(MOCAPSEG_BUILD_PYTHON)
+  set(MOCAPSEG_PACKAGE_PATH PYTHONPATH=${PROJECT_BINARY_DIR}/python)
+endif()
 if(TARGET mocapseg-cli)
   add_test(NAME "blender: mocapseg_markers add-on (pytest)"
     COMMAND ${CMAKE_COMMAND} -E env MOCAPSEG_CLI=$<TARGET_FILE:mocapseg-cli>
+            ${MOCAPSEG_PACKAGE_PATH}
             ${Python3_EXECUTABLE} -B -m pytest -q -p no:cacheprovider
             ${PROJECT_SOURCE_DIR}/tools/blender/test_mocapseg_markers.py)
 endif()

@@ -17,6 +17,7 @@
 
 #include "mocapseg/stages/clip_pca.hpp"
 #include "mocapseg/stages/clips.hpp"
+#include "mocapseg/stages/cut_count.hpp"
 #include "mocapseg/stages/embedding.hpp"
 #include "mocapseg/stages/filters.hpp"
 #include "mocapseg/stages/graph.hpp"

@@ -2,6 +2,7 @@
 
 #include "mocapseg/stages/clip_pca.hpp"
 #include "mocapseg/stages/clips.hpp"
+#include "mocapseg/stages/cut_count.hpp"
 #include "mocapseg/stages/embedding.hpp"
 #include "mocapseg/detail/format.hpp"
 #include "mocapseg/error.hpp"
@@ -9,6 +10,7 @@
 #include "mocapseg/stages/kmeans.hpp"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -31,9 +33,9 @@ private:
 
 using detail::shortest;
 
-std::vector<Segment> segments_of(const std::vector<int>& clip_labels, long frames, int clip_length, double fps) {
+std::vector<Segment> segments_of(const std::vector<LabelRun>& runs, long frames, int clip_length, double fps) {
     std::vector<Segment> segments;
-    for (const LabelRun& run : label_runs(clip_labels)) {
+    for (const LabelRun& run : runs) {
         Segment s;
         s.start_frame = static_cast<long>(run.first) * clip_length + 1;
         s.end_frame = std::min(frames, static_cast<long>(run.first + run.size) * clip_length);
@@ -84,7 +86,9 @@ void Segmenter::add_input_times(double read_ms, double features_ms) {
     times_[Stage::features] += features_ms;
 }
 
-Segmentation Segmenter::finish(double fps) {
+Segmentation Segmenter::finish(double fps) { return fit(fps).segment(observer_); }
+
+Fit Segmenter::fit(double fps) {
     if (!(fps > 0.0) || !std::isfinite(fps)) throw Error("frame rate must be positive and finite, got " + shortest(fps));
     // Times are frame / fps: a tiny rate (a BVH Frame Time of 1e308 s) would make them infinite.
     if (!std::isfinite(static_cast<double>(frames_) / fps))
@@ -103,10 +107,10 @@ Segmentation Segmenter::finish(double fps) {
 
     Observer quiet;
     Observer& observer = observer_ ? *observer_ : quiet;
-    Segmentation s;
-    s.frames = frames_;
-    s.fps = fps;
-    s.clips = static_cast<long>(clips);
+    Fit fit;
+    fit.options_ = options_;
+    fit.frames_ = frames_;
+    fit.fps_ = fps;
     Eigen::SparseMatrix<double> laplacian;   // W is not needed past the graph, L not past its factorisation
     {
         StageTimer timer(times_[Stage::graph]);
@@ -115,44 +119,68 @@ Segmentation Segmenter::finish(double fps) {
         Graph graph = build_graph(band, options_.graph);
         laplacian.swap(graph.laplacian);   // SparseMatrix has no move assignment
     }
-    Embedding embedding;
     {
         StageTimer timer(times_[Stage::embedding]);
-        embedding = spectral_embedding(std::move(laplacian), clusters);
+        fit.embedding_ = spectral_embedding(std::move(laplacian), clusters);
     }
-    std::vector<int> labels;
+    fit.times_ = times_;
+    return fit;
+}
+
+Segmentation Fit::segment(Observer* observer) const { return segment(nullptr, observer); }
+
+Segmentation Fit::segment(long cuts, Observer* observer) const { return segment(&cuts, observer); }
+
+Segmentation Fit::segment(const long* cuts, Observer* observer_or_null) const {
+    Observer quiet;
+    Observer& observer = observer_or_null ? *observer_or_null : quiet;
+    StageTimes times = times_;
+    KMeansResult clustered;
     {
-        StageTimer timer(times_[Stage::kmeans]);
-        labels = kmeans(embedding.vectors, options_.kmeans).labels;
+        StageTimer timer(times[Stage::kmeans]);
+        clustered = kmeans(embedding_.vectors, options_.kmeans);
     }
+    std::vector<int> labels = std::move(clustered.labels);
     observer.on_labels(LabelStage::clustered, labels);
+    Segmentation s;
+    s.frames = frames_;
+    s.fps = fps_;
+    s.clips = clips();
     {
-        StageTimer timer(times_[Stage::filters]);
+        StageTimer timer(times[Stage::filters]);
         const FilterOptions& f = options_.filters;
         labels = adaptive_median_filter(labels, f.median_window);
         observer.on_labels(LabelStage::median, labels);
         labels = mode_filter(labels, f.mode_window);
         observer.on_labels(LabelStage::mode, labels);
         labels = merge_short_segments(labels, f.min_segment);
+        std::vector<LabelRun> runs = label_runs(labels);
+        if (cuts) {
+            runs = with_cut_count(embedding_.vectors, std::move(runs), clustered.centers, *cuts, f.min_segment);
+            for (const LabelRun& run : runs) std::fill_n(labels.begin() + run.first, run.size, run.label);
+        }
         observer.on_labels(LabelStage::final, labels);
-        s.segments = segments_of(labels, frames_, clip_length, fps);
+        s.segments = segments_of(runs, frames_, options_.clips.length, fps_);
         for (std::size_t i = 1; i < s.segments.size(); ++i)
             s.cuts.push_back(Cut{s.segments[i].start_frame, s.segments[i].start_s});
     }
-    for (const Stage stage : all_stages) observer.on_stage_time(stage, times_[stage]);
+    for (const Stage stage : all_stages) observer.on_stage_time(stage, times[stage]);
     return s;
 }
 
-Segmentation segment(const Eigen::MatrixXd& features, double fps, const Options& options, Observer* observer) {
+Fit fit(const Eigen::MatrixXd& features, double fps, const Options& options, Observer* observer) {
     Segmenter segmenter(options, static_cast<int>(features.cols()), observer);
     // Rows are frames; a row-major copy hands each frame over as contiguous values.
     const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows = features;
     for (Eigen::Index f = 0; f < rows.rows(); ++f) segmenter.push(rows.row(f).data());
-    return segmenter.finish(fps);
+    return segmenter.fit(fps);
 }
 
-Segmentation segment_file(const std::string& path, const Options& options, const InputOptions& input,
-                          Observer* observer) {
+Segmentation segment(const Eigen::MatrixXd& features, double fps, const Options& options, Observer* observer) {
+    return fit(features, fps, options, observer).segment(observer);
+}
+
+Fit fit_file(const std::string& path, const Options& options, const InputOptions& input, Observer* observer) {
     validate(options);
     MotionSource source(path, input);
     Segmenter segmenter(options, source.dimension(), observer);
@@ -161,11 +189,16 @@ Segmentation segment_file(const std::string& path, const Options& options, const
     try {
         while (source.next(row.data())) segmenter.push(row.data());
         segmenter.add_input_times(1e3 * source.read_seconds(), 1e3 * source.feature_seconds());
-        return segmenter.finish(source.fps());
+        return segmenter.fit(source.fps());
     } catch (const Error& e) {
         if (!e.file().empty()) throw;
         throw Error(path, e.message());   // pipeline errors name the file they came from
     }
+}
+
+Segmentation segment_file(const std::string& path, const Options& options, const InputOptions& input,
+                          Observer* observer) {
+    return fit_file(path, options, input, observer).segment(observer);
 }
 
 }  // namespace mocapseg

@@ -1,9 +1,17 @@
-"""Blender add-on: import a mocapseg-cli JSON result as timeline markers.
+"""Blender add-on: mocapseg segments as timeline markers.
 
 Install: Edit > Preferences > Add-ons > Install... and pick this file, then enable
-"mocapseg markers". Use: File > Import > mocapseg markers (.json), pick the file written by
-``mocapseg-cli -o take.json take.amc``. Each segment start becomes a marker named "label N" on the
-active scene's timeline; a JSON array (several inputs) gives markers named "trial: label N".
+"mocapseg markers". Two ways in:
+
+- With the Python package ``mocapseg`` importable in Blender's Python (``pip install`` it into
+  Blender's interpreter), Object > Animation > Segment action (mocapseg) segments the active
+  armature's action directly: each pose bone's local rotation (a unit quaternion per frame, over the
+  action's frame range) is a feature, and the segment starts become markers.
+- Without it, File > Import > mocapseg markers (.json) reads the file written by
+  ``mocapseg-cli -o take.json take.amc``.
+
+Each segment start becomes a marker named "label N" on the active scene's timeline; a JSON array
+(several inputs) gives markers named "trial: label N".
 
 Motion frame f (1-based, recorded at the result's fps) lands on scene frame
 ``round_half_up((f - 1) * scene_fps / result_fps) + scene.frame_start``, where scene_fps is
@@ -128,6 +136,38 @@ def markers_for(results, scene_fps, frame_start):
     return markers
 
 
+def package():
+    """The mocapseg package when Blender's Python can import it, else None (use the CLI's JSON)."""
+    try:
+        import mocapseg
+    except ImportError:
+        return None
+    return mocapseg
+
+
+def rotation_features(rotations):
+    """Frames x bones unit quaternions (w, x, y, z) -> frames x 4·bones features, normalised with
+    w >= 0 as the library's features are (q and -q are the same rotation)."""
+    import numpy as np
+
+    q = np.asarray(rotations, dtype=np.float64)
+    if q.ndim != 3 or q.shape[2] != 4:
+        raise ValueError(f"expected frames x bones x 4 quaternions, found shape {q.shape}")
+    q = q / np.linalg.norm(q, axis=2, keepdims=True)
+    q = np.where(q[:, :, :1] < 0, -q, q)
+    return np.ascontiguousarray(q.reshape(q.shape[0], -1))
+
+
+def segment_rotations(rotations, fps, name="action", mocapseg=None, **options):
+    """Segments frames x bones quaternions with the package; a Result as read_results() gives."""
+    mocapseg = mocapseg or package()
+    if mocapseg is None:
+        raise ImportError("the mocapseg package is not importable in this Python")
+    r = mocapseg.segment(rotation_features(rotations), fps, **options)
+    segments = tuple(Segment(int(s["start_frame"]), int(s["end_frame"]), int(s["label"])) for s in r.segments)
+    return Result(input=name, fps=float(fps), segments=segments)
+
+
 def import_markers(timeline_markers, results, scene_fps, frame_start, replace=True):
     """Adds the markers of `results` to `timeline_markers` (a scene's, or anything with new(),
     remove() and iteration); with `replace`, markers an earlier import made are removed first.
@@ -178,17 +218,59 @@ def _blender_classes():
             self.report({"INFO"}, f"Imported {count} mocapseg markers")
             return {"FINISHED"}
 
+    class OBJECT_OT_mocapseg_segment_action(bpy.types.Operator):
+        """Segment the active armature's action with the mocapseg package and mark the segments"""
+
+        bl_idname = "object.mocapseg_segment_action"
+        bl_label = "Segment action (mocapseg)"
+        bl_options = {"REGISTER", "UNDO"}
+
+        replace: BoolProperty(name="Replace earlier markers", default=True)
+
+        @classmethod
+        def poll(cls, context):
+            obj = context.active_object
+            return (package() is not None and obj is not None and obj.type == "ARMATURE"
+                    and obj.animation_data is not None and obj.animation_data.action is not None)
+
+        def execute(self, context):
+            scene, obj = context.scene, context.active_object
+            first, last = (int(f) for f in obj.animation_data.action.frame_range)
+            bones = list(obj.pose.bones)
+            rotations = []
+            current = scene.frame_current
+            try:
+                for frame in range(first, last + 1):   # evaluated pose: constraints and drivers included
+                    scene.frame_set(frame)
+                    rotations.append([tuple(b.matrix_basis.to_quaternion()) for b in bones])
+            finally:
+                scene.frame_set(current)
+            scene_fps = scene.render.fps / scene.render.fps_base
+            try:
+                result = segment_rotations(rotations, scene_fps, obj.animation_data.action.name)
+                count = import_markers(scene.timeline_markers, [result], scene_fps, first, self.replace)
+            except ValueError as e:   # mocapseg.Error is a ValueError: too short an action, say
+                self.report({"ERROR"}, str(e))
+                return {"CANCELLED"}
+            self.report({"INFO"}, f"Marked {count} mocapseg segments")
+            return {"FINISHED"}
+
     def menu_entry(self, context):
         self.layout.operator(IMPORT_OT_mocapseg_markers.bl_idname, text="mocapseg markers (.json)")
 
-    return bpy, IMPORT_OT_mocapseg_markers, menu_entry
+    def animation_menu_entry(self, context):
+        self.layout.operator(OBJECT_OT_mocapseg_segment_action.bl_idname)
+
+    return bpy, (IMPORT_OT_mocapseg_markers, OBJECT_OT_mocapseg_segment_action), menu_entry, animation_menu_entry
 
 
 def register():
-    bpy, operator, menu_entry = _blender_classes()
-    bpy.utils.register_class(operator)
+    bpy, operators, menu_entry, animation_menu_entry = _blender_classes()
+    for operator in operators:
+        bpy.utils.register_class(operator)
     bpy.types.TOPBAR_MT_file_import.append(menu_entry)
-    _registered[:] = [operator, menu_entry]
+    bpy.types.VIEW3D_MT_object_animation.append(animation_menu_entry)
+    _registered[:] = [operators, menu_entry, animation_menu_entry]
 
 
 def unregister():
@@ -196,9 +278,11 @@ def unregister():
 
     if not _registered:
         return
-    operator, menu_entry = _registered
+    operators, menu_entry, animation_menu_entry = _registered
     bpy.types.TOPBAR_MT_file_import.remove(menu_entry)
-    bpy.utils.unregister_class(operator)
+    bpy.types.VIEW3D_MT_object_animation.remove(animation_menu_entry)
+    for operator in reversed(operators):
+        bpy.utils.unregister_class(operator)
     _registered.clear()
 
 

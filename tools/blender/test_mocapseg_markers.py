@@ -148,3 +148,31 @@ def test_result_made_by_the_cli(tmp_path):
     # At half the rate a cut at frame c lands on (c - 1) / 2 rounded half up, which is c // 2, + 1.
     half = mm.markers_for([result], raw["fps"] / 2, 1)
     assert [m.frame for m in half[1:]] == [c["frame"] // 2 + 1 for c in raw["cuts"]]
+
+
+def test_rotation_features_are_unit_quaternions_with_w_non_negative():
+    np = pytest.importorskip("numpy")
+    q = np.array([[[2.0, 0.0, 0.0, 0.0], [-0.5, 0.5, -0.5, 0.5]]])   # one frame, two bones
+    f = mm.rotation_features(q)
+    assert f.shape == (1, 8) and f.flags.c_contiguous
+    assert f.tolist() == [[1.0, 0.0, 0.0, 0.0, 0.5, -0.5, 0.5, -0.5]]
+    with pytest.raises(ValueError, match="frames x bones x 4"):
+        mm.rotation_features(np.zeros((3, 4)))
+
+
+def test_an_action_segmented_with_the_package_marks_its_segments():
+    mocapseg = mm.package()
+    if mocapseg is None:
+        pytest.skip("the mocapseg package is not importable (ctest puts the built one on PYTHONPATH)")
+    import numpy as np
+
+    motion = mocapseg.read(os.path.join(REPO, "data", "sample.amc"))
+    q = motion.features.reshape(motion.frames, -1, 4).copy()
+    q[::2] *= -1.0                           # Blender may hand either sign: the same rotations
+    result = mm.segment_rotations(q, motion.fps, "sample")
+    expected = mocapseg.segment(motion.features, motion.fps)
+    assert [s.start_frame for s in result.segments] == expected.segments["start_frame"].tolist()
+    markers = FakeTimelineMarkers()
+    mm.import_markers(markers, [result], motion.fps, 1)
+    assert [m.frame for m in markers][1:] == expected.cuts.tolist()
+    assert np.all(expected.cuts > 1)

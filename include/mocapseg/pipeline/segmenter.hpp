@@ -13,6 +13,12 @@
 //   while (source.next(row)) segmenter.push(row);
 //   mocapseg::Segmentation s = segmenter.finish(120.0);
 //
+// The costly part, up to the spectral embedding, does not depend on how many segments come out; a
+// Fit keeps it, so the labelling can be repeated, e.g. with the number of cuts the caller wants:
+//   mocapseg::Fit fit = mocapseg::fit_file("86_01.amc", options);
+//   mocapseg::Segmentation own = fit.segment();      // as segment_file()
+//   mocapseg::Segmentation six = fit.segment(6);     // exactly 6 cuts (stages/cut_count.hpp)
+//
 // What happens along the way (the band, the labels of each step, stage times) goes to an optional
 // mocapseg::Observer (pipeline/observer.hpp), not into the result.
 #include "mocapseg/features/motion_source.hpp"
@@ -20,11 +26,40 @@
 #include "mocapseg/pipeline/options.hpp"
 #include "mocapseg/result.hpp"
 
+#include "mocapseg/stages/embedding.hpp"
+
 #include <Eigen/Core>
 
 #include <string>
 
 namespace mocapseg {
+
+/// A recording taken through the spectral embedding. Labelling it (k-means, filters) is cheap and
+/// may be repeated; the same Fit and arguments give the same Segmentation.
+class Fit {
+public:
+    /// The method's own segmentation: k-means, then the filters.
+    Segmentation segment(Observer* observer = nullptr) const;
+    /// Exactly `cuts` cuts: the method's segments with cuts merged away or added (with_cut_count).
+    /// Throws mocapseg::Error unless 0 <= cuts < clips().
+    Segmentation segment(long cuts, Observer* observer = nullptr) const;
+
+    long frames() const { return frames_; }
+    double fps() const { return fps_; }
+    long clips() const { return static_cast<long>(embedding_.vectors.rows()); }
+    const Embedding& embedding() const { return embedding_; }
+    const Options& options() const { return options_; }
+
+private:
+    friend class Segmenter;
+    Segmentation segment(const long* cuts, Observer* observer) const;
+
+    Options options_;
+    long frames_ = 0;
+    double fps_ = 0.0;
+    Embedding embedding_;
+    StageTimes times_;   // up to the embedding
+};
 
 /// Streaming segmenter: push feature rows one frame at a time; only the current clip and a window
 /// of clip bases are held.
@@ -41,6 +76,8 @@ public:
     /// Runs the rest of the pipeline. Throws mocapseg::Error if there are fewer than 2 clips or
     /// more clusters than clips.
     Segmentation finish(double fps);
+    /// Runs the pipeline through the embedding (see Fit); throws as finish() does.
+    Fit fit(double fps);
     /// Adds time spent outside the segmenter (reading, features) to the stage times it reports.
     void add_input_times(double read_ms, double features_ms);
 
@@ -56,6 +93,11 @@ private:
     BandBuilder band_;
     StageTimes times_;
 };
+
+/// Fits feature rows (frames x dimension) recorded at `fps`, or a motion file, through the embedding.
+Fit fit(const Eigen::MatrixXd& features, double fps, const Options& options, Observer* observer = nullptr);
+Fit fit_file(const std::string& path, const Options& options, const InputOptions& input = {},
+             Observer* observer = nullptr);
 
 /// Segments feature rows (frames x dimension) recorded at `fps`.
 Segmentation segment(const Eigen::MatrixXd& features, double fps, const Options& options, Observer* observer = nullptr);

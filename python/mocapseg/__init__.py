@@ -1,0 +1,303 @@
+"""Cut motion-capture recordings into their distinct behaviours.
+
+mocapseg reads CMU ASF/AMC and BVH files (or takes your own frames x features array), builds the
+spectral clustering of Hu, Sun, Zhu and Wei ("Motion capture data segmentation based on spectral
+clustering") and reports where one behaviour ends and the next begins::
+
+    import mocapseg
+    result = mocapseg.segment("86_01.amc")            # skeleton 86.asf found beside it
+    result.cuts                                       # array([ 511, 1171, 1936, 2506, 3256, 4051])
+    result.segments["label"]                          # one label per segment
+    mocapseg.evaluate(result, "truth/barbic2004.tsv")["accuracy"]
+
+    motion = mocapseg.read("86_01.amc")               # motion.features: frames x 56 float64
+    mocapseg.Segmenter(m=10).fit(motion.features, motion.fps).predict(n_cuts=6)   # as ruptures
+
+Options are keywords named as in the C++ ``Options`` fields and the CLI's flags (``median_window``
+here, ``--median-window`` there): see :data:`OPTIONS` and ``help(mocapseg.segment)``. Errors raise
+:class:`mocapseg.Error`, a ``ValueError`` with ``.file``, ``.line`` and ``.message``. The work runs
+in C++ with the GIL released, so threads segment in parallel.
+"""
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import dataclass
+from typing import Any, Dict, List, Optional, Sequence, Union
+
+import numpy as np
+
+from . import _core
+from ._core import Error, Motion
+
+__all__ = [
+    "Error", "Motion", "Result", "Segmenter", "Skeleton", "Channels", "OPTIONS", "read", "read_asf",
+    "read_amc", "read_bvh", "segment", "evaluate",
+]
+__version__ = "0.1.0"
+
+#: Every pipeline option: name -> (default, meaning, allowed values), in the order the stages run.
+OPTIONS: Dict[str, tuple] = {name: (default, meaning, rule) for name, default, meaning, rule in _core.option_fields()}
+
+_OPTIONS_DOC = "\n".join(
+    f"    {name} = {default!r}: {meaning}" + (f" ({rule})" if rule else "")
+    for name, (default, meaning, rule) in OPTIONS.items()
+)
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+
+def _joints(joints: Union[None, str, Sequence[str]]) -> Optional[List[str]]:
+    if joints is None:
+        return None
+    if isinstance(joints, str):
+        joints = joints.replace(",", " ").split()
+    return list(joints)
+
+
+def read(path: PathLike, asf: Optional[PathLike] = None, *, joint_map: Optional[PathLike] = None,
+         joints: Union[None, str, Sequence[str]] = None, fps: Optional[float] = None) -> Motion:
+    """Reads a motion file (.amc or .bvh) into per-frame features.
+
+    Returns a :class:`Motion`: ``.features`` (frames x 4·joints float64, unit quaternions w, x, y, z
+    per joint, a view of the C++ buffer, no copy), ``.fps``, ``.frames``, ``.joints``.
+
+    asf: the skeleton of an AMC file (default: ``SS.asf`` beside ``SS_TT.amc``, else the only .asf in
+    its folder). joint_map: a BVH joint map file (lines ``feature_joint bvh_joint``). joints: the
+    feature joints (default: the paper's 14, :func:`mocapseg._core.default_joints`). fps: overrides
+    the file's rate (AMC: 120, BVH: 1 / Frame Time). Raises :class:`Error` naming file and line.
+    """
+    return _core.read(os.fspath(path), _path(asf), _path(joint_map), _joints(joints), fps)
+
+
+@dataclass(frozen=True)
+class Skeleton:
+    """An ASF skeleton: ``bones`` is a list of dicts (name, parent, dofs, length, direction), root first."""
+    name: str
+    degrees: bool
+    bones: List[Dict[str, Any]]
+
+
+@dataclass(frozen=True)
+class Channels:
+    """Raw channel values of a motion file: ``values`` frames x channels, ``columns`` their names
+    ("lfemur.rx", "Hips.Xrotation"), ``fps``; angles as written (``degrees`` unless the file says
+    otherwise). ``skeleton`` (AMC) or ``joints`` (BVH) describe the hierarchy."""
+    values: np.ndarray
+    columns: List[str]
+    fps: float
+    degrees: bool = True
+    frame_numbers: Optional[np.ndarray] = None
+    skeleton: Optional[Skeleton] = None
+    joints: Optional[List[Dict[str, Any]]] = None
+
+
+def read_asf(path: PathLike) -> Skeleton:
+    """Reads an ASF skeleton. Raises :class:`Error` naming file and line."""
+    return Skeleton(**_core.read_asf(os.fspath(path)))
+
+
+def read_amc(path: PathLike, asf: Optional[PathLike] = None, *, fps: float = 120.0) -> Channels:
+    """Reads an AMC file's raw dof values (frames x dofs, in skeleton bone order), with its skeleton
+    (``asf``, found beside it by default). AMC files do not store a rate: ``fps`` (default 120)."""
+    d = _core.read_amc(os.fspath(path), _path(asf))
+    return Channels(values=d["values"], columns=d["columns"], fps=fps, degrees=d["degrees"],
+                    frame_numbers=d["frame_numbers"], skeleton=Skeleton(**d["skeleton"]))
+
+
+def read_bvh(path: PathLike) -> Channels:
+    """Reads a BVH file's raw channels (frames x channels, in file order) and its joints."""
+    d = _core.read_bvh(os.fspath(path))
+    return Channels(values=d["values"], columns=d["columns"], fps=1.0 / d["frame_time"], joints=d["joints"])
+
+
+def _path(p: Optional[PathLike]) -> Optional[str]:
+    return None if p is None else os.fspath(p)
+
+
+SEGMENT_DTYPE = np.dtype([("start_frame", np.int64), ("end_frame", np.int64), ("start_s", np.float64),
+                          ("end_s", np.float64), ("label", np.int32)])
+
+
+class Result:
+    """One segmented recording.
+
+    - ``cuts``: int64 array, the 1-based first frame of each new segment (as the CLI's JSON
+      ``cuts[].frame``); ``X[cut - 1]`` is the first row of the new segment. ``cut_times``: seconds,
+      ``(frame - 1) / fps``.
+    - ``segments``: structured array (start_frame, end_frame: 1-based inclusive; start_s, end_s;
+      label), covering every frame once.
+    - ``labels``: int32 array, one label per frame (0-based frame index).
+    - ``behaviours``: named behaviours where the library provides them, else None.
+    - ``frames``, ``fps``, ``clips``, ``options`` (the options used), ``input`` (path or None).
+    - ``to_json()`` (the CLI's JSON), ``to_csv()``, ``to_dataframe()`` (pandas), ``breakpoints()``
+      (ruptures' convention).
+    """
+
+    def __init__(self, segmentation: "_core.Segmentation", options: Dict[str, Any], input: Optional[str]):
+        self._s = segmentation
+        self.options = dict(options)
+        self.input = input
+        self.frames: int = segmentation.frames
+        self.fps: float = segmentation.fps
+        self.clips: int = segmentation.clips
+        self.cuts: np.ndarray = segmentation.cuts
+        self.cut_times: np.ndarray = (self.cuts - 1) / self.fps
+        bounds, times, labels = segmentation.segment_table
+        segments = np.empty(len(labels), dtype=SEGMENT_DTYPE)
+        segments["start_frame"], segments["end_frame"] = bounds[:, 0], bounds[:, 1]
+        segments["start_s"], segments["end_s"] = times[:, 0], times[:, 1]
+        segments["label"] = labels
+        self.segments: np.ndarray = segments
+        self.behaviours = getattr(segmentation, "behaviours", None)
+
+    @property
+    def labels(self) -> np.ndarray:
+        """One int32 label per frame."""
+        lengths = self.segments["end_frame"] - self.segments["start_frame"] + 1
+        return np.repeat(self.segments["label"], lengths)
+
+    def breakpoints(self) -> List[int]:
+        """ruptures' convention: the 0-based end (exclusive) of every segment, the last being ``frames``."""
+        return [int(c) - 1 for c in self.cuts] + [int(self.frames)]
+
+    def to_json(self) -> str:
+        """The JSON object ``mocapseg-cli`` prints for this recording."""
+        return self._s.to_json(self.options, self.input if self.input is not None else "<array>")
+
+    def to_dict(self) -> Dict[str, Any]:
+        return json.loads(self.to_json())
+
+    def to_csv(self) -> str:
+        """``start_frame,end_frame,start_s,end_s,label``, one row per segment."""
+        return self._s.to_csv()
+
+    def to_dataframe(self):
+        """The segments as a pandas DataFrame (needs pandas)."""
+        try:
+            import pandas
+        except ImportError as e:  # pragma: no cover - depends on the environment
+            raise ImportError("Result.to_dataframe() needs pandas: pip install pandas") from e
+        return pandas.DataFrame(self.segments)
+
+    def __repr__(self) -> str:
+        name = f"'{self.input}', " if self.input else ""
+        return f"Result({name}frames={self.frames}, fps={self.fps:g}, cuts={self.cuts.tolist()})"
+
+
+def _rows(X: Any) -> np.ndarray:
+    """X as C-contiguous float64 frames x dimensions, the same array (no copy) when it already is."""
+    rows = np.ascontiguousarray(X, dtype=np.float64)
+    if rows.ndim != 2:
+        raise Error(f"expected a 2-D array of frames x features, found {rows.ndim} dimension(s)")
+    return rows
+
+
+def _fit(X_or_path: Any, fps: Optional[float], options: Dict[str, Any], asf, joint_map, joints):
+    """(fit, input name) for a path, a Motion or an array."""
+    if isinstance(X_or_path, (str, os.PathLike)):
+        path = os.fspath(X_or_path)
+        return _core.fit_file(path, options, _path(asf), _path(joint_map), _joints(joints), fps), path
+    if isinstance(X_or_path, Motion):
+        X_or_path, fps, name = X_or_path.features, fps or X_or_path.fps, X_or_path.path
+    else:
+        name = None
+    return _core.fit_rows(_rows(X_or_path), 120.0 if fps is None else float(fps), options), name
+
+
+def segment(X_or_path: Any, fps: Optional[float] = None, *, asf: Optional[PathLike] = None,
+            joint_map: Optional[PathLike] = None, joints: Union[None, str, Sequence[str]] = None,
+            **options: Any) -> Result:
+    return Result(_fit(X_or_path, fps, options, asf, joint_map, joints)[0].segment(), options,
+                  _input_name(X_or_path))
+
+
+def _input_name(X_or_path: Any) -> Optional[str]:
+    if isinstance(X_or_path, (str, os.PathLike)):
+        return os.fspath(X_or_path)
+    return X_or_path.path if isinstance(X_or_path, Motion) else None
+
+
+segment.__doc__ = f"""Segments a motion file (.amc or .bvh), a :class:`Motion`, or an array of
+frames x features (any float array; C-contiguous float64 is read in place, without a copy).
+
+fps: the frame rate (files: from the file, AMC 120; arrays: 120 unless given); it only sets the
+times in seconds, the options count clips of k frames. asf, joint_map, joints: as for :func:`read`.
+Options (keywords, the same names as the C++ Options fields and the CLI flags):
+
+{_OPTIONS_DOC}
+
+Returns a :class:`Result`. Raises :class:`Error` (a ValueError with .file, .line, .message) for bad
+input or options that cannot work, TypeError for an unknown option.
+
+    >>> r = mocapseg.segment("data/sample.amc", m=6)
+    >>> r.cuts, r.segments["label"]
+"""
+
+
+class Segmenter:
+    """A ruptures-shaped estimator: ``Segmenter(**options).fit(X, fps).predict(n_cuts=None)``.
+
+    ``fit`` runs the costly part (features through the spectral embedding) once; ``predict()``
+    returns the method's own cuts and ``predict(n_cuts=6)`` exactly six, both from the same fitted
+    embedding, in ruptures' convention: the sorted 0-based ends of the segments, the last one being
+    the number of frames (so ``predict(n_cuts=n)`` has n + 1 entries, like ruptures'
+    ``predict(n_bkps=n)``). ``n_bkps`` is accepted as another name for ``n_cuts``. The
+    :class:`Result` behind the last prediction is ``result_``.
+
+        >>> import mocapseg
+        >>> algo = mocapseg.Segmenter(m=10).fit(motion.features, motion.fps)   # cf. rpt.KernelCPD().fit(X)
+        >>> algo.predict(n_cuts=6)                                            # cf. .predict(n_bkps=6)
+
+    Options are those of :func:`segment`; ``X`` may also be a file path or a :class:`Motion`.
+    """
+
+    def __init__(self, *, asf: Optional[PathLike] = None, joint_map: Optional[PathLike] = None,
+                 joints: Union[None, str, Sequence[str]] = None, **options: Any):
+        _core.validate_options(options)
+        self.options = dict(options)
+        self._input = dict(asf=asf, joint_map=joint_map, joints=joints)
+        self._fit = None
+        self._name: Optional[str] = None
+        self.result_: Optional[Result] = None
+
+    def fit(self, X: Any, fps: Optional[float] = None) -> "Segmenter":
+        """Fits X (frames x features, a Motion or a path) recorded at fps; returns self."""
+        self._fit, self._name = _fit(X, fps, self.options, **self._input)
+        return self
+
+    def predict(self, n_cuts: Optional[int] = None, *, n_bkps: Optional[int] = None) -> List[int]:
+        """Breakpoints (0-based segment ends, the last = frames): the method's own, or exactly n_cuts."""
+        if self._fit is None:
+            raise RuntimeError("Segmenter.predict() before fit()")
+        if n_cuts is not None and n_bkps is not None and n_cuts != n_bkps:
+            raise TypeError("give n_cuts or n_bkps, not both")
+        count = n_cuts if n_cuts is not None else n_bkps
+        self.result_ = Result(self._fit.segment(None if count is None else int(count)), self.options, self._name)
+        return self.result_.breakpoints()
+
+    def fit_predict(self, X: Any, fps: Optional[float] = None, n_cuts: Optional[int] = None) -> List[int]:
+        return self.fit(X, fps).predict(n_cuts)
+
+    @property
+    def embedding_(self) -> np.ndarray:
+        """The fitted clips x m spectral embedding (a read-only view)."""
+        if self._fit is None:
+            raise RuntimeError("Segmenter.embedding_ before fit()")
+        return self._fit.embedding
+
+
+def evaluate(result: Result, truth_path: PathLike, *, trial: Optional[str] = None,
+             tolerance_s: float = 0.5) -> Dict[str, Any]:
+    """Scores a :class:`Result` against human truth, with the metrics of ``mocapseg-cli eval``.
+
+    truth_path: a truth table (``barbic2004.tsv`` style cuts, ``aca_labels.tsv`` style labels, or
+    ACA's mocap.txt). trial: which trial of the file (default: the result's input name, e.g. "86_01",
+    or the file's only trial). Returns a dict: accuracy (A = 1 - a - e), false_alarm (a), missed (e),
+    frames, predicted_cuts, truth_cuts, frame_accuracy (NaN without labels), and ``strict`` and
+    ``tolerant`` (tolerance_s, default 0.5 s) dicts of hits, precision, recall, f1,
+    mean_offset_frames, mean_offset_s.
+    """
+    if trial is None and result.input is not None:
+        trial = _core.trial_name(result.input)
+    return _core.evaluate(result._s, os.fspath(truth_path), trial, tolerance_s)

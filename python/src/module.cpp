@@ -1,0 +1,381 @@
+// mocapseg._core: the C++ library as a Python extension (nanobind). The Python package
+// (python/mocapseg/__init__.py) wraps it in the documented API; this file only converts values.
+//
+// Arrays come in without a copy when they are C-contiguous float64 (frames x dimensions) and go out
+// as views of the C++ buffers they were read into. Every call that reads files or runs the pipeline
+// releases the GIL, so threads segment in parallel.
+#include <mocapseg/mocapseg.hpp>
+
+#include <nanobind/nanobind.h>
+#include <nanobind/ndarray.h>
+#include <nanobind/stl/optional.h>
+#include <nanobind/stl/string.h>
+#include <nanobind/stl/vector.h>
+
+#include <string>
+#include <type_traits>
+#include <vector>
+
+namespace nb = nanobind;
+using namespace nb::literals;
+
+namespace {
+
+// Feature rows as the segmenter reads them: frames x dimensions, row-major float64.
+using Rows = nb::ndarray<const double, nb::ndim<2>, nb::c_contig, nb::device::cpu>;
+
+// A numpy array viewing `values` (rows x cols, row-major), which `owner` keeps alive.
+template <class T>
+nb::ndarray<nb::numpy, T> view(T* values, std::initializer_list<size_t> shape, nb::handle owner) {
+    return nb::ndarray<nb::numpy, T>(values, shape, owner);
+}
+
+// A numpy array that owns `values`.
+template <class T>
+nb::ndarray<nb::numpy, T> owned(std::vector<T> values, std::initializer_list<size_t> shape) {
+    auto* heap = new std::vector<T>(std::move(values));
+    nb::capsule owner(heap, [](void* p) noexcept { delete static_cast<std::vector<T>*>(p); });
+    return nb::ndarray<nb::numpy, T>(heap->data(), shape, owner);
+}
+
+// A row-major numpy copy of an Eigen (column-major) matrix whose rows are frames.
+nb::ndarray<nb::numpy, double> frames_array(const Eigen::MatrixXd& m) {
+    std::vector<double> values(static_cast<size_t>(m.size()));
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(values.data(), m.rows(), m.cols()) = m;
+    return owned(std::move(values), {static_cast<size_t>(m.rows()), static_cast<size_t>(m.cols())});
+}
+
+// Options from keyword arguments named like their Options fields (and command-line flags with '_'
+// for '-'); `given` is left as it is.
+mocapseg::Options options_from(nb::dict given) {
+    nb::dict kwargs = nb::steal<nb::dict>(PyDict_Copy(given.ptr()));
+    mocapseg::Options options;
+    mocapseg::Options::fields(options, [&kwargs](auto& value, const mocapseg::OptionField& field) {
+        if (!kwargs.contains(field.key)) return;
+        using T = std::decay_t<decltype(value)>;
+        nb::object given = kwargs[field.key];
+        if constexpr (std::is_floating_point_v<T>) {
+            value = nb::cast<T>(nb::float_(given));
+        } else {
+            if (!PyLong_Check(given.ptr()))
+                throw nb::type_error((std::string("option ") + field.key + " must be an integer").c_str());
+            value = nb::cast<T>(given);
+        }
+        PyDict_DelItemString(kwargs.ptr(), field.key);
+    });
+    if (nb::len(kwargs) > 0) {
+        std::string known;
+        mocapseg::Options::fields(options, [&known](auto&, const mocapseg::OptionField& field) {
+            known += (known.empty() ? "" : ", ") + std::string(field.key);
+        });
+        const std::string name = nb::cast<std::string>(nb::str(kwargs.keys()[0]));
+        throw nb::type_error(("unknown option '" + name + "'; the options are " + known).c_str());
+    }
+    mocapseg::validate(options);
+    return options;
+}
+
+mocapseg::InputOptions input_from(std::optional<std::string> asf, std::optional<std::string> joint_map,
+                                  std::optional<std::vector<std::string>> joints, std::optional<double> fps) {
+    mocapseg::InputOptions input;
+    if (asf) input.skeleton = *asf;
+    if (joint_map) input.joint_map = *joint_map;
+    if (joints) input.joints = *joints;
+    if (fps) input.fps = *fps;
+    return input;
+}
+
+// A motion file read into feature rows.
+struct Motion {
+    std::vector<double> features;
+    long frames = 0;
+    int dimension = 0;
+    double fps = 0.0;
+    std::string path;
+    std::vector<std::string> joints;
+};
+
+Motion read_motion(const std::string& path, const mocapseg::InputOptions& input) {
+    mocapseg::MotionSource source(path, input);
+    Motion m;
+    m.path = path;
+    m.dimension = source.dimension();
+    m.fps = source.fps();
+    m.joints = input.joints;
+    std::vector<double> row(static_cast<std::size_t>(m.dimension));
+    while (source.next(row.data())) {
+        m.features.insert(m.features.end(), row.begin(), row.end());
+        ++m.frames;
+    }
+    m.features.shrink_to_fit();
+    return m;
+}
+
+mocapseg::Fit fit_rows(const Rows& rows, double fps, const mocapseg::Options& options) {
+    mocapseg::Segmenter segmenter(options, static_cast<int>(rows.shape(1)));
+    const double* data = rows.data();
+    const auto dimension = rows.shape(1);
+    segmenter.reserve(static_cast<long>(rows.shape(0)));
+    for (size_t f = 0; f < rows.shape(0); ++f) segmenter.push(data + f * dimension);
+    return segmenter.fit(fps);
+}
+
+const char* dof_name(mocapseg::Dof dof) {
+    static const char* names[] = {"tx", "ty", "tz", "rx", "ry", "rz", "l"};
+    return names[static_cast<int>(dof)];
+}
+
+const char* channel_name(mocapseg::BvhChannel channel) {
+    static const char* names[] = {"Xposition", "Yposition", "Zposition", "Xrotation", "Yrotation", "Zrotation"};
+    return names[static_cast<int>(channel)];
+}
+
+nb::dict skeleton_dict(const mocapseg::Skeleton& s) {
+    nb::list bones;
+    for (const mocapseg::Bone& b : s.bones) {
+        nb::list dofs;
+        for (mocapseg::Dof d : b.dofs) dofs.append(dof_name(d));
+        nb::dict bone;
+        bone["name"] = b.name;
+        bone["parent"] = b.parent < 0 ? nb::none() : nb::cast(s.bones[static_cast<size_t>(b.parent)].name);
+        bone["dofs"] = dofs;
+        bone["length"] = b.length;
+        bone["direction"] = nb::make_tuple(b.direction.x(), b.direction.y(), b.direction.z());
+        bones.append(bone);
+    }
+    nb::dict d;
+    d["name"] = s.name;
+    d["degrees"] = s.degrees;
+    d["bones"] = bones;
+    return d;
+}
+
+std::vector<long> cut_frames(const mocapseg::Segmentation& s) {
+    std::vector<long> frames;
+    for (const mocapseg::Cut& c : s.cuts) frames.push_back(c.frame);
+    return frames;
+}
+
+nb::dict metrics_dict(const mocapseg::TrialMetrics& m) {
+    const auto scores = [](const mocapseg::CutScores& c) {
+        nb::dict d;
+        d["tolerance_frames"] = c.tolerance_frames;
+        d["hits"] = c.hits;
+        d["precision"] = c.precision;
+        d["recall"] = c.recall;
+        d["f1"] = c.f1;
+        d["mean_offset_frames"] = c.mean_offset_frames;
+        d["mean_offset_s"] = c.mean_offset_s;
+        return d;
+    };
+    nb::dict d;
+    d["frames"] = m.frames;
+    d["predicted_cuts"] = m.predicted_cuts;
+    d["truth_cuts"] = m.truth_cuts;
+    d["accuracy"] = m.accuracy;
+    d["false_alarm"] = m.false_alarm;
+    d["missed"] = m.missed;
+    d["strict"] = scores(m.strict);
+    d["tolerant"] = scores(m.tolerant);
+    d["frame_accuracy"] = m.frame_accuracy;
+    return d;
+}
+
+}  // namespace
+
+NB_MODULE(_core, m) {
+    m.doc() = "mocapseg's C++ library; use the mocapseg package, which documents and wraps these.";
+
+    // mocapseg.Error: a ValueError carrying .file, .line and .message (None where they do not apply).
+    static nb::object error_type = nb::steal(PyErr_NewExceptionWithDoc(
+        "mocapseg.Error",
+        "A mocapseg failure: unreadable or malformed input, options that cannot work.\n\n"
+        "str(error) is one line 'FILE:LINE: message'; .file and .line are None where none applies,\n"
+        ".message is the text without the location.",
+        PyExc_ValueError, nullptr));
+    m.attr("Error") = error_type;
+    nb::register_exception_translator([](const std::exception_ptr& p, void*) {
+        try {
+            std::rethrow_exception(p);
+        } catch (const mocapseg::Error& e) {
+            nb::object error = error_type(e.what());
+            error.attr("file") = e.file().empty() ? nb::none() : nb::cast(e.file());
+            error.attr("line") = e.line() > 0 ? nb::cast(e.line()) : nb::none();
+            error.attr("message") = e.message();
+            PyErr_SetObject(error_type.ptr(), error.ptr());
+        }
+    });
+
+    m.def("option_fields", [] {
+        nb::list fields;
+        const mocapseg::Options defaults;
+        mocapseg::Options::fields(defaults, [&fields](const auto& value, const mocapseg::OptionField& field) {
+            fields.append(nb::make_tuple(field.key, value, field.help, field.rule));
+        });
+        return fields;
+    }, "Every pipeline option as (name, default, meaning, allowed values), in pipeline order.");
+    m.def("validate_options", [](nb::dict kwargs) {
+        options_from(kwargs);
+    }, "kwargs"_a, "Raises Error (or TypeError for an unknown name) unless every option can work.");
+    m.def("default_joints", [] { return mocapseg::default_joints(); }, "The 14 feature joints of the paper.");
+
+    nb::class_<Motion>(m, "Motion", "A motion file's per-frame features: 4 quaternion values per joint.")
+        .def_prop_ro("features", [](nb::handle self) {
+            Motion& motion = nb::cast<Motion&>(self);
+            return view(motion.features.data(), {static_cast<size_t>(motion.frames), static_cast<size_t>(motion.dimension)}, self);
+        }, nb::rv_policy::reference_internal, "frames x (4 x joints) float64, a view of the read buffer (no copy).")
+        .def_ro("fps", &Motion::fps, "frames per second (AMC: 120 unless given; BVH: from Frame Time)")
+        .def_ro("frames", &Motion::frames, "number of frames")
+        .def_ro("path", &Motion::path, "the file read")
+        .def_ro("joints", &Motion::joints, "the feature joints, in column order (4 columns each: w, x, y, z)")
+        .def("__repr__", [](const Motion& motion) {
+            return "Motion('" + motion.path + "', frames=" + std::to_string(motion.frames) + ", fps=" +
+                   mocapseg::detail::shortest(motion.fps) + ")";
+        });
+
+    m.def("read", [](const std::string& path, std::optional<std::string> asf, std::optional<std::string> joint_map,
+                     std::optional<std::vector<std::string>> joints, std::optional<double> fps) {
+        const mocapseg::InputOptions input = input_from(asf, joint_map, joints, fps);
+        nb::gil_scoped_release release;
+        return read_motion(path, input);
+    }, "path"_a, "asf"_a = nb::none(), "joint_map"_a = nb::none(), "joints"_a = nb::none(), "fps"_a = nb::none());
+
+    m.def("read_asf", [](const std::string& path) {
+        mocapseg::Skeleton skeleton;
+        {
+            nb::gil_scoped_release release;
+            skeleton = mocapseg::read_asf(path);
+        }
+        return skeleton_dict(skeleton);
+    }, "path"_a);
+
+    m.def("read_amc", [](const std::string& path, std::optional<std::string> asf) {
+        mocapseg::AmcMotion motion;
+        mocapseg::Skeleton skeleton;
+        {
+            nb::gil_scoped_release release;
+            skeleton = mocapseg::read_asf(asf ? *asf : mocapseg::find_skeleton(path));
+            motion = mocapseg::read_amc(path, skeleton);
+        }
+        nb::list columns;
+        for (int b : motion.bones_present)
+            for (mocapseg::Dof d : skeleton.bones[static_cast<size_t>(b)].dofs)
+                columns.append(skeleton.bones[static_cast<size_t>(b)].name + "." + dof_name(d));
+        nb::dict d;
+        d["values"] = frames_array(motion.values);
+        d["columns"] = columns;
+        const size_t frames = motion.frame_numbers.size();
+        d["frame_numbers"] = owned(std::move(motion.frame_numbers), {frames});
+        d["degrees"] = motion.degrees;
+        d["skeleton"] = skeleton_dict(skeleton);
+        return d;
+    }, "path"_a, "asf"_a = nb::none());
+
+    m.def("read_bvh", [](const std::string& path) {
+        mocapseg::BvhMotion motion;
+        {
+            nb::gil_scoped_release release;
+            motion = mocapseg::read_bvh(path);
+        }
+        nb::list columns, joints;
+        for (const mocapseg::BvhJoint& j : motion.hierarchy.joints) {
+            nb::dict joint;
+            joint["name"] = j.name;
+            joint["parent"] = j.parent < 0 ? nb::none() : nb::cast(motion.hierarchy.joints[static_cast<size_t>(j.parent)].name);
+            joint["offset"] = nb::make_tuple(j.offset.x(), j.offset.y(), j.offset.z());
+            joints.append(joint);
+            for (mocapseg::BvhChannel c : j.channels) columns.append(j.name + "." + channel_name(c));
+        }
+        nb::dict d;
+        d["values"] = frames_array(motion.values);
+        d["columns"] = columns;
+        d["joints"] = joints;
+        d["frame_time"] = motion.frame_time;
+        return d;
+    }, "path"_a);
+
+    nb::class_<mocapseg::Segmentation>(m, "Segmentation", "Cuts and segments of one recording.")
+        .def_ro("frames", &mocapseg::Segmentation::frames)
+        .def_ro("fps", &mocapseg::Segmentation::fps)
+        .def_ro("clips", &mocapseg::Segmentation::clips)
+        .def_prop_ro("cuts", [](const mocapseg::Segmentation& s) {
+            std::vector<long> frames = cut_frames(s);
+            const size_t n = frames.size();
+            return owned(std::move(frames), {n});
+        }, nb::rv_policy::move, "1-based first frame of each new segment")
+        .def_prop_ro("segment_table", [](const mocapseg::Segmentation& s) {
+            std::vector<long> bounds;
+            std::vector<double> times;
+            std::vector<int> labels;
+            for (const mocapseg::Segment& g : s.segments) {
+                bounds.insert(bounds.end(), {g.start_frame, g.end_frame});
+                times.insert(times.end(), {g.start_s, g.end_s});
+                labels.push_back(g.label);
+            }
+            const size_t n = labels.size();
+            return nb::make_tuple(owned(std::move(bounds), {n, 2}), owned(std::move(times), {n, 2}),
+                                  owned(std::move(labels), {n}));
+        }, "(frames n x 2: first, last; seconds n x 2: start, end; labels n)")
+        .def("to_json", [](const mocapseg::Segmentation& s, nb::dict options, const std::string& input) {
+            return mocapseg::to_json(s, mocapseg::parameters(options_from(options)), input);
+        }, "options"_a, "input"_a)
+        .def("to_csv", &mocapseg::to_csv)
+        .def("to_eaf", [](const mocapseg::Segmentation& s, const std::string& media) { return mocapseg::to_eaf(s, media); },
+             "media"_a)
+        .def("to_labels", &mocapseg::to_labels);
+
+    nb::class_<mocapseg::Fit>(m, "Fit", "A recording taken through the spectral embedding.")
+        .def("segment", [](const mocapseg::Fit& fit, std::optional<long> cuts) {
+            nb::gil_scoped_release release;
+            return cuts ? fit.segment(*cuts) : fit.segment();
+        }, "cuts"_a = nb::none(), "The method's segmentation, or one with exactly `cuts` cuts.")
+        .def_prop_ro("frames", &mocapseg::Fit::frames)
+        .def_prop_ro("fps", &mocapseg::Fit::fps)
+        .def_prop_ro("clips", &mocapseg::Fit::clips)
+        .def_prop_ro("embedding", [](nb::handle self) {
+            const mocapseg::Fit& fit = nb::cast<const mocapseg::Fit&>(self);
+            const Eigen::MatrixXd& v = fit.embedding().vectors;   // column-major: a Fortran-order view
+            return nb::ndarray<nb::numpy, const double, nb::f_contig>(
+                v.data(), {static_cast<size_t>(v.rows()), static_cast<size_t>(v.cols())}, self);
+        }, nb::rv_policy::reference_internal, "clips x m spectral embedding (a read-only view)");
+
+    m.def("fit_rows", [](Rows rows, double fps, nb::dict options) {
+        const mocapseg::Options o = options_from(options);
+        nb::gil_scoped_release release;
+        return fit_rows(rows, fps, o);
+    }, "rows"_a.noconvert(), "fps"_a, "options"_a, "Fits C-contiguous float64 rows (frames x dimensions), read in place.");
+
+    m.def("fit_file", [](const std::string& path, nb::dict options, std::optional<std::string> asf,
+                         std::optional<std::string> joint_map, std::optional<std::vector<std::string>> joints,
+                         std::optional<double> fps) {
+        const mocapseg::Options o = options_from(options);
+        const mocapseg::InputOptions input = input_from(asf, joint_map, joints, fps);
+        nb::gil_scoped_release release;
+        return mocapseg::fit_file(path, o, input);
+    }, "path"_a, "options"_a, "asf"_a = nb::none(), "joint_map"_a = nb::none(), "joints"_a = nb::none(),
+       "fps"_a = nb::none());
+
+    m.def("rows_address", [](Rows rows) { return reinterpret_cast<std::uintptr_t>(rows.data()); }, "rows"_a.noconvert(),
+          "The address fit_rows reads `rows` at (for tests: equal to rows.ctypes.data means no copy).");
+
+    m.def("evaluate", [](const mocapseg::Segmentation& s, const std::string& truth_path, std::optional<std::string> trial,
+                         double tolerance_s) {
+        mocapseg::TruthSet truth;
+        {
+            nb::gil_scoped_release release;
+            truth = mocapseg::read_truth(truth_path);
+        }
+        std::string name;
+        if (trial) name = *trial;
+        else if (truth.size() == 1) name = truth.begin()->first;
+        else throw mocapseg::Error(truth_path, "holds " + std::to_string(truth.size()) +
+                                               " trials; say which with trial=\"86_01\"");
+        const auto found = truth.find(name);
+        if (found == truth.end()) throw mocapseg::Error(truth_path, "has no truth for trial '" + name + "'");
+        mocapseg::EvalOptions options;
+        options.tolerance_s = tolerance_s;
+        return metrics_dict(mocapseg::evaluate_trial(mocapseg::to_prediction(s), found->second, options));
+    }, "segmentation"_a, "truth_path"_a, "trial"_a = nb::none(), "tolerance_s"_a = 0.5);
+
+    m.def("trial_name", &mocapseg::trial_name, "path"_a, "The trial a path names: '86_01' for '/data/86_01.amc'.");
+}

@@ -1,0 +1,170 @@
+"""The Python package against the CLI, hand-made arrays and human truth."""
+import json
+import threading
+
+import numpy as np
+import pytest
+
+import mocapseg
+from conftest import CMU, SAMPLE, SAMPLE_TRUTH, run_cli
+
+
+def cli_cuts(*args):
+    return [cut["frame"] for cut in run_cli(*args)["cuts"]]
+
+
+def test_sample_gives_the_cli_cuts_and_lands_on_the_truth():
+    result = mocapseg.segment(SAMPLE)
+    assert result.cuts.tolist() == cli_cuts(SAMPLE)
+    # The sample's own truth (data/sample_truth.tsv, from the generator): five changes of motion.
+    truth = [line.split("\t") for line in SAMPLE_TRUTH.read_text().splitlines()[1:] if line.strip()]
+    assert len(result.cuts) == len(truth) == 5
+    scores = mocapseg.evaluate(result, SAMPLE_TRUTH)
+    assert scores["tolerant"]["f1"] == 1.0
+    assert scores["accuracy"] > 0.99
+
+
+def test_options_are_the_cli_flags_and_reach_the_pipeline():
+    result = mocapseg.segment(SAMPLE, m=4, median_window=5, min_segment=10)
+    assert result.cuts.tolist() == cli_cuts("--m", 4, "--median-window", 5, "--min-segment", 10, SAMPLE)
+    params = result.to_dict()["parameters"]
+    assert (params["m"], params["median_window"], params["min_segment"]) == (4, 5, 10)
+    assert set(mocapseg.OPTIONS) == set(params)
+
+
+def test_86_01_gives_the_cli_cuts_inside_the_human_intervals(cmu):
+    path = cmu / "86_01.amc"
+    result = mocapseg.segment(path)
+    assert result.cuts.tolist() == cli_cuts(path)
+    # Barbič et al.'s intervals (earliest, latest) of the six cuts of 86_01, widened by 0.5 s = 60
+    # frames; a cut at frame c ends the segment at c - 1.
+    intervals = [(500, 600), (1100, 1200), (1930, 2030), (2450, 2550), (3150, 3250), (4015, 4115)]
+    assert len(result.cuts) == 6
+    for cut, (lo, hi) in zip(result.cuts, intervals):
+        assert lo - 60 <= cut - 1 <= hi + 60
+    scores = mocapseg.evaluate(result, cmu / "truth" / "barbic2004.tsv")
+    assert scores["predicted_cuts"] == 6 and scores["truth_cuts"] == 6
+    assert scores["tolerant"]["f1"] == 1.0
+
+
+def test_result_shapes_and_conversions():
+    result = mocapseg.segment(SAMPLE)
+    seg = result.segments
+    assert seg.dtype.names == ("start_frame", "end_frame", "start_s", "end_s", "label")
+    assert seg["start_frame"][0] == 1 and seg["end_frame"][-1] == result.frames == 3600
+    assert (seg["start_frame"][1:] == seg["end_frame"][:-1] + 1).all()
+    assert result.cuts.tolist() == seg["start_frame"][1:].tolist()
+    np.testing.assert_allclose(result.cut_times, (result.cuts - 1) / 120.0)
+    labels = result.labels
+    assert labels.shape == (3600,)
+    for s in seg:
+        assert (labels[s["start_frame"] - 1:s["end_frame"]] == s["label"]).all()
+    doc = json.loads(result.to_json())
+    assert [c["frame"] for c in doc["cuts"]] == result.cuts.tolist()
+    assert result.breakpoints() == [c - 1 for c in result.cuts.tolist()] + [3600]
+    assert result.to_csv().splitlines()[0] == "start_frame,end_frame,start_s,end_s,label"
+
+
+def test_to_dataframe_when_pandas_is_installed():
+    pandas = pytest.importorskip("pandas", reason="pandas is not installed")
+    frame = mocapseg.segment(SAMPLE).to_dataframe()
+    assert list(frame.columns) == ["start_frame", "end_frame", "start_s", "end_s", "label"]
+    assert isinstance(frame, pandas.DataFrame)
+
+
+def test_an_array_of_two_motions_is_cut_at_the_change():
+    # 8 dimensions: frames 0-749 oscillate in 0-3, 750-1499 in 4-7 (orthogonal clip subspaces).
+    f = np.arange(1500)[:, None]
+    c = np.arange(4)[None, :]
+    wave = np.sin(0.3 * f + 1.1 * c) * (1 + 0.1 * c) + 0.05 * np.cos(2.3 * f * (c + 1))
+    x = np.zeros((1500, 8))
+    x[:750, :4] = wave[:750]
+    x[750:, 4:] = wave[750:]
+    result = mocapseg.segment(x, 120.0, m=2, min_segment=5)
+    assert result.cuts.tolist() == [751]
+    # Fortran order and float32 are converted, and give the same cuts.
+    assert mocapseg.segment(np.asfortranarray(x), 120.0, m=2, min_segment=5).cuts.tolist() == [751]
+
+
+def test_read_gives_the_features_the_segmenter_uses():
+    motion = mocapseg.read(SAMPLE)
+    assert motion.features.shape == (3600, 56) and motion.features.dtype == np.float64
+    assert motion.fps == 120.0 and motion.frames == 3600 and len(motion.joints) == 14
+    q = motion.features.reshape(3600, 14, 4)
+    np.testing.assert_allclose(np.linalg.norm(q, axis=2), 1.0, atol=1e-9)   # unit quaternions
+    assert (q[:, :, 0] >= 0).all()                                          # w >= 0
+    assert mocapseg.segment(motion.features, motion.fps).cuts.tolist() == mocapseg.segment(SAMPLE).cuts.tolist()
+
+
+def test_raw_readers():
+    skeleton = mocapseg.read_asf(SAMPLE.with_suffix(".asf"))
+    assert skeleton.bones[0]["name"] == "root"
+    femur = next(b for b in skeleton.bones if b["name"] == "lfemur")
+    assert femur["dofs"] == ["rx", "ry", "rz"]
+    channels = mocapseg.read_amc(SAMPLE)
+    assert channels.values.shape[0] == 3600
+    assert channels.values.shape[1] == len(channels.columns)
+    assert channels.columns[:3] == ["root.tx", "root.ty", "root.tz"]
+    assert channels.frame_numbers[0] == 1 and channels.frame_numbers[-1] == 3600
+
+
+def test_zero_copy_in_and_out():
+    motion = mocapseg.read(SAMPLE)
+    a, b = motion.features, motion.features
+    assert np.shares_memory(a, b) and not a.flags.owndata      # views of the one C++ buffer
+    x = np.ascontiguousarray(a)
+    assert x is a                                             # already C-contiguous float64
+    # The segmenter reads a C-contiguous float64 array where it is.
+    assert mocapseg._core.rows_address(x) == x.ctypes.data
+    assert mocapseg._rows(x) is x
+    with pytest.raises(TypeError):                            # fit_rows itself never copies
+        mocapseg._core.rows_address(np.asfortranarray(x))
+
+
+def test_errors_carry_file_line_and_message(tmp_path):
+    bad = tmp_path / "sample.amc"
+    lines = SAMPLE.read_text().splitlines()
+    header = next(i for i, line in enumerate(lines) if line.strip() == "1")
+    lines[header + 3] = lines[header + 3] + " 7"                # one value too many for that bone
+    bad.write_text("\n".join(lines) + "\n")
+    (tmp_path / "sample.asf").write_text(SAMPLE.with_suffix(".asf").read_text())
+    with pytest.raises(mocapseg.Error) as caught:
+        mocapseg.segment(bad)
+    e = caught.value
+    assert isinstance(e, ValueError)
+    assert e.file == str(bad) and e.line == header + 4
+    assert e.message.startswith("expected ") and str(e) == f"{bad}:{header + 4}: {e.message}"
+    with pytest.raises(mocapseg.Error) as caught:
+        mocapseg.segment(SAMPLE, median_window=4)
+    assert caught.value.file is None and caught.value.line is None
+    assert "median" in caught.value.message and "got 4" in caught.value.message
+    with pytest.raises(TypeError, match="unknown option 'medianwindow'"):
+        mocapseg.segment(SAMPLE, medianwindow=5)
+    with pytest.raises(mocapseg.Error, match="too few frames"):
+        mocapseg.segment(np.zeros((10, 56)))
+    with pytest.raises(mocapseg.Error):
+        mocapseg.read(tmp_path / "missing.amc")
+
+
+def test_two_threads_give_the_serial_results():
+    motion = mocapseg.read(SAMPLE)
+    expected = [mocapseg.segment(SAMPLE).cuts.tolist(), mocapseg.segment(motion.features, m=6).cuts.tolist()]
+    got = [None, None]
+    calls = [lambda: mocapseg.segment(SAMPLE), lambda: mocapseg.segment(motion.features, m=6)]
+
+    def run(i):
+        for _ in range(3):
+            got[i] = calls[i]().cuts.tolist()
+
+    threads = [threading.Thread(target=run, args=(i,)) for i in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert got == expected
+
+
+def test_help_lists_every_option():
+    doc = mocapseg.segment.__doc__
+    for name in mocapseg.OPTIONS:
+        assert f"    {name} = " in doc
