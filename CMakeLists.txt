@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.25)
 project(mocapseg VERSION 0.1.0 LANGUAGES CXX)
 
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
@@ -10,8 +10,9 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
-option(MOCAPSEG_BUILD_TESTS "Build the Catch2 tests" ON)
-option(MOCAPSEG_BUILD_APPS "Build mocapseg-cli, mocapseg-synth and the benchmark" ON)
+# Inside another project (add_subdirectory, FetchContent) only the library is built by default.
+option(MOCAPSEG_BUILD_TESTS "Build the Catch2 tests" ${PROJECT_IS_TOP_LEVEL})
+option(MOCAPSEG_BUILD_APPS "Build mocapseg-cli, mocapseg-synth and the benchmark" ${PROJECT_IS_TOP_LEVEL})
 option(MOCAPSEG_BUILD_PYTHON "Build the Python package (needs nanobind; pip install . turns it on)" OFF)
 option(MOCAPSEG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
@@ -76,3 +77,8 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/mocapsegConfigVersi
   COMPATIBILITY SameMajorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mocapsegConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/mocapsegConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mocapseg)
+# pkg-config (mocapseg.pc beside the CMake package), relocatable: the prefix is found from the file.
+file(RELATIVE_PATH MOCAPSEG_PC_PREFIX ${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig ${CMAKE_INSTALL_PREFIX})
+configure_file(cmake/mocapseg.pc.in ${CMAKE_CURRENT_BINARY_DIR}/mocapseg.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mocapseg.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/mocapseg)

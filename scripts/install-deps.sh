@@ -3,7 +3,8 @@
 # present; uses sudo when not run as root.
 set -euo pipefail
 
-packages=(cmake make g++ libeigen3-dev libspectra-dev libcli11-dev nlohmann-json3-dev catch2 clang libclang-rt-14-dev python3-pytest)
+packages=(cmake make g++ libeigen3-dev libspectra-dev libcli11-dev nlohmann-json3-dev catch2 clang libclang-rt-14-dev python3-pytest
+          help2man pkg-config)
 
 missing=()
 for p in "${packages[@]}"; do

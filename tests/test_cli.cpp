@@ -122,3 +122,10 @@ TEST_CASE("eval scores the sample against its truth") {
     CHECK(bad_truth.status == 1);
     CHECK(bad_truth.err.find("/nonexistent/truth.tsv") != std::string::npos);
 }
+
+TEST_CASE("the usage line names mocapseg-cli, not the path it was started by") {
+    const Run help = cli("--help");
+    CHECK(help.status == 0);
+    CHECK(help.out.find("Usage: mocapseg-cli [OPTIONS]") != std::string::npos);
+    CHECK(help.out.find(MOCAPSEG_CLI) == std::string::npos);
+}

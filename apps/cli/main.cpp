@@ -15,7 +15,8 @@
 
 int main(int argc, char** argv) {
     cli::remove_partial_outputs_on_termination();
-    CLI::App app{"mocapseg-cli: cut motion-capture recordings (ASF/AMC, BVH) into distinct behaviours"};
+    // Named, so usage lines say mocapseg-cli rather than the path it was started by.
+    CLI::App app{"mocapseg-cli: cut motion-capture recordings (ASF/AMC, BVH) into distinct behaviours", "mocapseg-cli"};
     app.set_version_flag("--version", "mocapseg-cli 0.1.0");
     cli::SegmentCommand segment;
     segment.add_to(app);
