@@ -140,7 +140,7 @@ double load_average() {
 
 mocapseg::InputOptions input_for(const bench::MotionFile& file) {
     mocapseg::InputOptions input;
-    input.skeleton = file.asf;
+    input.asf = file.asf;
     return input;
 }
 

@@ -36,7 +36,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const Choice choice = choose(data[0], data[1]);
     const std::string path = fuzz::named_file(choice.bvh ? ".bvh" : ".amc", data + 2, size - 2);
     mocapseg::InputOptions input;
-    input.skeleton = MOCAPSEG_SAMPLE_ASF;
+    input.asf = MOCAPSEG_SAMPLE_ASF;
     fuzz::expect_only_mocapseg_errors([&] {
         const invariants::Traced result = invariants::traced_segment_file(path, choice.options, input);
         const std::string problem = invariants::result_violation(result, choice.options);

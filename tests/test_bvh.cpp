@@ -203,13 +203,14 @@ TEST_CASE("a BVH keeping the ASF bone names gets the identity map") {
     }
 }
 
-TEST_CASE("no built-in map fits: the error names the missing joints and --joint-map") {
+TEST_CASE("no built-in map fits: the error names the missing joints and option joint_map") {
     const mocapseg::BvhReader reader(test_data("tiny.bvh"));
     // tiny.bvh has Spine and Head of the cgspeed names, so that rig is the closest.
     REQUIRE_THROWS_WITH(mocapseg::builtin_bvh_joint_map(reader.hierarchy(), "tiny.bvh"),
-                        Catch::StartsWith("tiny.bvh: ") && Catch::Contains("LowerBack") &&
-                            Catch::Contains("RightForeArm") && !Catch::Contains(" Head") &&
-                            Catch::Contains("--joint-map FILE"));
+                        Catch::StartsWith("tiny.bvh: ") &&
+                            Catch::Contains("needs joints not found: LowerBack, Spine1, Neck, Neck1, RightArm, RightForeArm") &&
+                            Catch::Contains("this file's joints are Hips, Spine, Head, LeftLeg;") &&
+                            Catch::Contains("option 'joint_map'"));
 }
 
 TEST_CASE("a user joint map file with comments, blank lines and tabs") {
@@ -320,4 +321,71 @@ TEST_CASE("streaming stops with the error at the bad line, after the good frames
     REQUIRE(reader.next(values));
     CHECK(values == std::vector<double>{1, 2, 3});
     REQUIRE_THROWS_WITH(reader.next(values), Catch::Contains("bad_few_values.bvh:15:"));
+}
+
+TEST_CASE("a Frame Time written to 8 decimals gives the whole rate it rounds, others their inverse") {
+    CHECK(mocapseg::bvh_frame_rate(0.00833333) == 120.0);          // 1/120 = 0.0083333333...
+    CHECK(mocapseg::bvh_frame_rate(0.0333333) == 30.0);
+    CHECK(mocapseg::bvh_frame_rate(0.04) == 25.0);
+    CHECK(mocapseg::bvh_frame_rate(0.0083) == Approx(1.0 / 0.0083)); // 120.48 fps: 3.3e-5 s from 1/120
+    CHECK(mocapseg::bvh_frame_rate(2.0) == 0.5);                     // slower than 1 fps: no whole rate
+    // 4.25 s at frame 511, not 4.249998 s.
+    CHECK((511 - 1) / mocapseg::bvh_frame_rate(0.00833333) == 4.25);
+}
+
+namespace {
+
+mocapseg::BvhHierarchy hierarchy_of(const std::vector<std::string>& names) {
+    mocapseg::BvhHierarchy h;
+    for (const std::string& name : names) {
+        mocapseg::BvhJoint joint;
+        joint.name = name;
+        joint.parent = h.joints.empty() ? -1 : 0;
+        h.joints.push_back(joint);
+    }
+    return h;
+}
+
+std::vector<std::string> prefixed(const std::string& prefix, const std::vector<std::string>& names) {
+    std::vector<std::string> out;
+    for (const std::string& name : names) out.push_back(prefix + name);
+    return out;
+}
+
+const std::vector<std::string> mixamo_bones = {
+    "Hips",     "Spine",       "Spine1",    "Spine2",     "Neck",        "Head",      "HeadTop_End",
+    "LeftShoulder", "LeftArm", "LeftForeArm", "LeftHand", "RightShoulder", "RightArm", "RightForeArm",
+    "RightHand", "LeftUpLeg",  "LeftLeg",   "LeftFoot",   "RightUpLeg",  "RightLeg",  "RightFoot"};
+
+}  // namespace
+
+TEST_CASE("Mixamo rigs map with their mixamorig: prefix, one Neck playing both neck joints") {
+    const mocapseg::BvhJointMap map =
+        mocapseg::builtin_bvh_joint_map(hierarchy_of(prefixed("mixamorig:", mixamo_bones)), "mixamo.bvh");
+    REQUIRE(map.size() == 14);
+    CHECK(map.at("lowerback") == "mixamorig:Spine");
+    CHECK(map.at("thorax") == "mixamorig:Spine2");
+    CHECK(map.at("lowerneck") == "mixamorig:Neck");
+    CHECK(map.at("upperneck") == "mixamorig:Neck");
+    CHECK(map.at("head") == "mixamorig:Head");          // not HeadTop_End
+    CHECK(map.at("rradius") == "mixamorig:RightForeArm");
+    CHECK(map.at("ltibia") == "mixamorig:LeftLeg");      // not LeftUpLeg
+}
+
+TEST_CASE("HumanIK names match in any case and after a character prefix") {
+    std::vector<std::string> bones = mixamo_bones;
+    bones.insert(bones.begin() + 5, "Neck1");
+    for (std::string& b : bones)
+        for (char& c : b) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    const mocapseg::BvhJointMap map = mocapseg::builtin_bvh_joint_map(hierarchy_of(prefixed("Character1_", bones)), "hik.bvh");
+    CHECK(map.at("lowerneck") == "Character1_NECK");
+    CHECK(map.at("upperneck") == "Character1_NECK1");
+    CHECK(map.at("rhumerus") == "Character1_RIGHTARM");
+}
+
+TEST_CASE("a rig no built-in map fits is named in the error with its own joints") {
+    const auto h = hierarchy_of({"pelvis", "abdomen", "chest", "neck", "head", "rShldr", "rForeArm"});
+    REQUIRE_THROWS_WITH(mocapseg::builtin_bvh_joint_map(h, "poser.bvh"),
+                        Catch::StartsWith("poser.bvh: no built-in BVH joint map fits") &&
+                            Catch::Contains("this file's joints are pelvis, abdomen, chest, neck, head, rShldr, rForeArm;"));
 }

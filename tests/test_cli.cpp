@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 namespace {
 
@@ -85,8 +87,22 @@ TEST_CASE("a bad file in a batch does not stop the others") {
     CHECK(r.err.find("bad.bvh") != std::string::npos);
     const auto j = nlohmann::json::parse(r.out);
     REQUIRE(j.is_array());
-    CHECK(j.size() == 2);
-    CHECK(j[0] == j[1]);  // the same file gives the same result, whichever thread ran it
+    REQUIRE(j.size() == 3);  // the bad file keeps its place, with the error printed on stderr
+    CHECK(j[0] == j[2]);     // the same file gives the same result, whichever thread ran it
+    CHECK(j[1] == nlohmann::json{{"input", "/nonexistent/bad.bvh"}, {"error", r.err.substr(14, r.err.size() - 15)}});
+    CHECK(r.err.rfind("mocapseg-cli: /nonexistent/bad.bvh: ", 0) == 0);
+
+    const Run csv = cli("--format csv " + sample() + " /nonexistent/bad.bvh");
+    CHECK(csv.status == 1);
+    std::istringstream rows(csv.out);
+    std::string header, row, last;
+    std::getline(rows, header);
+    CHECK(header == "input,start_frame,end_frame,start_s,end_s,label,error");
+    std::getline(rows, row);
+    CHECK(row.substr(row.size() - 3) == ",0,");   // the first segment's label, no error
+    while (std::getline(rows, row)) last = row;
+    CHECK(last.rfind("/nonexistent/bad.bvh,,,,,,\"/nonexistent/bad.bvh: ", 0) == 0);
+    CHECK(last.back() == '"');
 }
 
 TEST_CASE("an output file gets the whole result, or nothing") {
@@ -128,4 +144,83 @@ TEST_CASE("the usage line names mocapseg-cli, not the path it was started by") {
     CHECK(help.status == 0);
     CHECK(help.out.find("Usage: mocapseg-cli [OPTIONS]") != std::string::npos);
     CHECK(help.out.find(MOCAPSEG_CLI) == std::string::npos);
+}
+
+TEST_CASE("the CLI names options by their flags where the library names them by their field") {
+    const Run bad = cli("--median-window 4 " + sample());
+    CHECK(bad.status == 2);
+    CHECK(bad.err.find("invalid --median-window (median window): must be odd") != std::string::npos);
+    CHECK(bad.err.find("option '") == std::string::npos);
+    const Run too_many = cli("--m 500 " + sample());
+    CHECK(too_many.err.find("use a smaller --m or a shorter --k") != std::string::npos);
+    const Run no_skeleton = cli("/nonexistent/x.amc");
+    CHECK(no_skeleton.err.find("name one with --asf") != std::string::npos);
+}
+
+TEST_CASE("the joint list is one argument, comma- or space-separated; spread over arguments, a usage error says so") {
+    const Run comma = cli("--joints lfemur,rfemur,ltibia,rtibia " + sample());
+    CHECK(comma.status == 0);
+    const Run quoted = cli("--joints 'lfemur rfemur, ltibia rtibia' " + sample());
+    CHECK(quoted.status == 0);
+    CHECK(quoted.out == comma.out);
+    CHECK(cli("--joints ,, " + sample()).status == 2);
+    const Run spaced = cli("--joints lfemur rfemur " + sample());
+    CHECK(spaced.status == 2);
+    CHECK(spaced.err.find("'rfemur' is no motion file") != std::string::npos);
+    CHECK(spaced.err.find("--joints lfemur,rfemur") != std::string::npos);
+    const Run help = cli("--help");
+    CHECK(help.out.find("--joints JOINT,JOINT,...") != std::string::npos);
+}
+
+TEST_CASE("eval scores other tools' cuts: JSON with only cuts, a bare list, or plain text") {
+    // The sample's truth cuts are the last frames 600, 1200, 1800, 2400 and 3000 (most likely), so
+    // these first frames of new segments score exactly: A = 1, strict F1 = 1.
+    const auto dir = cli_run::scratch("eval-other-tools");
+    const std::string truth = "--truth " + cli_run::quoted(test_support::sample_data("sample_truth.tsv"));
+    const auto write = [&](const std::string& name, const std::string& text) {
+        std::ofstream(dir / name) << text;
+        return cli_run::quoted((dir / name).string());
+    };
+    for (const std::string& file : {write("sample.json", R"({"cuts": [601, 1201, 1801, 2401, 3001]})"),
+                                    write("sample.cuts.json", R"({"input": "sample.amc", "frames": 3600, "cuts": [{"frame": 601}, 1201, 1801, 2401, 3001]})"),
+                                    write("sample_list.json", "[601, 1201, 1801, 2401, 3001]"),
+                                    write("sample.txt", "# from my tool\n601 1201\n1801, 2401\n\n3001\n")}) {
+        const std::string trial = file.find("sample_list") != std::string::npos ? "sample_list" : "sample";
+        const Run r = cli("eval --format json --frames 3600 " + truth + " " + file);
+        INFO(file << ": " << r.err);
+        if (trial != "sample") {   // the trial is the file's name: sample_list has no truth
+            CHECK(r.status == 1);
+            CHECK(r.err.find("sample_list") != std::string::npos);
+            continue;
+        }
+        REQUIRE(r.status == 0);
+        const auto m = nlohmann::json::parse(r.out).at("trials")[0];
+        CHECK(m.at("A") == 1.0);
+        CHECK(m.at("strict").at("f1") == 1.0);
+        CHECK(m.at("predicted_cuts") == 5);
+    }
+    const Run no_cuts = cli("eval " + truth + " " + write("sample.json", R"({"input": "sample.amc", "segments": []})"));
+    CHECK(no_cuts.status == 1);
+    CHECK(no_cuts.err.find("expected a mocapseg result or an object with \"cuts\": [frames], found no \"cuts\"") != std::string::npos);
+    const Run bad_cut = cli("eval " + truth + " " + write("sample.json", R"({"cuts": [601, "x"]})"));
+    CHECK(bad_cut.err.find("cut 2 is not a frame number") != std::string::npos);
+    const Run bad_text = cli("eval " + truth + " " + write("sample.txt", "601\n12x\n"));
+    CHECK(bad_text.err.find("sample.txt:2: expected cut frame numbers >= 1") != std::string::npos);
+    CHECK(bad_text.err.find("json.exception") == std::string::npos);
+}
+
+TEST_CASE("standard input is read as -, in the format --input-format names") {
+    const std::string asf = cli_run::quoted(test_support::sample_data("sample.asf"));
+    const Run piped = cli("--input-format amc --asf " + asf + " - < " + sample());
+    REQUIRE(piped.status == 0);
+    const Run direct = cli(sample());
+    const auto a = nlohmann::json::parse(piped.out), b = nlohmann::json::parse(direct.out);
+    CHECK(a.at("input") == "-");
+    CHECK(a.at("cuts") == b.at("cuts"));
+    CHECK(cli("- < " + sample()).status == 2);                                   // format not given
+    CHECK(cli("--input-format amc - < " + sample()).err.find("needs --asf") != std::string::npos);
+    CHECK(cli("--input-format bvh " + sample()).status == 2);                    // only for -
+    const Run bad = cli("--input-format bvh - < " + sample());                    // AMC text read as BVH
+    CHECK(bad.status == 1);
+    CHECK(bad.err.rfind("mocapseg-cli: <stdin>:1: ", 0) == 0);
 }

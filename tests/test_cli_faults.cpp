@@ -337,10 +337,16 @@ TEST_CASE("a batch of good and bad files: the good ones give results, exit 1, on
     CHECK(r.err.find(truncated.string() + ":2: end of file before the first frame") != std::string::npos);
     const auto results = nlohmann::json::parse(r.out);
     REQUIRE(results.is_array());
-    REQUIRE(results.size() == 2);
+    REQUIRE(results.size() == 6);   // every file in its place, the bad ones as {"input", "error"}
     CHECK(results[0].at("input") == sample_amc());
-    CHECK(results[1].at("input") == good.string());
-    CHECK(results[0].at("cuts") == results[1].at("cuts"));
+    CHECK(results[5].at("input") == good.string());
+    CHECK(results[0].at("cuts") == results[5].at("cuts"));
+    const fs::path bad[] = {missing, folder, nul, truncated};
+    for (int i = 0; i < 4; ++i) {
+        CHECK(results[i + 1].size() == 2);
+        CHECK(results[i + 1].at("input") == bad[i].string());
+        CHECK(r.err.find("mocapseg-cli: " + results[i + 1].at("error").get<std::string>() + "\n") != std::string::npos);
+    }
 }
 
 TEST_CASE("bytes that are not UTF-8 give clean one-line errors, and clean JSON for file names") {

@@ -189,7 +189,7 @@ TEST_CASE("a sigma whose band width would not fit an int is refused, not undefin
     options.kmeans.clusters = 2;
     options.graph.sigma = 1e10;  // ceil(3 sigma) is far above INT_MAX
     REQUIRE_THROWS_WITH(mocapseg::segment(features, 120.0, options),
-                        Catch::Contains("sigma must be a positive number of clips, at most 1e6, got 1e+10"));
+                        Catch::Contains("invalid option 'sigma' (sigma): must be a positive number of clips, at most 1e6, got 1e+10"));
     options.graph.sigma = std::numeric_limits<double>::quiet_NaN();
     REQUIRE_THROWS_WITH(mocapseg::segment(features, 120.0, options), Catch::Contains("got nan"));
 }
@@ -313,7 +313,7 @@ TEST_CASE("files with huge angles and held poses go through the readers to a val
     const fs::path folder = fs::temp_directory_path() / ("mocapseg-properties-" + std::to_string(::getpid()));
     fs::create_directories(folder);
     mocapseg::InputOptions input;
-    input.skeleton = test_support::sample_data("sample.asf");
+    input.asf = test_support::sample_data("sample.asf");
     mocapseg::Options options;
     options.clips.length = 5;
     options.kmeans.clusters = 2;

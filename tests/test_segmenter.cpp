@@ -133,3 +133,20 @@ TEST_CASE("segment_file names the file in pipeline errors") {
     REQUIRE_THROWS_WITH(mocapseg::segment_file(test_support::sample_data("sample.amc"), o),
                         Catch::Contains("sample.amc") && Catch::Contains("clusters m = 1000"));
 }
+
+TEST_CASE("library errors name options by their one name, never by a command-line flag") {
+    mocapseg::Options o;
+    o.filters.median_window = 4;
+    CHECK_THROWS_WITH(mocapseg::validate(o),
+                      "invalid option 'median_window' (median window): must be odd, from 3 to 10001, got 4");
+    o = {};
+    o.kmeans.clusters = 11;
+    try {
+        mocapseg::segment(two_behaviours(150, 75), 120.0, o);
+        FAIL("expected an error");
+    } catch (const mocapseg::Error& e) {
+        CHECK(std::string(e.what()).find("use a smaller option 'm' or a shorter option 'k'") != std::string::npos);
+        CHECK(std::string(e.what()).find("--") == std::string::npos);
+    }
+    CHECK_THROWS_WITH(mocapseg::find_skeleton("/nonexistent/x_01.amc"), Catch::Contains("name one with option 'asf'"));
+}

@@ -227,7 +227,7 @@ TEST_CASE("split refuses to overwrite and then writes nothing") {
     const fs::path existing = dir / "tiny_seg02_label1_000002-000003.amc";
     { std::ofstream(existing) << "keep me"; }
     CHECK_THROWS_WITH(mocapseg::split_motion_file(input, segments, dir.string()),
-                      Catch::Contains(existing.string() + ": already exists") && Catch::Contains("--force"));
+                      Catch::Contains(existing.string() + ": already exists") && Catch::Contains("option 'force'"));
     CHECK(folder_listing(dir) == std::set<std::string>{existing.filename().string()});   // not even piece 1
     CHECK(slurp(existing) == "keep me");
 
@@ -287,9 +287,14 @@ TEST_CASE("mocapseg-cli --split writes one file per segment and refuses to overw
         const auto& s = result.at("segments")[i];
         expected.insert(mocapseg::segment_file_name("sample.amc", i, segment(s.at("start_frame"), s.at("end_frame"), s.at("label"))));
     }
-    CHECK(folder_listing(dir / "pieces") == expected);
-
     const std::string first_piece = (dir / "pieces" / *expected.begin()).string();
+    expected.insert("sample.asf");   // the skeleton, so that each piece segments as it is
+    CHECK(folder_listing(dir / "pieces") == expected);
+    CHECK(slurp((dir / "pieces" / "sample.asf").string()) == slurp(test_support::sample_data("sample.asf")));
+    const cli_run::Run piece = cli_run::cli("--format csv " + cli_run::quoted(first_piece));
+    CHECK(piece.status == 0);
+    CHECK(piece.err.empty());
+
     { std::ofstream(first_piece, std::ios::trunc) << "changed"; }
     const cli_run::Run again = cli_run::cli("--split " + folder + " -o " + cli_run::quoted((dir / "r.json").string()) + " " + sample);
     CHECK(again.status == 1);
@@ -303,4 +308,30 @@ TEST_CASE("mocapseg-cli --split writes one file per segment and refuses to overw
     CHECK(folder_listing(dir / "pieces") == expected);
 
     CHECK(cli_run::cli("--force " + sample).status == 2);   // --force needs --split
+}
+
+TEST_CASE("AMC pieces get their skeleton beside them and segment as they are") {
+    const std::string input = test_support::sample_data("sample.amc");
+    const mocapseg::Segmentation r = mocapseg::segment_file(input, {});
+    const auto dir = cli_run::scratch("split-skeleton");
+    mocapseg::SplitOptions options;
+    options.skeleton = test_support::sample_data("sample.asf");
+    const auto written = mocapseg::split_motion_file(input, r.segments, dir.string(), options);
+    REQUIRE(written.size() == r.segments.size() + 1);
+    CHECK(written.back() == (dir / "sample.asf").string());
+    CHECK(written.back() == mocapseg::split_skeleton_path(input, dir.string()));
+    for (std::size_t p = 0; p + 1 < written.size(); ++p) {
+        CHECK(mocapseg::find_skeleton(written[p]) == written.back());
+        CHECK(mocapseg::segment_file(written[p], {}).frames == r.segments[p].end_frame - r.segments[p].start_frame + 1);
+    }
+    // The same skeleton already there is no conflict; another one is refused, and nothing is written.
+    const auto same = cli_run::scratch("split-skeleton-same");
+    fs::copy_file(options.skeleton, same / "sample.asf");
+    CHECK(mocapseg::split_motion_file(input, r.segments, same.string(), options).size() == written.size());
+    const auto other = cli_run::scratch("split-skeleton-other");
+    { std::ofstream(other / "sample.asf") << "another skeleton"; }
+    CHECK_THROWS_WITH(mocapseg::split_motion_file(input, r.segments, other.string(), options),
+                      Catch::Contains("sample.asf: already exists and is another skeleton"));
+    CHECK(folder_listing(other) == std::set<std::string>{"sample.asf"});
+    CHECK(mocapseg::split_skeleton_path("/data/86_01.amc", "out") == (fs::path("out") / "86.asf").string());
 }

@@ -42,6 +42,7 @@ private:
     std::string split_folder_;              // --split: one motion file per segment
     bool force_ = false;                    // --force: --split may replace existing files
     std::string media_;                     // --media: the file an EAF links to (default: the input)
+    std::string input_format_;              // --input-format: of standard input (-)
 };
 
 /// `mocapseg-cli eval`: accuracy of predicted cuts against human ground truth.
@@ -58,6 +59,7 @@ private:
     std::vector<std::string> truth_files_;
     std::vector<std::string> predictions_;
     double tolerance_s_ = 0.5;
+    long frames_ = 0;                        // --frames: of results that give none
     std::string format_ = "table";
     std::string output_;
     int jobs_ = 0;
@@ -68,6 +70,10 @@ void add_pipeline_options(CLI::App& app, mocapseg::Options& options, mocapseg::I
 
 /// Writes `content` atomically to `path`, or to stdout when `path` is empty; throws mocapseg::Error.
 void write_output(const std::string& path, const std::string& content);
+
+/// `message` with the library's names of options (`option 'median_window'`) as this tool's flags
+/// (`--median-window`): one name everywhere, spelt as each interface spells it.
+std::string with_flags(const std::string& message);
 
 /// Runs `task(i)` for i in [0, count) on up to `jobs` threads (0: all cores), taking i in order.
 void parallel_for(std::size_t count, int jobs, const std::function<void(std::size_t)>& task);

@@ -8,51 +8,115 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <optional>
+#include <sstream>
 
 namespace cli {
 namespace {
 
 using Predictions = std::map<std::string, mocapseg::Prediction>;
 
-mocapseg::Prediction prediction_from_json(const nlohmann::json& j, const std::string& file) {
+// The cut frames of a result: numbers, or objects with a "frame" (as mocapseg-cli writes them).
+std::vector<long> cuts_from_json(const nlohmann::json& cuts, const std::string& where) {
+    if (!cuts.is_array()) throw mocapseg::Error(where, "expected \"cuts\" to be a list of frame numbers");
+    std::vector<long> frames;
+    for (std::size_t i = 0; i < cuts.size(); ++i) {
+        const nlohmann::json& cut = cuts[i].is_object() && cuts[i].contains("frame") ? cuts[i]["frame"] : cuts[i];
+        if (!cut.is_number_integer() || cut.get<long>() < 1)
+            throw mocapseg::Error(where, "cut " + std::to_string(i + 1) + " is not a frame number >= 1 (nor an "
+                                         "object with one as \"frame\")");
+        frames.push_back(cut.get<long>());
+    }
+    return frames;
+}
+
+// What eval assumes of results that do not say: --frames (0: the truth's count) and --fps.
+struct ResultDefaults {
+    long frames = 0;
+    double fps = 120.0;
+};
+
+// A result of mocapseg-cli, or of another tool with as little as {"cuts": [frames]}: "frames" and
+// "fps" are optional (then `defaults`), "segments" only serve frame accuracy.
+mocapseg::Prediction prediction_from_json(const nlohmann::json& j, const std::string& where, const ResultDefaults& defaults) {
+    if (!j.is_object() || !j.contains("cuts"))
+        throw mocapseg::Error(where, "expected a mocapseg result or an object with \"cuts\": [frames], found " +
+                                     std::string(j.is_object() ? "no \"cuts\"" : j.type_name()));
     mocapseg::Prediction p;
-    p.frames = j.at("frames").get<long>();
-    p.fps = j.at("fps").get<double>();
-    for (const auto& cut : j.at("cuts")) p.cuts.push_back(cut.at("frame").get<long>());
-    for (const auto& s : j.at("segments")) {
+    p.cuts = cuts_from_json(j["cuts"], where);
+    p.frames = j.value("frames", defaults.frames);
+    p.fps = j.value("fps", defaults.fps);
+    for (const auto& s : j.value("segments", nlohmann::json::array())) {
         mocapseg::Segment segment;
         segment.start_frame = s.at("start_frame").get<long>();
         segment.end_frame = s.at("end_frame").get<long>();
-        segment.start_s = s.at("start_s").get<double>();
-        segment.end_s = s.at("end_s").get<double>();
         segment.label = s.at("label").get<int>();
         p.segments.push_back(segment);
     }
-    if (p.frames < 1 || !(p.fps > 0)) throw mocapseg::Error(file, "result has no frames or no frame rate");
+    if (p.frames < 0 || !(p.fps > 0)) throw mocapseg::Error(where, "expected \"frames\" >= 0 and \"fps\" > 0");
     return p;
 }
 
-// Reads a result file of `mocapseg-cli` (one JSON object, or an array of them).
-void read_results(const std::string& file, Predictions& predictions) {
+// A plain text list of cut frames: whole numbers separated by spaces, commas or line breaks; `#`
+// starts a comment.
+mocapseg::Prediction prediction_from_text(std::istream& in, const std::string& file, const ResultDefaults& defaults) {
+    mocapseg::Prediction p;
+    p.frames = defaults.frames;
+    p.fps = defaults.fps;
+    std::string line;
+    for (long number = 1; std::getline(in, line); ++number) {
+        line = line.substr(0, line.find('#'));
+        std::replace(line.begin(), line.end(), ',', ' ');
+        std::istringstream words(line);
+        for (std::string word; words >> word;) {
+            long frame = 0;
+            const auto [end, error] = std::from_chars(word.data(), word.data() + word.size(), frame);
+            if (error != std::errc() || end != word.data() + word.size() || frame < 1)
+                throw mocapseg::Error(file, number, "expected cut frame numbers >= 1 (a mocapseg result, JSON with "
+                                                    "\"cuts\", or a text list of frames), found '" + word + "'");
+            p.cuts.push_back(frame);
+        }
+    }
+    return p;
+}
+
+// Reads a file of predicted cuts: a mocapseg-cli result (one JSON object or an array of them), JSON
+// with only "cuts" (e.g. from ruptures), or a text list of cut frames. A result's trial is the name of
+// its "input", else the file's name.
+void read_results(const std::string& file, Predictions& predictions, const ResultDefaults& defaults) {
     std::ifstream in(file);
     if (!in) throw mocapseg::Error(file, "cannot open result file");
-    nlohmann::json document;
+    char first = 0;
+    while (in.get(first) && std::isspace(static_cast<unsigned char>(first))) {}
+    in.clear();
+    in.seekg(0);
+    if (first != '{' && first != '[') {
+        predictions[mocapseg::trial_name(file)] = prediction_from_text(in, file, defaults);
+        return;
+    }
     try {
-        document = nlohmann::json::parse(in);
-        const auto add = [&](const nlohmann::json& result) {
-            predictions[mocapseg::trial_name(result.at("input").get<std::string>())] = prediction_from_json(result, file);
+        const nlohmann::json document = nlohmann::json::parse(in);
+        const auto add = [&](const nlohmann::json& result, const std::string& where) {
+            const std::string input = result.is_object() ? result.value("input", file) : file;
+            predictions[mocapseg::trial_name(input)] = prediction_from_json(result, where, defaults);
         };
-        if (document.is_array())
-            for (const auto& result : document) add(result);
+        if (document.is_array() && !document.empty() && !document.front().is_number())
+            for (std::size_t i = 0; i < document.size(); ++i) add(document[i], file + " result " + std::to_string(i + 1));
+        else if (document.is_array())
+            add(nlohmann::json{{"cuts", document}}, file);
         else
-            add(document);
+            add(document, file);
+    } catch (const nlohmann::json::parse_error& e) {
+        throw mocapseg::Error(file, "not valid JSON (byte " + std::to_string(e.byte) + ")");
     } catch (const nlohmann::json::exception& e) {
-        throw mocapseg::Error(file, std::string("not a mocapseg result: ") + e.what());
+        throw mocapseg::Error(file, "a segment lacks start_frame, end_frame or label, or one is not a number");
     }
 }
 
@@ -128,9 +192,13 @@ void EvalCommand::add_to(CLI::App& app) {
     command_->add_option("--tolerance", tolerance_s_, "seconds a truth interval is widened by for the tolerant F1")
         ->capture_default_str()->check(CLI::Range(0.0, 3600.0));
     command_->add_option("--format", format_, "output format")->capture_default_str()->check(CLI::IsMember({"table", "json"}));
+    command_->add_option("--frames", frames_, "frame count of results that give none (default: the truth's)")
+        ->check(CLI::Range(1L, 1L << 40));
     command_->add_option("-o,--output", output_, "write the output to FILE (atomically) instead of stdout");
     command_->add_option("-j,--jobs", jobs_, "motion files segmented in parallel (default: all cores)")->check(CLI::Range(1, 1024));
-    command_->add_option("predictions", predictions_, "mocapseg-cli JSON results, or .amc/.bvh files to segment now")
+    command_->add_option("predictions", predictions_,
+                         "mocapseg-cli JSON results, JSON {\"cuts\": [frames]}, text lists of cut frames, or .amc/.bvh "
+                         "files to segment now")
         ->required();
 }
 
@@ -146,7 +214,7 @@ int EvalCommand::run() {
         std::vector<std::string> motions;
         for (const std::string& file : predictions_) {
             if (mocapseg::motion_format(file)) motions.push_back(file);
-            else read_results(file, predictions);
+            else read_results(file, predictions, {frames_, input_.fps > 0 ? input_.fps : 120.0});
         }
         std::vector<std::optional<mocapseg::Prediction>> segmented(motions.size());
         std::vector<std::string> errors(motions.size());
@@ -160,7 +228,7 @@ int EvalCommand::run() {
         for (std::size_t i = 0; i < motions.size(); ++i) {
             if (segmented[i]) predictions[mocapseg::trial_name(motions[i])] = *segmented[i];
             else {
-                std::cerr << "mocapseg-cli: " << errors[i] << "\n";
+                std::cerr << "mocapseg-cli: " << with_flags(errors[i]) << "\n";
                 failed = true;
             }
         }
@@ -168,7 +236,7 @@ int EvalCommand::run() {
         const mocapseg::Evaluation evaluation = mocapseg::evaluate(predictions, truth, {tolerance_s_});
         write_output(output_, format_ == "json" ? json(evaluation, tolerance_s_) : table(evaluation, tolerance_s_));
     } catch (const mocapseg::Error& e) {
-        std::cerr << "mocapseg-cli: " << e.what() << "\n";
+        std::cerr << "mocapseg-cli: " << with_flags(e.what()) << "\n";
         return exit_failed;
     }
     return failed ? exit_failed : exit_ok;

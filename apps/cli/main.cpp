@@ -41,10 +41,10 @@ int main(int argc, char** argv) {
         std::cerr << "mocapseg-cli: " << e.what() << " (run with --help for usage)\n";
         return cli::exit_usage;
     } catch (const mocapseg::OptionError& e) {  // e.g. --median-window 4
-        std::cerr << "mocapseg-cli: " << e.what() << " (run with --help for usage)\n";
+        std::cerr << "mocapseg-cli: " << cli::with_flags(e.what()) << " (run with --help for usage)\n";
         return cli::exit_usage;
     } catch (const std::exception& e) {  // e.g. out of memory: still one line and exit 1, not an abort
-        std::cerr << "mocapseg-cli: " << e.what() << "\n";
+        std::cerr << "mocapseg-cli: " << cli::with_flags(e.what()) << "\n";
         return cli::exit_failed;
     }
 }

@@ -2,21 +2,30 @@
 
 #include <mocapseg/error.hpp>
 #include <mocapseg/eval/truth.hpp>
+#include <mocapseg/io/motion_format.hpp>
 #include <mocapseg/outputs/atomic_file.hpp>
 #include <mocapseg/outputs/formats.hpp>
 #include <mocapseg/outputs/report.hpp>
 #include <mocapseg/outputs/split.hpp>
 #include <mocapseg/pipeline/segmenter.hpp>
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <atomic>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <iterator>
 #include <mutex>
 #include <optional>
 #include <sstream>
 #include <thread>
 
 namespace cli {
+
+namespace fs = std::filesystem;
 
 void add_pipeline_options(CLI::App& app, mocapseg::Options& o, mocapseg::InputOptions& input) {
     // One flag per field of the options' one list; validate() checks the values (exit 2 if one cannot work).
@@ -25,16 +34,38 @@ void add_pipeline_options(CLI::App& app, mocapseg::Options& o, mocapseg::InputOp
         app.add_option(std::string("--") + field.flag, value, field.help + rule)->capture_default_str();
     });
     app.add_option("--fps", input.fps, "frame rate override (AMC default 120, BVH from Frame Time)")->check(CLI::Range(1e-6, 1e6));
-    app.add_option("--asf", input.skeleton, "ASF skeleton for AMC input (default: SS.asf beside SS_TT.amc)");
+    app.add_option("--asf", input.asf, "ASF skeleton for AMC input (default: SS.asf beside SS_TT.amc)");
     app.add_option("--joint-map", input.joint_map, "BVH joint map file: lines 'feature_joint bvh_joint'");
-    app.add_option("--joints", input.joints, "comma-separated feature joints (default: the paper's 14)")
-        ->delimiter(',')->allow_extra_args(false);
+    // One argument (a list spread over several would swallow the input files after it), split at
+    // commas and spaces, so "lfemur,rfemur" and "lfemur rfemur" are the same list.
+    app.add_option_function<std::string>("--joints", [&input](std::string list) {
+        std::replace(list.begin(), list.end(), ',', ' ');
+        std::istringstream words(list);
+        input.joints.assign(std::istream_iterator<std::string>(words), std::istream_iterator<std::string>());
+        if (input.joints.empty()) throw CLI::ValidationError("--joints", "expected at least one joint name");
+    }, "feature joints, comma- or space-separated in one argument (default: the paper's 14)")->type_name("JOINT,JOINT,...");
 }
 
 void write_output(const std::string& path, const std::string& content) {
     if (!path.empty()) return mocapseg::write_file_atomically(path, content);
     std::cout << content << std::flush;
     if (!std::cout) throw mocapseg::Error("<stdout>", "cannot write output");
+}
+
+std::string with_flags(const std::string& message) {
+    static const std::string mark = "option '";
+    std::string out;
+    std::size_t from = 0;
+    for (std::size_t at; (at = message.find(mark, from)) != std::string::npos;) {
+        const std::size_t name = at + mark.size();
+        const std::size_t end = message.find('\'', name);
+        if (end == std::string::npos) break;
+        std::string flag = message.substr(name, end - name);
+        std::replace(flag.begin(), flag.end(), '_', '-');
+        out += message.substr(from, at - from) + "--" + flag;
+        from = end + 1;
+    }
+    return out + message.substr(from);
 }
 
 void parallel_for(std::size_t count, int jobs, const std::function<void(std::size_t)>& task) {
@@ -52,17 +83,65 @@ void parallel_for(std::size_t count, int jobs, const std::function<void(std::siz
 
 namespace {
 
+// A batch's CSV: each file's rows after an input column, and an error column, empty but for the one
+// row that keeps a failed file's place.
 std::string with_input_column(const std::string& csv, const std::string& input, bool header) {
     std::stringstream in(csv);
     std::string out;
     std::string line;
     std::getline(in, line);
-    if (header) out += "input," + line + "\n";
-    while (std::getline(in, line)) out += input + "," + line + "\n";
+    if (header) out += "input," + line + ",error\n";
+    while (std::getline(in, line)) out += input + "," + line + ",\n";
     return out;
 }
 
+std::string csv_error_row(const std::string& input, const std::string& error, bool header) {
+    std::string quoted = "\"";
+    for (const char c : error) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return (header ? "input,start_frame,end_frame,start_s,end_s,label,error\n" : "") + input + ",,,,,," + quoted + "\"\n";
+}
+
+// A batch's JSON entry for a file that failed, in its place: {"input": ..., "error": ...}.
+std::string json_error(const std::string& input, const std::string& error) {
+    const nlohmann::ordered_json entry{{"input", input}, {"error", error}};
+    return entry.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
+}
+
 using Segments = std::vector<std::optional<std::vector<mocapseg::Segment>>>;
+
+// Standard input ("-") copied to stdin.amc or stdin.bvh in a private temporary folder: the readers
+// stream files, and reading stops at the first error either way. Removed when the command ends.
+class StdinCopy {
+public:
+    explicit StdinCopy(const std::string& format) {
+        std::string folder = (fs::temp_directory_path() / "mocapseg-stdin-XXXXXX").string();
+        if (!mkdtemp(folder.data())) throw mocapseg::Error("<stdin>", "cannot make a temporary folder to read it into");
+        folder_ = folder;
+        path_ = (folder_ / ("stdin." + format)).string();
+        std::ofstream out(path_, std::ios::binary);
+        std::vector<char> buffer(1 << 20);
+        while (std::cin.read(buffer.data(), static_cast<std::streamsize>(buffer.size())) || std::cin.gcount() > 0)
+            out.write(buffer.data(), std::cin.gcount());
+        if (!out || std::cin.bad()) throw mocapseg::Error("<stdin>", "cannot copy it to " + path_);
+    }
+    ~StdinCopy() {
+        std::error_code ec;
+        fs::remove_all(folder_, ec);
+    }
+    StdinCopy(const StdinCopy&) = delete;
+    StdinCopy& operator=(const StdinCopy&) = delete;
+
+    const std::string& path() const { return path_; }
+    /// `message` naming standard input where it names the copy.
+    std::string named(std::string message) const {
+        for (std::size_t at; (at = message.find(path_)) != std::string::npos;) message.replace(at, path_.size(), "<stdin>");
+        return message;
+    }
+
+private:
+    fs::path folder_;
+    std::string path_;
+};
 
 // The truth of `input`'s trial from the merged truth files.
 mocapseg::TrialTruth truth_of(const std::string& input, const std::vector<std::string>& truth_files) {
@@ -76,7 +155,8 @@ mocapseg::TrialTruth truth_of(const std::string& input, const std::vector<std::s
 }
 
 // Checks every target of every input before writing any, so that a refusal writes nothing.
-void split_all(const std::vector<std::string>& files, const Segments& segments, const std::string& folder, bool force) {
+void split_all(const std::vector<std::string>& files, const Segments& segments, const std::string& folder, bool force,
+               const std::string& asf) {
     std::vector<std::string> targets;
     for (std::size_t i = 0; i < files.size(); ++i)
         if (segments[i]) {
@@ -89,14 +169,20 @@ void split_all(const std::vector<std::string>& files, const Segments& segments, 
     if (twice != targets.end())
         throw mocapseg::Error(*twice, "would be written for two inputs; split inputs with the same trial name separately");
     for (std::size_t i = 0; i < files.size(); ++i)
-        if (segments[i]) mocapseg::split_motion_file(files[i], *segments[i], folder, {force});
+        if (segments[i]) {
+            // The skeleton goes beside AMC pieces, so each one segments as it is.
+            const bool amc = mocapseg::motion_format(files[i]) == mocapseg::MotionFormat::amc;
+            const std::string skeleton = !amc ? "" : asf.empty() ? mocapseg::find_skeleton(files[i]) : asf;
+            mocapseg::split_motion_file(files[i], *segments[i], folder, {force, skeleton});
+        }
 }
 
 }  // namespace
 
 void SegmentCommand::add_to(CLI::App& app) {
     add_pipeline_options(app, options_, input_);
-    app.add_option("files", files_, "motion files (.amc or .bvh)");
+    app.add_option("files", files_, "motion files (.amc or .bvh); - reads standard input (with --input-format)");
+    app.add_option("--input-format", input_format_, "the format of standard input (-)")->check(CLI::IsMember({"amc", "bvh"}));
     app.add_option("--format", format_, "output format (eaf: ELAN annotation document, labels: Audacity label track)")
         ->capture_default_str()->check(CLI::IsMember({"json", "csv", "text", "eaf", "labels"}));
     app.add_option("--media", media_, "with --format eaf: the media file the document links to (default: the input)")
@@ -117,6 +203,20 @@ void SegmentCommand::add_to(CLI::App& app) {
 
 int SegmentCommand::run() {
     if (files_.empty()) throw UsageError("no input files given");
+    const auto dashes = std::count(files_.begin(), files_.end(), "-");
+    if (dashes > 1) throw UsageError("standard input (-) can be read once, got it " + std::to_string(dashes) + " times");
+    if (dashes == 1 && input_format_.empty()) throw UsageError("reading standard input (-) needs --input-format amc|bvh");
+    if (dashes == 1 && input_format_ == "amc" && input_.asf.empty())
+        throw UsageError("reading AMC from standard input (-) needs --asf FILE: no folder to find the skeleton in");
+    if (dashes == 0 && !input_format_.empty()) throw UsageError("--input-format only applies to standard input (-)");
+    std::optional<StdinCopy> stdin_copy;
+    std::vector<std::string> paths = files_;   // what is read: "-" is its copy
+    for (std::string& path : paths)
+        if (path == "-") path = stdin_copy.emplace(input_format_).path();
+    for (const std::string& file : paths)   // `--joints lfemur rfemur take.amc` leaves rfemur here
+        if (!mocapseg::motion_format(file) && file.find('/') == std::string::npos && !fs::exists(file))
+            throw UsageError("'" + file + "' is no motion file; if it is a joint, --joints takes one comma-separated "
+                             "argument: --joints lfemur,rfemur");
     const bool several = files_.size() > 1;
     if (several && (format_ == "eaf" || format_ == "labels"))
         throw UsageError("--format " + format_ + " describes one recording, got " + std::to_string(files_.size()) + " input files");
@@ -127,7 +227,7 @@ int SegmentCommand::run() {
     try {
         if (!truth_files_.empty()) report_options_.truth = truth_of(files_.front(), truth_files_);
     } catch (const mocapseg::Error& e) {
-        std::cerr << "mocapseg-cli: " << e.what() << "\n";
+        std::cerr << "mocapseg-cli: " << with_flags(e.what()) << "\n";
         return exit_failed;
     }
 
@@ -149,7 +249,7 @@ int SegmentCommand::run() {
     std::mutex mutex;
     std::size_t next_out = 0;
     std::string out;                          // formatted, not yet written
-    bool written_any = false;
+    bool placed_any = false;                  // a file's result (or in a batch its error) in the output
     bool failed = false;
     bool stdout_failed = false;
 
@@ -157,16 +257,20 @@ int SegmentCommand::run() {
     const auto emit = [&](std::size_t i) {
         Done& d = done[i];
         if (!d.segmentation) {
-            std::cerr << "mocapseg-cli: " << d.error << "\n";
+            const std::string error = with_flags(d.error);
+            std::cerr << "mocapseg-cli: " << error << "\n";
             failed = true;
+            if (several && format_ == "json") out += (placed_any ? ",\n" : "[\n") + json_error(files_[i], error);
+            if (several && format_ == "csv") out += csv_error_row(files_[i], error, !placed_any);
+            placed_any = placed_any || (several && (format_ == "json" || format_ == "csv"));
             return;
         }
         const mocapseg::Segmentation& s = *d.segmentation;
         if (format_ == "json") {
-            if (several) out += written_any ? ",\n" : "[\n";
+            if (several) out += placed_any ? ",\n" : "[\n";
             out += mocapseg::to_json(s, parameters, files_[i], timing_ ? &d.times : nullptr);
         } else if (format_ == "csv") {
-            out += several ? with_input_column(mocapseg::to_csv(s), files_[i], !written_any) : mocapseg::to_csv(s);
+            out += several ? with_input_column(mocapseg::to_csv(s), files_[i], !placed_any) : mocapseg::to_csv(s);
         } else if (format_ == "eaf") {
             out += mocapseg::to_eaf(s, media_.empty() ? files_[i] : media_);
         } else if (format_ == "labels") {
@@ -174,7 +278,7 @@ int SegmentCommand::run() {
         } else {
             out += mocapseg::to_text(s, files_[i]);
         }
-        written_any = true;
+        placed_any = true;
         if (!split_folder_.empty()) segments[i] = s.segments;
         if (!report_.empty()) first = std::move(d.segmentation);
         d = Done{};
@@ -185,10 +289,10 @@ int SegmentCommand::run() {
         mocapseg::Trace timing(/*keep_band=*/false);
         mocapseg::Trace* observer = !report_.empty() ? &report_trace : timing_ ? &timing : nullptr;
         try {
-            d.segmentation = mocapseg::segment_file(files_[i], options_, input_, observer);
+            d.segmentation = mocapseg::segment_file(paths[i], options_, input_, observer);
             if (observer) d.times = observer->times;
         } catch (const mocapseg::Error& e) {
-            d.error = e.what();
+            d.error = stdin_copy ? stdin_copy->named(e.what()) : e.what();
         } catch (const std::exception& e) {
             d.error = files_[i] + ": " + e.what();
         }
@@ -203,17 +307,17 @@ int SegmentCommand::run() {
         }
     });
 
-    if (!written_any) return exit_failed;   // nothing succeeded: write no output at all
+    if (!placed_any) return exit_failed;    // nothing to show: write no output at all
     if (format_ == "json" && several) out += "]\n";
     try {
         if (stdout_failed) throw mocapseg::Error("<stdout>", "cannot write output");
         // Everything that can be refused is checked before the first file is written.
         const std::string svg = report_.empty() ? "" : mocapseg::to_svg(*first, report_trace, parameters, files_.front(), report_options_);
-        if (!split_folder_.empty()) split_all(files_, segments, split_folder_, force_);
+        if (!split_folder_.empty()) split_all(paths, segments, split_folder_, force_, input_.asf);
         if (!report_.empty()) mocapseg::write_file_atomically(report_, svg);
         write_output(output_, out);
     } catch (const mocapseg::Error& e) {
-        std::cerr << "mocapseg-cli: " << e.what() << "\n";
+        std::cerr << "mocapseg-cli: " << with_flags(e.what()) << "\n";
         return exit_failed;
     }
     return failed ? exit_failed : exit_ok;

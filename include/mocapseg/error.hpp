@@ -6,6 +6,9 @@
 //
 // An OptionError is the Error of a setting that cannot work (`--median-window 4`): the caller's
 // mistake rather than the input's, which a command-line tool reports as a usage error (exit 2).
+//
+// Messages name an option by its one name, as `option 'median_window'`: the Options field's key,
+// the Python keyword, and with '-' for '_' the command-line flag (which mocapseg-cli prints instead).
 #include <stdexcept>
 #include <string>
 

@@ -108,7 +108,7 @@ def read_amc(path: PathLike, asf: Optional[PathLike] = None, *, fps: float = 120
 def read_bvh(path: PathLike) -> Channels:
     """Reads a BVH file's raw channels (frames x channels, in file order) and its joints."""
     d = _core.read_bvh(os.fspath(path))
-    return Channels(values=d["values"], columns=d["columns"], fps=1.0 / d["frame_time"], joints=d["joints"])
+    return Channels(values=d["values"], columns=d["columns"], fps=d["fps"], joints=d["joints"])
 
 
 def _path(p: Optional[PathLike]) -> Optional[str]:

@@ -78,7 +78,7 @@ mocapseg::Options options_from(nb::dict given) {
 mocapseg::InputOptions input_from(std::optional<std::string> asf, std::optional<std::string> joint_map,
                                   std::optional<std::vector<std::string>> joints, std::optional<double> fps) {
     mocapseg::InputOptions input;
-    if (asf) input.skeleton = *asf;
+    if (asf) input.asf = *asf;
     if (joint_map) input.joint_map = *joint_map;
     if (joints) input.joints = *joints;
     if (fps) input.fps = *fps;
@@ -291,6 +291,7 @@ NB_MODULE(_core, m) {
         d["columns"] = columns;
         d["joints"] = joints;
         d["frame_time"] = motion.frame_time;
+        d["fps"] = mocapseg::bvh_frame_rate(motion.frame_time);
         return d;
     }, "path"_a);
 

@@ -137,7 +137,7 @@ def test_errors_carry_file_line_and_message(tmp_path):
     with pytest.raises(mocapseg.Error) as caught:
         mocapseg.segment(SAMPLE, median_window=4)
     assert caught.value.file is None and caught.value.line is None
-    assert "median" in caught.value.message and "got 4" in caught.value.message
+    assert caught.value.message.startswith("invalid option 'median_window' (median window): must be odd")
     with pytest.raises(TypeError, match="unknown option 'medianwindow'"):
         mocapseg.segment(SAMPLE, medianwindow=5)
     with pytest.raises(mocapseg.Error, match="too few frames"):

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <string_view>
 #include <utility>
 #include <vector>
@@ -38,34 +39,78 @@ JointPairs identity_pairs(const std::vector<std::string>& joints) {
     return pairs;
 }
 
+// Spine, neck and head pairs, followed by the limbs every rig below names alike.
+JointPairs with_limbs(JointPairs pairs) {
+    pairs.insert(pairs.end(), {{"rhumerus", "RightArm"},
+                               {"rradius", "RightForeArm"},
+                               {"lhumerus", "LeftArm"},
+                               {"lradius", "LeftForeArm"},
+                               {"rfemur", "RightUpLeg"},
+                               {"rtibia", "RightLeg"},
+                               {"lfemur", "LeftUpLeg"},
+                               {"ltibia", "LeftLeg"}});
+    return pairs;
+}
+
 const std::vector<BuiltinRig>& builtin_rigs() {
     static const std::vector<BuiltinRig> rigs{
         {"the CMU BVH conversion (cgspeed)",
-         {{"lowerback", "LowerBack"},
-          {"upperback", "Spine"},
-          {"thorax", "Spine1"},
-          {"lowerneck", "Neck"},
-          {"upperneck", "Neck1"},
-          {"head", "Head"},
-          {"rhumerus", "RightArm"},
-          {"rradius", "RightForeArm"},
-          {"lhumerus", "LeftArm"},
-          {"lradius", "LeftForeArm"},
-          {"rfemur", "RightUpLeg"},
-          {"rtibia", "RightLeg"},
-          {"lfemur", "LeftUpLeg"},
-          {"ltibia", "LeftLeg"}}},
+         with_limbs({{"lowerback", "LowerBack"},
+                     {"upperback", "Spine"},
+                     {"thorax", "Spine1"},
+                     {"lowerneck", "Neck"},
+                     {"upperneck", "Neck1"},
+                     {"head", "Head"}})},
         // Conversions such as amc2bvh keep the ASF bone names.
         {"the ASF bone names", identity_pairs(default_joints())},
+        // MotionBuilder's HumanIK naming (also Rokoko, Xsens and Vicon exports for MotionBuilder).
+        {"MotionBuilder / HumanIK",
+         with_limbs({{"lowerback", "Spine"},
+                     {"upperback", "Spine1"},
+                     {"thorax", "Spine2"},
+                     {"lowerneck", "Neck"},
+                     {"upperneck", "Neck1"},
+                     {"head", "Head"}})},
+        // Mixamo ("mixamorig:" prefixes) has one neck bone, which plays both neck joints.
+        {"Mixamo",
+         with_limbs({{"lowerback", "Spine"},
+                     {"upperback", "Spine1"},
+                     {"thorax", "Spine2"},
+                     {"lowerneck", "Neck"},
+                     {"upperneck", "Neck"},
+                     {"head", "Head"}})},
     };
     return rigs;
 }
 
-std::vector<std::string> missing_joints(const BvhHierarchy& hierarchy, const JointPairs& joints) {
-    std::vector<std::string> missing;
-    for (const auto& entry : joints)
-        if (hierarchy.find(entry.second) < 0) missing.push_back(entry.second);
-    return missing;
+std::string lowercase(std::string text) {
+    std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return text;
+}
+
+// The hierarchy's joint that is `name`: exactly, else in any case and after any namespace or
+// character prefix ("mixamorig:LeftArm", "Character1_LeftArm"); empty when there is none.
+std::string find_joint(const BvhHierarchy& hierarchy, const std::string& name) {
+    if (hierarchy.find(name) >= 0) return name;
+    const std::string wanted = lowercase(name);
+    for (const BvhJoint& joint : hierarchy.joints) {
+        const std::string have = lowercase(joint.name);
+        if (have.size() < wanted.size() || have.compare(have.size() - wanted.size(), wanted.size(), wanted) != 0) continue;
+        const std::size_t before = have.size() - wanted.size();
+        if (before == 0 || std::string_view(":_|. ").find(have[before - 1]) != std::string_view::npos) return joint.name;
+    }
+    return {};
+}
+
+// The rig's pairs with the hierarchy's own spelling of each name, and the names not found.
+JointPairs matched(const BvhHierarchy& hierarchy, const JointPairs& joints, std::vector<std::string>& missing) {
+    JointPairs found;
+    for (const auto& entry : joints) {
+        const std::string joint = find_joint(hierarchy, entry.second);
+        if (joint.empty()) missing.push_back(entry.second);
+        else found.emplace_back(entry.first, joint);
+    }
+    return found;
 }
 
 std::string joined(const std::vector<std::string>& names) {
@@ -80,16 +125,19 @@ BvhJointMap builtin_bvh_joint_map(const BvhHierarchy& hierarchy, const std::stri
     const BuiltinRig* closest = nullptr;
     std::vector<std::string> closest_missing;
     for (const BuiltinRig& rig : builtin_rigs()) {
-        std::vector<std::string> missing = missing_joints(hierarchy, rig.joints);
-        if (missing.empty()) return BvhJointMap(rig.joints.begin(), rig.joints.end());
+        std::vector<std::string> missing;
+        const JointPairs found = matched(hierarchy, rig.joints, missing);
+        if (missing.empty()) return BvhJointMap(found.begin(), found.end());
         if (!closest || missing.size() < closest_missing.size()) {
             closest = &rig;
             closest_missing = std::move(missing);
         }
     }
+    std::vector<std::string> names;
+    for (const BvhJoint& joint : hierarchy.joints) names.push_back(joint.name);
     throw Error(source, "no built-in BVH joint map fits this hierarchy: the closest, " + closest->name +
-                            ", needs joints not found: " + joined(closest_missing) +
-                            "; pass a joint map file (--joint-map FILE) with lines 'feature_joint bvh_joint'");
+                            ", needs joints not found: " + joined(closest_missing) + "; this file's joints are " +
+                            joined(names) + "; name a joint map file with option 'joint_map' (lines 'feature_joint bvh_joint')");
 }
 
 BvhJointMap read_bvh_joint_map(const std::string& path) {

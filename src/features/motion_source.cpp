@@ -39,9 +39,9 @@ std::string find_skeleton(const std::string& amc_path) {
         if (detail::lowercase_extension(it->path().string()) == ".asf" && it->is_regular_file(ec)) candidates.push_back(it->path());
     if (candidates.size() == 1) return candidates.front().string();
     throw Error(amc_path, candidates.empty() ? "no skeleton found: expected " + subject.string() +
-                                                   " or one .asf file in that folder; pass one with --asf FILE"
+                                                   " or one .asf file in that folder; name one with option 'asf'"
                                              : "several .asf files beside it and none named " + subject.filename().string() +
-                                                   "; pass one with --asf FILE");
+                                                   "; name one with option 'asf'");
 }
 
 // Frames are read, then turned into features, a batch at a time: timing each step per batch
@@ -97,7 +97,7 @@ MotionSource::MotionSource(const std::string& path, const InputOptions& options)
     const auto start = std::chrono::steady_clock::now();
     const std::optional<MotionFormat> format = motion_format(path);
     if (format == MotionFormat::amc) {
-        const std::string asf = options.skeleton.empty() ? find_skeleton(path) : options.skeleton;
+        const std::string asf = options.asf.empty() ? find_skeleton(path) : options.asf;
         m.skeleton = read_asf(asf);
         m.amc.emplace(path, *m.skeleton);
         m.amc_frame_pending = m.amc->next(m.amc_frames[0]);
@@ -112,7 +112,7 @@ MotionSource::MotionSource(const std::string& path, const InputOptions& options)
         const BvhJointMap map = options.joint_map.empty() ? builtin_bvh_joint_map(m.bvh->hierarchy(), path)
                                                           : read_bvh_joint_map(options.joint_map);
         m.features = FeatureExtractor::for_bvh(m.bvh->hierarchy(), map, options.joints, path);
-        m.fps = 1.0 / m.bvh->frame_time();
+        m.fps = bvh_frame_rate(m.bvh->frame_time());
     } else {
         throw Error(path, "unknown motion file type '" + detail::lowercase_extension(path) + "': expected .amc or .bvh");
     }

@@ -358,4 +358,10 @@ BvhMotion read_bvh(const std::string& path) {
     return motion;
 }
 
+double bvh_frame_rate(double frame_time) {
+    const double rate = 1.0 / frame_time;
+    const double whole = std::round(rate);
+    return whole >= 1.0 && std::abs(frame_time - 1.0 / whole) <= 1e-6 ? whole : rate;
+}
+
 }  // namespace mocapseg

@@ -12,6 +12,8 @@
 #include <cctype>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <optional>
 #include <string_view>
 
@@ -194,6 +196,15 @@ void split_bvh(const std::string& input, Pieces& pieces) {
     pieces.commit(frames);
 }
 
+// The whole of a small file (a skeleton), byte for byte.
+std::string read_file(const std::string& path, const char* what) {
+    std::ifstream in(path, std::ios::binary);
+    std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (!in && !in.eof()) throw Error(path, std::string("cannot read the ") + what);
+    if (!fs::is_regular_file(path)) throw Error(path, std::string("cannot read the ") + what + ": not a file");
+    return content;
+}
+
 std::string zero_padded(long value, int digits) {
     char buffer[32];
     std::snprintf(buffer, sizeof buffer, "%0*ld", digits, value);
@@ -220,16 +231,32 @@ void require_absent(const std::vector<std::string>& paths) {
     for (const std::string& path : paths) {
         std::error_code ec;
         if (fs::exists(fs::symlink_status(path, ec)))
-            throw Error(path, "already exists; not overwriting it (use --force to replace existing files)");
+            throw Error(path, "already exists; not overwriting it (option 'force' replaces existing files)");
     }
+}
+
+std::string split_skeleton_path(const std::string& input, const std::string& directory) {
+    const std::string trial = trial_name(input);
+    return (fs::path(directory) / (trial.substr(0, trial.find('_')) + ".asf")).string();
 }
 
 std::vector<std::string> split_motion_file(const std::string& input, const std::vector<Segment>& segments,
                                            const std::string& directory, const SplitOptions& options) {
     const MotionFormat format = format_of(input);
     check_segments(input, segments);
-    const std::vector<std::string> paths = split_paths(input, segments, directory);
+    std::vector<std::string> paths = split_paths(input, segments, directory);
     if (!options.overwrite) require_absent(paths);
+    const bool copy_skeleton = format == MotionFormat::amc && !options.skeleton.empty();
+    const std::string skeleton_copy = copy_skeleton ? split_skeleton_path(input, directory) : "";
+    std::string skeleton;
+    if (copy_skeleton) {
+        skeleton = read_file(options.skeleton, "skeleton");
+        std::error_code ec;
+        if (!options.overwrite && fs::exists(fs::symlink_status(skeleton_copy, ec)) &&
+            read_file(skeleton_copy, "skeleton") != skeleton)
+            throw Error(skeleton_copy, "already exists and is another skeleton; not overwriting it (option 'force' "
+                                       "replaces existing files)");
+    }
     std::error_code ec;
     fs::create_directories(directory, ec);
     if (ec) throw Error(directory, "cannot create output directory: " + ec.message());
@@ -238,6 +265,10 @@ std::vector<std::string> split_motion_file(const std::string& input, const std::
         split_amc(input, pieces);
     else
         split_bvh(input, pieces);
+    if (copy_skeleton) {
+        write_file_atomically(skeleton_copy, skeleton);
+        paths.push_back(skeleton_copy);
+    }
     return paths;
 }
 

@@ -103,7 +103,7 @@ Fit Segmenter::fit(double fps) {
                     " clip(s) of " + std::to_string(clip_length) + "; at least 2 clips are needed");
     if (clusters > clips)
         throw Error("clusters m = " + std::to_string(clusters) + " is larger than the number of clips (" +
-                    std::to_string(clips) + "); use a smaller --m or a shorter --k");
+                    std::to_string(clips) + "); use a smaller option 'm' or a shorter option 'k'");
 
     Observer quiet;
     Observer& observer = observer_ ? *observer_ : quiet;

@@ -42,8 +42,8 @@ void check_option(const OptionField& field, T value) {
     const auto v = static_cast<double>(value);
     const bool above_min = field.min_exclusive ? v > field.min : v >= field.min;
     if (above_min && v <= field.max && (!field.odd || std::fmod(v, 2.0) == 1.0)) return;
-    throw OptionError("invalid options: " + std::string(field.name) + " must be " + field.rule + ", got " +
-                      option_value_text(value));
+    throw OptionError("invalid option '" + std::string(field.key) + "' (" + field.name + "): must be " + field.rule +
+                      ", got " + option_value_text(value));
 }
 
 }  // namespace detail

@@ -15,14 +15,14 @@
 namespace mocapseg {
 
 struct InputOptions {
-    std::string skeleton;                              // ASF for an AMC; empty: find_skeleton()
+    std::string asf;                                   // skeleton for an AMC; empty: find_skeleton()
     std::string joint_map;                             // BVH joint map file; empty: the built-in maps
     double fps = 0.0;                                  // > 0 overrides the file's rate (AMC: 120, BVH: 1 / Frame Time)
     std::vector<std::string> joints = default_joints();
 };
 
 /// The skeleton for `amc_path`: `SS.asf` beside `SS_TT.amc`, else the only .asf in that folder.
-/// Throws mocapseg::Error saying how to pass one (--asf) when neither exists.
+/// Throws mocapseg::Error saying how to name one (option 'asf') when neither exists.
 std::string find_skeleton(const std::string& amc_path);
 
 class MotionSource {

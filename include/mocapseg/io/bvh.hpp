@@ -47,6 +47,10 @@ struct BvhMotion {
     Eigen::MatrixXd values;            // frames x channel_count
 };
 
+/// Frames per second of a `Frame Time:`: files write 1/120 s as 0.00833333, whose inverse 120.0000048
+/// would put frame 511 at 4.249998 s; a frame time within 1e-6 s of 1/N for a whole N gives N.
+double bvh_frame_rate(double frame_time);
+
 /// Convenience: reads the whole file at `path`.
 BvhMotion read_bvh(const std::string& path);
 

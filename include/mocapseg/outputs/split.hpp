@@ -34,11 +34,19 @@ void require_absent(const std::vector<std::string>& paths);
 
 struct SplitOptions {
     bool overwrite = false;  // replace existing files instead of refusing
+    /// For an AMC input: its ASF skeleton, copied into the directory as <subject>.asf (the trial
+    /// name up to its first '_', "86" for 86_01), where the readers look for the skeleton of
+    /// 86_01_seg01_....amc, so every piece reads as it is. Empty: no skeleton is copied.
+    std::string skeleton;
 };
 
+/// Where split_motion_file copies `input`'s skeleton in `directory`: "<subject>.asf".
+std::string split_skeleton_path(const std::string& input, const std::string& directory);
+
 /// Writes each of `segments` of `input` (.amc or .bvh) to `directory` (created if missing) and
-/// returns the paths written. The segments must be contiguous from frame 1 and cover the file's
-/// frames exactly. Unless `options.overwrite`, nothing is written when any target exists. Every
+/// returns the paths written (the pieces, then the skeleton copied, if any). The segments must be contiguous from frame 1 and cover the file's
+/// frames exactly. Unless `options.overwrite`, nothing is written when any target exists (a skeleton
+/// already there with the same bytes is no conflict). Every
 /// piece goes to a temporary file first and all are renamed into place only when the whole input
 /// has been read, so a failure (malformed input, disk full) leaves no piece behind. Throws
 /// mocapseg::Error naming the file (and line) at fault.
