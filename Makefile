@@ -22,6 +22,7 @@ demo: build
 test: build
 	ctest --test-dir $(BUILD) -j $(JOBS) --output-on-failure
 	scripts/check-consumer.sh $(BUILD)
+	scripts/check-layers.sh
 
 sanitize: deps
 	@cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOCAPSEG_SANITIZE=ON >/dev/null
