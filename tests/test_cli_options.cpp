@@ -1,0 +1,155 @@
+// The command-line options of the input and of every pipeline stage: --fps, --joint-map and
+// --joints do what they say, and every option error (a value a stage cannot work with, an unknown
+// flag, a malformed number, options that exclude each other) exits 2 with one line of usage error,
+// for the segment command and for eval alike.
+#include "cli_run.hpp"
+#include "test_support.hpp"
+
+#include <mocapseg/pipeline/options.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+namespace {
+
+namespace fs = std::filesystem;
+using cli_run::cli;
+using cli_run::quoted;
+using cli_run::Run;
+using nlohmann::json;
+
+std::string sample() { return quoted(test_support::sample_data("sample.amc")); }
+std::string truth() { return quoted(test_support::sample_data("sample_truth.tsv")); }
+
+long lines(const std::string& text) { return static_cast<long>(std::count(text.begin(), text.end(), '\n')); }
+
+// A BVH of 1200 frames at 120 fps whose joints carry no name a built-in map knows: joint Alpha
+// swings for the first 600 frames while Beta barely moves, then the other way round.
+fs::path two_joint_bvh(const fs::path& dir) {
+    const fs::path path = dir / "rig.bvh";
+    std::ofstream out(path);
+    out << "HIERARCHY\nROOT Base\n{\n  OFFSET 0 0 0\n  CHANNELS 3 Xposition Yposition Zposition\n"
+           "  JOINT Alpha\n  {\n    OFFSET 0 1 0\n    CHANNELS 3 Zrotation Xrotation Yrotation\n"
+           "    End Site\n    {\n      OFFSET 0 1 0\n    }\n  }\n"
+           "  JOINT Beta\n  {\n    OFFSET 0 -1 0\n    CHANNELS 3 Zrotation Xrotation Yrotation\n"
+           "    End Site\n    {\n      OFFSET 0 -1 0\n    }\n  }\n}\n"
+           "MOTION\nFrames: 1200\nFrame Time: 0.00833333\n";
+    for (int f = 0; f < 1200; ++f) {
+        const bool alpha_moves = f < 600;
+        const auto swing = [f](double amplitude, double rate) { return amplitude * std::sin(rate * f); };
+        const double alpha[] = {alpha_moves ? swing(40, 0.2) : swing(1, 1.3), alpha_moves ? swing(20, 0.13) : swing(0.5, 1.7), 0};
+        const double beta[] = {alpha_moves ? swing(1, 1.1) : swing(40, 0.2), alpha_moves ? swing(0.5, 1.9) : swing(20, 0.13), 0};
+        out << "0 0 0 " << alpha[0] << " " << alpha[1] << " " << alpha[2] << " " << beta[0] << " " << beta[1] << " "
+            << beta[2] << "\n";
+    }
+    return path;
+}
+
+std::string small_run() { return "--m 2 --min-segment 5 "; }
+
+}  // namespace
+
+TEST_CASE("option --fps sets the rate: the same cuts, times at the given rate") {
+    const Run plain = cli(sample());
+    const Run slow = cli("--fps 60 " + sample());
+    REQUIRE(plain.status == 0);
+    REQUIRE(slow.status == 0);
+    const json a = json::parse(plain.out);
+    const json b = json::parse(slow.out);
+    CHECK(a.at("fps") == 120.0);
+    CHECK(b.at("fps") == 60.0);
+    CHECK(b.at("frames") == a.at("frames"));
+    REQUIRE(b.at("cuts").size() == a.at("cuts").size());
+    REQUIRE_FALSE(b.at("cuts").empty());
+    for (std::size_t c = 0; c < b.at("cuts").size(); ++c) {
+        const long frame = b["cuts"][c].at("frame").get<long>();
+        CHECK(frame == a["cuts"][c].at("frame").get<long>());
+        CHECK(b["cuts"][c].at("time_s").get<double>() == static_cast<double>(frame - 1) / 60.0);
+    }
+    CHECK(b.at("segments").back().at("end_s").get<double>() == 3600.0 / 60.0);
+}
+
+TEST_CASE("option --joint-map names the BVH joints of a rig no built-in map knows, --joints picks the feature joints") {
+    const fs::path dir = cli_run::scratch("cli-options-rig");
+    const std::string bvh = quoted(two_joint_bvh(dir).string());
+    const fs::path map = dir / "rig.map";
+    std::ofstream(map) << "# our rig\nrhumerus Alpha\nlhumerus Beta\n";
+
+    const Run no_map = cli(small_run() + "--joints rhumerus,lhumerus " + bvh);
+    CHECK(no_map.status == 1);
+    CHECK(lines(no_map.err) == 1);
+    CHECK(no_map.err.find("--joint-map") != std::string::npos);
+
+    const Run mapped = cli(small_run() + "--joints rhumerus,lhumerus --joint-map " + quoted(map.string()) + " " + bvh);
+    INFO(mapped.err);
+    REQUIRE(mapped.status == 0);
+    const json j = json::parse(mapped.out);
+    CHECK(j.at("frames") == 1200);
+    REQUIRE(j.at("cuts").size() == 1);
+    CHECK(std::abs(j["cuts"][0].at("frame").get<long>() - 601) <= 30);   // where Alpha stops and Beta starts
+
+    // A feature joint the map does not cover is named in the error.
+    const Run unmapped = cli(small_run() + "--joints rhumerus,head --joint-map " + quoted(map.string()) + " " + bvh);
+    CHECK(unmapped.status == 1);
+    CHECK(unmapped.err.find("head") != std::string::npos);
+}
+
+TEST_CASE("option --joints on AMC input: fewer joints still segment the whole recording, an unknown bone is an error") {
+    const Run arms = cli("--joints rhumerus,rradius,lhumerus,lradius " + sample());
+    REQUIRE(arms.status == 0);
+    const json j = json::parse(arms.out);
+    CHECK(j.at("segments").front().at("start_frame") == 1);
+    CHECK(j.at("segments").back().at("end_frame") == 3600);
+    const Run unknown = cli("--joints rhumerus,tail " + sample());
+    CHECK(unknown.status == 1);
+    CHECK(lines(unknown.err) == 1);
+    CHECK(unknown.err.find("tail") != std::string::npos);
+}
+
+TEST_CASE("every value a stage cannot work with exits 2, for segment and for eval") {
+    int checked = 0;
+    mocapseg::Options defaults;
+    mocapseg::Options::fields(defaults, [&](const auto& value, const mocapseg::OptionField& field) {
+        if (!field.checked) return;
+        const bool integral = std::is_integral_v<std::decay_t<decltype(value)>>;
+        const auto text = [integral](double v) {
+            return integral ? std::to_string(static_cast<long long>(v)) : std::to_string(v);
+        };
+        std::vector<std::string> bad = {text(field.min_exclusive ? field.min : field.min - 1), text(2 * field.max + 1)};
+        if (field.odd) bad.push_back(text(field.min + 1));   // even, inside the bounds
+        for (const std::string& v : bad)
+            for (const std::string& command : {std::string(""), "eval --truth " + truth() + " "}) {
+                const Run r = cli(command + "--" + field.flag + " " + v + " " + sample());
+                INFO(command << "--" << field.flag << " " << v << " -> " << r.err);
+                CHECK(r.status == 2);
+                CHECK(lines(r.err) == 1);
+                CHECK(r.err.find(field.name) != std::string::npos);
+                CHECK(r.err.find("run with --help") != std::string::npos);
+                CHECK(r.out.empty());
+                ++checked;
+            }
+    });
+    CHECK(checked >= 40);   // 10 checked fields, 2 or 3 bad values each, two commands
+    CHECK(cli("--median-window 4 " + sample()).status == 2);   // the README's example
+}
+
+TEST_CASE("every other option error exits 2 too") {
+    const std::string bvh_map = quoted(test_support::test_data("user.map"));
+    for (const std::string& args :
+         {"--fps 0 " + sample(), "--fps -5 " + sample(), "--fps abc " + sample(), "--k 2.5 " + sample(),
+          "--seed -1x " + sample(), "--jobs 0 " + sample(), "--format xml " + sample(),
+          "--report-cells 0 --report x.svg " + sample(), "--media m.mp4 " + sample(),
+          "--force " + sample(), "--no-such-flag " + sample(), "--joints " + sample(),
+          "eval --truth " + truth() + " --tolerance -1 " + sample(), "eval --truth " + truth() + " --format xml " + sample(),
+          "eval --truth " + truth() + " --fps 0 " + sample(), "eval " + sample(), "eval --truth " + truth()}) {
+        const Run r = cli(args);
+        INFO(args << " -> " << r.err);
+        CHECK(r.status == 2);
+        CHECK(lines(r.err) == 1);
+        CHECK(r.out.empty());
+    }
+}
