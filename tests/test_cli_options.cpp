@@ -110,6 +110,18 @@ TEST_CASE("option --joints on AMC input: fewer joints still segment the whole re
     CHECK(unknown.err.find("tail") != std::string::npos);
 }
 
+TEST_CASE("eval takes a motion file by its extension in any case, as segment does") {
+    const fs::path dir = cli_run::scratch("cli-options-case");
+    fs::copy_file(test_support::sample_data("sample.amc"), dir / "sample.Amc");
+    fs::copy_file(test_support::sample_data("sample.asf"), dir / "sample.asf");
+    const std::string upper = quoted((dir / "sample.Amc").string());
+    CHECK(cli(upper).status == 0);
+    const Run r = cli("eval --truth " + truth() + " " + upper);
+    INFO(r.err);
+    CHECK(r.status == 0);
+    CHECK(r.out.find("sample") != std::string::npos);
+}
+
 TEST_CASE("every value a stage cannot work with exits 2, for segment and for eval") {
     int checked = 0;
     mocapseg::Options defaults;

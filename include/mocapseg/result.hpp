@@ -61,7 +61,10 @@ struct StageTimes {
 };
 
 /// Every stage, in order, for loops over StageTimes.
-constexpr std::array<Stage, stage_count> all_stages = {Stage::read,      Stage::features, Stage::clip_pca, Stage::graph,
-                                                       Stage::embedding, Stage::kmeans,   Stage::filters};
+constexpr std::array<Stage, stage_count> all_stages = [] {
+    std::array<Stage, stage_count> stages{};
+    for (std::size_t i = 0; i < stage_count; ++i) stages[i] = static_cast<Stage>(i);
+    return stages;
+}();
 
 }  // namespace mocapseg
