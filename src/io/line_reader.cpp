@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <utility>
 
 namespace mocapseg::io {
 namespace {
@@ -18,13 +19,13 @@ std::string size_text(std::size_t bytes) { return std::to_string(bytes >> 20) + 
 
 LineReader::LineReader(const std::string& path, const std::string& what, std::size_t max_line)
     : name_(path), what_(what), file_(std::fopen(path.c_str(), "rb"), &std::fclose), max_line_(max_line),
-      capacity_(std::min(chunk_size, max_line)), buffer_(capacity_ + 1 + padding) {
+      capacity_(std::min(chunk_size, max_line)), buffer_(new char[capacity_ + 1 + padding]) {
     if (!file_) throw Error(path, "cannot open " + what + ": " + std::strerror(errno));
 }
 
 LineReader::LineReader(std::istream& in, const std::string& name, std::size_t max_line)
     : name_(name), what_("input"), stream_(&in), max_line_(max_line), capacity_(std::min(chunk_size, max_line)),
-      buffer_(capacity_ + 1 + padding) {}
+      buffer_(new char[capacity_ + 1 + padding]) {}
 
 LineReader::~LineReader() = default;
 LineReader::LineReader(LineReader&&) noexcept = default;
@@ -52,7 +53,7 @@ std::string_view LineReader::whole_lines() {
         if (at_end_) return {};
         refill();
     }
-    return {buffer_.data() + begin_, complete_ - begin_};
+    return {buffer_.get() + begin_, complete_ - begin_};
 }
 
 void LineReader::consume(std::size_t length, long lines) {
@@ -74,7 +75,7 @@ std::size_t LineReader::read_some(char* into, std::size_t size) {
 // Keeps the unfinished line, moved to the front, and appends the next chunk after it. Called only
 // when no whole line is left, so the kept part holds no line ending.
 void LineReader::refill() {
-    std::memmove(buffer_.data(), buffer_.data() + begin_, end_ - begin_);
+    std::memmove(buffer_.get(), buffer_.get() + begin_, end_ - begin_);
     end_ -= begin_;
     begin_ = 0;
     complete_ = 0;
@@ -82,11 +83,13 @@ void LineReader::refill() {
         if (capacity_ >= max_line_)
             throw Error(name_, line_ + 1, "expected lines shorter than " + size_text(max_line_) + ", found a longer one");
         capacity_ = std::min(2 * capacity_, max_line_);
-        buffer_.resize(capacity_ + 1 + padding);
+        std::unique_ptr<char[]> larger(new char[capacity_ + 1 + padding]);
+        std::memcpy(larger.get(), buffer_.get(), end_);
+        buffer_ = std::move(larger);
     }
-    const std::size_t read = read_some(buffer_.data() + end_, std::min(chunk_size, capacity_ - end_));
-    if (const void* nul = std::memchr(buffer_.data() + end_, '\0', read)) {
-        const auto before = std::count(static_cast<const char*>(buffer_.data()), static_cast<const char*>(nul), '\n');
+    const std::size_t read = read_some(buffer_.get() + end_, std::min(chunk_size, capacity_ - end_));
+    if (const void* nul = std::memchr(buffer_.get() + end_, '\0', read)) {
+        const auto before = std::count(static_cast<const char*>(buffer_.get()), static_cast<const char*>(nul), '\n');
         throw Error(name_, line_ + 1 + static_cast<long>(before), "expected text, found a NUL byte (binary data?)");
     }
     if (read == 0) {
@@ -97,6 +100,7 @@ void LineReader::refill() {
         }
     }
     end_ += read;
+    std::memset(buffer_.get() + end_, 0, 1 + padding);   // what scanners read past the last line is defined
     complete_ = end_;
     while (complete_ > 0 && buffer_[complete_ - 1] != '\n') --complete_;
 }

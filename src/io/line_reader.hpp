@@ -15,7 +15,6 @@
 #include <memory>
 #include <string>
 #include <string_view>
-#include <vector>
 
 namespace mocapseg::io {
 
@@ -62,7 +61,8 @@ private:
     std::istream* stream_ = nullptr;
     std::size_t max_line_;
     std::size_t capacity_;      // bytes of line data the buffer holds (it has 1 + padding more)
-    std::vector<char> buffer_;
+    // Not value-initialised: a small file touches only the pages it fills, however large the buffer.
+    std::unique_ptr<char[]> buffer_;
     std::size_t begin_ = 0;     // start of the unread part of buffer_
     std::size_t complete_ = 0;  // end of the last whole line in buffer_
     std::size_t end_ = 0;       // end of the valid data in buffer_
