@@ -39,46 +39,26 @@ JointPairs identity_pairs(const std::vector<std::string>& joints) {
     return pairs;
 }
 
-// Spine, neck and head pairs, followed by the limbs every rig below names alike.
-JointPairs with_limbs(JointPairs pairs) {
-    pairs.insert(pairs.end(), {{"rhumerus", "RightArm"},
-                               {"rradius", "RightForeArm"},
-                               {"lhumerus", "LeftArm"},
-                               {"lradius", "LeftForeArm"},
-                               {"rfemur", "RightUpLeg"},
-                               {"rtibia", "RightLeg"},
-                               {"lfemur", "LeftUpLeg"},
-                               {"ltibia", "LeftLeg"}});
-    return pairs;
+// The pairs of a rig that names its head and limbs alike (Head, RightArm, RightForeArm, ... LeftLeg)
+// and differs in the spine and neck.
+JointPairs rig(const char* lowerback, const char* upperback, const char* thorax, const char* lowerneck,
+               const char* upperneck) {
+    return {{"lowerback", lowerback},   {"upperback", upperback},  {"thorax", thorax},
+            {"lowerneck", lowerneck},   {"upperneck", upperneck},  {"head", "Head"},
+            {"rhumerus", "RightArm"},   {"rradius", "RightForeArm"}, {"lhumerus", "LeftArm"},
+            {"lradius", "LeftForeArm"}, {"rfemur", "RightUpLeg"},  {"rtibia", "RightLeg"},
+            {"lfemur", "LeftUpLeg"},    {"ltibia", "LeftLeg"}};
 }
 
 const std::vector<BuiltinRig>& builtin_rigs() {
     static const std::vector<BuiltinRig> rigs{
-        {"the CMU BVH conversion (cgspeed)",
-         with_limbs({{"lowerback", "LowerBack"},
-                     {"upperback", "Spine"},
-                     {"thorax", "Spine1"},
-                     {"lowerneck", "Neck"},
-                     {"upperneck", "Neck1"},
-                     {"head", "Head"}})},
+        {"the CMU BVH conversion (cgspeed)", rig("LowerBack", "Spine", "Spine1", "Neck", "Neck1")},
         // Conversions such as amc2bvh keep the ASF bone names.
         {"the ASF bone names", identity_pairs(default_joints())},
         // MotionBuilder's HumanIK naming (also Rokoko, Xsens and Vicon exports for MotionBuilder).
-        {"MotionBuilder / HumanIK",
-         with_limbs({{"lowerback", "Spine"},
-                     {"upperback", "Spine1"},
-                     {"thorax", "Spine2"},
-                     {"lowerneck", "Neck"},
-                     {"upperneck", "Neck1"},
-                     {"head", "Head"}})},
+        {"MotionBuilder / HumanIK", rig("Spine", "Spine1", "Spine2", "Neck", "Neck1")},
         // Mixamo ("mixamorig:" prefixes) has one neck bone, which plays both neck joints.
-        {"Mixamo",
-         with_limbs({{"lowerback", "Spine"},
-                     {"upperback", "Spine1"},
-                     {"thorax", "Spine2"},
-                     {"lowerneck", "Neck"},
-                     {"upperneck", "Neck"},
-                     {"head", "Head"}})},
+        {"Mixamo", rig("Spine", "Spine1", "Spine2", "Neck", "Neck")},
     };
     return rigs;
 }
