@@ -90,7 +90,8 @@ TEST_CASE("EAF document: ELAN 3.0 structure linked to the media file") {
     CHECK(root.attribute("AUTHOR") == "mocapseg");
     CHECK(root.attribute("xsi:noNamespaceSchemaLocation") == "http://www.mpi.nl/tools/elan/EAFv3.0.xsd");
     // The schema's order of the top-level elements.
-    CHECK(child_names(d, root) == std::vector<std::string>{"HEADER", "TIME_ORDER", "TIER", "LINGUISTIC_TYPE"});
+    CHECK(child_names(d, root) == std::vector<std::string>{"HEADER", "TIME_ORDER", "TIER", "LINGUISTIC_TYPE",
+                                                            "LANGUAGE", "CONTROLLED_VOCABULARY"});
 
     const Element& header = *d.named("HEADER").at(0);
     CHECK(header.attribute("TIME_UNITS") == "milliseconds");
@@ -106,6 +107,21 @@ TEST_CASE("EAF document: ELAN 3.0 structure linked to the media file") {
     const Element& type = *d.named("LINGUISTIC_TYPE").at(0);
     CHECK(type.attribute("LINGUISTIC_TYPE_ID") == "default");
     CHECK(type.attribute("TIME_ALIGNABLE") == "true");
+    // The labels 0, 2, 1 of three_segments() as the vocabulary, each once, in label order.
+    CHECK(type.attribute("CONTROLLED_VOCABULARY_REF") == "mocapseg-labels");
+    CHECK(d.named("CONTROLLED_VOCABULARY").at(0)->attribute("CV_ID") == "mocapseg-labels");
+    std::vector<std::string> entries;
+    for (const Element* value : d.named("CVE_VALUE")) {
+        CHECK(value->attribute("LANG_REF") == d.named("LANGUAGE").at(0)->attribute("LANG_ID"));
+        entries.push_back(value->text);
+    }
+    CHECK(entries == std::vector<std::string>{"label 0", "label 1", "label 2"});
+}
+
+TEST_CASE("EAF without media links nothing") {
+    const Document d = xml_reader::parse(mocapseg::to_eaf(three_segments(), "", "2024-01-02T03:04:05Z"));
+    CHECK(d.named("MEDIA_DESCRIPTOR").empty());
+    CHECK(d.named("ALIGNABLE_ANNOTATION").size() == 3);
 }
 
 TEST_CASE("EAF time slots ascend and each segment is one annotation at its times") {
@@ -223,9 +239,7 @@ TEST_CASE("mocapseg-cli --format eaf and --format labels") {
     REQUIRE(eaf.status == 0);
     const Document d = xml_reader::parse(eaf.out);
     CHECK(d.named("ALIGNABLE_ANNOTATION").size() == segments);
-    const std::string url = d.named("MEDIA_DESCRIPTOR").at(0)->attribute("MEDIA_URL");
-    CHECK(url.rfind("file:///", 0) == 0);
-    CHECK(url.substr(url.size() - 11) == "/sample.amc");
+    CHECK(d.named("MEDIA_DESCRIPTOR").empty());   // the motion file is no media ELAN can play
 
     const cli_run::Run video = cli_run::cli("--format eaf --media take.mp4 " + sample);
     REQUIRE(video.status == 0);

@@ -191,6 +191,16 @@ TEST_CASE("report is well-formed, self-contained SVG with one bar per label run"
 
     CHECK(svg.with_classes("rect", {"truth-interval"}).empty());
     CHECK(visible_title(svg).find("A ") == std::string::npos);
+
+    // Both axes have a title: time across (shared with the label rows), time down the heat map's rows.
+    std::vector<const Element*> axis_names;
+    for (const Element* t : svg.named("text"))
+        if (t->has_class("axis-name")) axis_names.push_back(t);
+    REQUIRE(axis_names.size() == 2);
+    CHECK(axis_names[0]->text == "time (s)");
+    CHECK(axis_names[0]->attributes.count("transform") == 0);
+    CHECK(axis_names[1]->text == "time (s), rows of the similarity matrix");
+    CHECK(axis_names[1]->attribute("transform").rfind("rotate(-90 ", 0) == 0);
 }
 
 TEST_CASE("report marks every cut where its segment starts") {

@@ -41,7 +41,7 @@ private:
     std::vector<std::string> truth_files_;  // --truth: drawn in the report
     std::string split_folder_;              // --split: one motion file per segment
     bool force_ = false;                    // --force: --split may replace existing files
-    std::string media_;                     // --media: the file an EAF links to (default: the input)
+    std::string media_;                     // --media: the file an EAF links to (default: none)
     std::string input_format_;              // --input-format: of standard input (-)
 };
 

@@ -185,7 +185,7 @@ void SegmentCommand::add_to(CLI::App& app) {
     app.add_option("--input-format", input_format_, "the format of standard input (-)")->check(CLI::IsMember({"amc", "bvh"}));
     app.add_option("--format", format_, "output format (eaf: ELAN annotation document, labels: Audacity label track)")
         ->capture_default_str()->check(CLI::IsMember({"json", "csv", "text", "eaf", "labels"}));
-    app.add_option("--media", media_, "with --format eaf: the media file the document links to (default: the input)")
+    app.add_option("--media", media_, "with --format eaf: the video or audio the document links to (default: none)")
         ->type_name("FILE");
     CLI::Option* report = app.add_option("--report", report_, "also write an SVG report of the (one) input file to FILE")
         ->type_name("FILE");
@@ -272,7 +272,7 @@ int SegmentCommand::run() {
         } else if (format_ == "csv") {
             out += several ? with_input_column(mocapseg::to_csv(s), files_[i], !placed_any) : mocapseg::to_csv(s);
         } else if (format_ == "eaf") {
-            out += mocapseg::to_eaf(s, media_.empty() ? files_[i] : media_);
+            out += mocapseg::to_eaf(s, media_);   // no --media: no media link (a motion file is none)
         } else if (format_ == "labels") {
             out += mocapseg::to_labels(s);
         } else {

@@ -9,6 +9,7 @@
 #include <ctime>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <string>
 
 namespace mocapseg {
@@ -88,7 +89,18 @@ std::string to_eaf(const Segmentation& r, const std::string& media, const std::s
                std::to_string(s.label) + "</ANNOTATION_VALUE>\n            </ALIGNABLE_ANNOTATION>\n        </ANNOTATION>\n";
     }
     out += "    </TIER>\n";
-    out += "    <LINGUISTIC_TYPE GRAPHIC_REFERENCES=\"false\" LINGUISTIC_TYPE_ID=\"default\" TIME_ALIGNABLE=\"true\"/>\n";
+    // The label names as a controlled vocabulary, so ELAN offers them when an annotation is edited.
+    out += "    <LINGUISTIC_TYPE CONTROLLED_VOCABULARY_REF=\"mocapseg-labels\" GRAPHIC_REFERENCES=\"false\" "
+           "LINGUISTIC_TYPE_ID=\"default\" TIME_ALIGNABLE=\"true\"/>\n";
+    out += "    <LANGUAGE LANG_DEF=\"http://cdb.iso.org/lg/CDB-00130975-001\" LANG_ID=\"und\" LANG_LABEL=\"undetermined (und)\"/>\n";
+    out += "    <CONTROLLED_VOCABULARY CV_ID=\"mocapseg-labels\">\n"
+           "        <DESCRIPTION LANG_REF=\"und\">mocapseg cluster labels: equal labels, the same kind of motion</DESCRIPTION>\n";
+    std::set<int> labels;
+    for (const Segment& s : r.segments) labels.insert(s.label);
+    for (const int label : labels)
+        out += "        <CV_ENTRY_ML CVE_ID=\"label" + std::to_string(label) + "\">\n            <CVE_VALUE LANG_REF=\"und\">label " +
+               std::to_string(label) + "</CVE_VALUE>\n        </CV_ENTRY_ML>\n";
+    out += "    </CONTROLLED_VOCABULARY>\n";
     out += "</ANNOTATION_DOCUMENT>\n";
     return out;
 }

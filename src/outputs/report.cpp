@@ -214,6 +214,11 @@ void draw_time_axis(Svg& svg, const Timeline& timeline, double y, bool with_heat
         }
     }
     svg.label("axis-name", margin_left + plot_width / 2, y + 33, "time (s)", "middle");
+    if (with_heat_map) {   // the heat map's rows are clips too, on the same scale, read downwards
+        const double x = margin_left - 52, mid = heat_top + plot_width / 2;
+        svg.text += "<text class=\"axis-name\" x=\"" + px(x) + "\" y=\"" + px(mid) + "\" text-anchor=\"middle\" transform=\"rotate(-90 " +
+                    px(x) + " " + px(mid) + ")\">time (s), rows of the similarity matrix</text>\n";
+    }
 }
 
 // Returns the height used.

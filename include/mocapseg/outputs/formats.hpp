@@ -24,7 +24,8 @@ std::string to_csv(const Segmentation& segmentation);
 std::string to_text(const Segmentation& segmentation, const std::string& input);
 
 /// An ELAN annotation document (EAF 3.0): one tier "mocapseg" with one annotation "label N" per
-/// segment, times in milliseconds, linked to `media` (the motion file, or a video recorded with it).
+/// segment, times in milliseconds, the label names as its controlled vocabulary, linked to `media`
+/// (a video or audio recorded with the motion; empty: no media link).
 /// `date` is the document's ISO 8601 DATE; empty: the current UTC time.
 std::string to_eaf(const Segmentation& segmentation, const std::string& media, const std::string& date = "");
 
