@@ -14,7 +14,7 @@ struct Choice {
     mocapseg::Options options;
 };
 
-Choice choose(std::uint8_t format_byte, std::uint8_t options_byte) {
+Choice choose(std::uint8_t format_byte, std::uint8_t options_byte, bool paper) {
     Choice c;
     c.bvh = (format_byte & 1) != 0;
     mocapseg::Options& o = c.options;
@@ -26,6 +26,13 @@ Choice choose(std::uint8_t format_byte, std::uint8_t options_byte) {
     o.filters.mode_window = 1 + 2 * ((options_byte >> 4) & 3);            // 1, 3, 5, 7
     o.filters.median_window = 3 + 2 * ((options_byte >> 6) & 1);          // 3, 5
     o.kmeans.restarts = 1 + ((options_byte >> 7) & 1);                   // 1, 2
+    // The kernel method with the same lengths in seconds at 120 fps (short, so that small inputs cut).
+    o.method = paper ? mocapseg::Method::paper : mocapseg::Method::kernel;
+    o.kernel.clip_duration = o.clips.length / 120.0;
+    o.change_points.min_segment = o.filters.min_segment * o.kernel.clip_duration;
+    o.change_points.max_segment = 4 * o.filters.mode_window * o.kernel.clip_duration;
+    o.change_points.penalty = 0.05 * o.graph.sigma;
+    o.score.window = o.filters.min_segment * o.kernel.clip_duration;
     return c;
 }
 
@@ -33,7 +40,7 @@ Choice choose(std::uint8_t format_byte, std::uint8_t options_byte) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     if (size < 2) return 0;
-    const Choice choice = choose(data[0], data[1]);
+    const Choice choice = choose(data[0], data[1], (size & 1) != 0);   // odd sizes: the paper's method
     const std::string path = fuzz::named_file(choice.bvh ? ".bvh" : ".amc", data + 2, size - 2);
     mocapseg::InputOptions input;
     input.skeleton = MOCAPSEG_SAMPLE_ASF;

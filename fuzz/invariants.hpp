@@ -87,7 +87,19 @@ inline std::string labels_violation(const std::vector<int>& labels, Eigen::Index
     return "";
 }
 
+/// Frames per clip of the run: k for the paper's method, the clip duration at the frame rate for the kernel method.
+inline int clip_length(const mocapseg::Options& o, double fps) {
+    return o.method == mocapseg::Method::paper ? o.clips.length : mocapseg::kernel_clips(o, fps).clip_length;
+}
+
+/// Labels are below this: m clusters for the paper's method, one per segment for the kernel method.
+inline int label_limit(const Traced& r, const mocapseg::Options& o) {
+    return o.method == mocapseg::Method::paper ? o.kmeans.clusters : static_cast<int>(r.segments.size());
+}
+
 inline std::string segments_violation(const Traced& r, const mocapseg::Options& o) {
+    const int k = clip_length(o, r.fps);
+    const bool paper = o.method == mocapseg::Method::paper;
     const std::vector<mocapseg::Segment>& segments = r.segments;
     if (segments.empty()) return "no segments";
     if (segments.front().start_frame != 1) return "the first segment does not start at frame 1";
@@ -98,24 +110,25 @@ inline std::string segments_violation(const Traced& r, const mocapseg::Options& 
         if (g.start_frame > g.end_frame) return at + "starts after it ends";
         if (s > 0 && g.start_frame != segments[s - 1].end_frame + 1) return at + "does not start right after the previous one";
         if (s > 0 && g.label == segments[s - 1].label) return at + "has the label of the previous one";
-        if ((g.start_frame - 1) % o.clips.length != 0) return at + "does not start on a clip boundary";
-        if (g.label < 0 || g.label >= o.kmeans.clusters) return at + "label outside [0, m)";
+        if ((g.start_frame - 1) % k != 0) return at + "does not start on a clip boundary";
+        if (g.label < 0 || g.label >= label_limit(r, o)) return at + "label outside [0, m)";
+        if (!paper && g.label != static_cast<int>(s)) return at + "label is not the segment's number";
         if (!std::isfinite(g.start_s) || !std::isfinite(g.end_s)) return at + "times are not finite";
         if (g.start_s != static_cast<double>(g.start_frame - 1) / r.fps || g.end_s != static_cast<double>(g.end_frame) / r.fps)
             return at + "times do not match its frames";
-        const Eigen::Index first_clip = (g.start_frame - 1) / o.clips.length;
-        for (long f = g.start_frame; f <= g.end_frame; f += o.clips.length)
-            if (r.labels_final[static_cast<std::size_t>(first_clip + (f - g.start_frame) / o.clips.length)] != g.label)
+        const Eigen::Index first_clip = (g.start_frame - 1) / k;
+        for (long f = g.start_frame; f <= g.end_frame; f += k)
+            if (r.labels_final[static_cast<std::size_t>(first_clip + (f - g.start_frame) / k)] != g.label)
                 return at + "label differs from labels_final";
     }
     // Merging stops only when no segment is short or one segment is left.
-    if (segments.size() > 1)
+    if (paper && segments.size() > 1)
         for (const mocapseg::LabelRun& run : mocapseg::label_runs(r.labels_final))
             if (run.size < o.filters.min_segment) return "a segment shorter than min_segment survived the merge";
     return "";
 }
 
-inline std::string cuts_violation(const Traced& r) {
+inline std::string cuts_violation(const Traced& r, const mocapseg::Options& o) {
     if (r.cuts.size() + 1 != r.segments.size()) return "cuts and segments disagree in number";
     for (std::size_t c = 0; c < r.cuts.size(); ++c) {
         const mocapseg::Cut& cut = r.cuts[c];
@@ -124,6 +137,9 @@ inline std::string cuts_violation(const Traced& r) {
         if (c > 0 && cut.frame <= r.cuts[c - 1].frame) return "cuts not strictly increasing";
         if (!std::isfinite(cut.time_s) || cut.time_s != static_cast<double>(cut.frame - 1) / r.fps)
             return "cut " + std::to_string(c) + " time does not match its frame";
+        if (o.method == mocapseg::Method::paper ? !std::isnan(cut.score)
+                                                : !(cut.score >= o.score.floor && cut.score <= 2.0))
+            return "cut " + std::to_string(c) + " score " + std::to_string(cut.score) + " is not the method's (NaN, or floor..2)";
     }
     return "";
 }
@@ -144,12 +160,13 @@ inline std::string band_violation(const mocapseg::SimilarityBand& band, Eigen::I
 inline std::string result_violation(const Traced& r, const mocapseg::Options& o) {
     if (r.frames < 1) return "no frames";
     if (!(r.fps > 0.0) || !std::isfinite(r.fps)) return "fps is not a positive number";
-    if (r.clips != (r.frames + o.clips.length - 1) / o.clips.length) return "clip count is not ceil(frames / k)";
+    const int k = clip_length(o, r.fps);
+    if (r.clips != (r.frames + k - 1) / k) return "clip count is not ceil(frames / k)";
     for (const auto& [labels, which] : {std::make_pair(&r.labels_clustered, "labels_clustered"),
                                         std::make_pair(&r.labels_median, "labels_median"),
                                         std::make_pair(&r.labels_mode, "labels_mode"),
                                         std::make_pair(&r.labels_final, "labels_final")}) {
-        const std::string problem = labels_violation(*labels, r.clips, o.kmeans.clusters, which);
+        const std::string problem = labels_violation(*labels, r.clips, label_limit(r, o), which);
         if (!problem.empty()) return problem;
     }
     int next_new = 0;  // k-means labels are numbered in order of first appearance
@@ -157,7 +174,7 @@ inline std::string result_violation(const Traced& r, const mocapseg::Options& o)
         if (label > next_new) return "labels_clustered not numbered in order of first appearance";
         if (label == next_new) ++next_new;
     }
-    for (const std::string& problem : {segments_violation(r, o), cuts_violation(r), band_violation(r.band, r.clips)})
+    for (const std::string& problem : {segments_violation(r, o), cuts_violation(r, o), band_violation(r.band, r.clips)})
         if (!problem.empty()) return problem;
     return "";
 }

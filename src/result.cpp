@@ -6,7 +6,7 @@ namespace mocapseg {
 
 const char* stage_key(Stage stage) {
     static constexpr const char* keys[stage_count] = {"read",  "features", "clip_pca", "graph",
-                                                      "embedding", "kmeans", "filters"};
+                                                      "embedding", "kmeans", "filters", "change_points"};
     return keys[static_cast<std::size_t>(stage)];
 }
 

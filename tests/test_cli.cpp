@@ -24,20 +24,43 @@ fs::path scratch(const std::string& name) { return cli_run::scratch("cli") / nam
 }  // namespace
 
 TEST_CASE("the documented command prints a JSON result") {
-    const Run r = cli("--k 15 --m 10 " + sample());
+    const Run r = cli("--method paper --k 15 --m 10 " + sample());
     REQUIRE(r.status == 0);
     CHECK(r.err.empty());
     const auto j = nlohmann::json::parse(r.out);
     CHECK(j.at("frames") == 3600);
     CHECK(j.at("fps") == 120.0);
     CHECK(j.at("clips") == 240);
+    CHECK(j.at("parameters").at("method") == "paper");
     CHECK(j.at("parameters").at("k") == 15);
     CHECK(j.at("parameters").at("m") == 10);
+    for (const auto& cut : j.at("cuts")) CHECK_FALSE(cut.contains("score"));   // the paper's method gives none
     REQUIRE(j.at("segments").size() == j.at("cuts").size() + 1);
     CHECK(j.at("segments").front().at("start_frame") == 1);
     CHECK(j.at("segments").back().at("end_frame") == 3600);
     CHECK_FALSE(j.contains("timing_ms"));
     CHECK(nlohmann::json::parse(cli("--timing " + sample()).out).contains("timing_ms"));
+}
+
+TEST_CASE("the default method is the kernel method: parameters in seconds, a score per cut") {
+    const Run r = cli(sample());
+    REQUIRE(r.status == 0);
+    const auto j = nlohmann::json::parse(r.out);
+    CHECK(j.at("parameters").at("method") == "kernel");
+    CHECK(j.at("parameters").at("clip_duration_s") == 0.125);
+    CHECK(j.at("parameters").at("penalty_s") == 1.25);
+    CHECK_FALSE(j.at("parameters").contains("m"));
+    CHECK(j.at("clips") == 240);   // 0.125 s at 120 fps: 15 frames
+    REQUIRE_FALSE(j.at("cuts").empty());
+    for (const auto& cut : j.at("cuts")) {
+        CHECK(cut.at("score").get<double>() >= 0.3);
+        CHECK(cut.at("score").get<double>() <= 2.0);
+    }
+    // At 30 fps a clip is 4 frames: the same 0.125 s (rounded to whole frames).
+    CHECK(nlohmann::json::parse(cli("--fps 30 " + sample()).out).at("clips") == 900);
+    const Run bad = cli("--method spectral " + sample());
+    CHECK(bad.status == 2);
+    CHECK(bad.err.find("--method") != std::string::npos);
 }
 
 TEST_CASE("csv and text formats") {
@@ -68,7 +91,7 @@ TEST_CASE("input errors exit 1 with one line naming the file") {
     CHECK(missing.err.find("/nonexistent/take_01.amc") != std::string::npos);
     CHECK(missing.out.empty());
 
-    const Run too_many = cli("--m 500 " + sample());
+    const Run too_many = cli("--method paper --m 500 " + sample());
     CHECK(too_many.status == 1);
     CHECK(too_many.err.find("sample.amc") != std::string::npos);
     CHECK(too_many.err.find("clusters m = 500") != std::string::npos);
@@ -105,7 +128,7 @@ TEST_CASE("an output file gets the whole result, or nothing") {
 
     const fs::path failed = scratch("failed.json");
     fs::remove(failed);
-    CHECK(cli("-o '" + failed.string() + "' --m 500 " + sample()).status == 1);
+    CHECK(cli("-o '" + failed.string() + "' --method paper --m 500 " + sample()).status == 1);
     CHECK_FALSE(fs::exists(failed));
 }
 

@@ -95,8 +95,26 @@ mocapseg::Options random_options(Random& random) {
     o.filters.min_segment = random.between(1, 10);
     o.kmeans.restarts = random.between(1, 3);
     o.kmeans.seed = random.next();
+    // Half the runs use the kernel method, with the same clip length and random durations in seconds.
+    if (random.between(0, 1) == 1) {
+        o.method = mocapseg::Method::kernel;
+        o.kernel.clip_duration = o.clips.length / 120.0;
+        o.kernel.pose_window = random.uniform(0.0, 3.0);
+        o.kernel.pose_weight = random.uniform(0.0, 5.0);
+        o.change_points.penalty = random.uniform(0.01, 3.0);
+        o.change_points.min_segment = random.uniform(0.01, 2.0);
+        o.change_points.max_segment = random.uniform(0.01, 10.0);
+        o.placement.window = random.uniform(0.0, 2.0);
+        o.placement.guard = random.uniform(0.0, 1.0);
+        o.score.window = random.uniform(0.01, 3.0);
+        o.score.floor = random.uniform(0.0, 0.5);
+    } else {
+        o.method = mocapseg::Method::paper;
+    }
     return o;
 }
+
+int frames_per_clip(const mocapseg::Options& o) { return invariants::clip_length(o, 120.0); }
 
 // The frame counts that sit on the edges of the clip arithmetic for clip length k, and a random one.
 std::vector<long> awkward_lengths(Random& random, int k) {
@@ -116,8 +134,8 @@ std::vector<double> band_entries(const mocapseg::SimilarityBand& band) {
 // for too few clips / more clusters than clips. Returns whether a result came out.
 bool segments_validly(const Eigen::MatrixXd& features, const mocapseg::Options& options) {
     const long frames = static_cast<long>(features.rows());
-    const long clips = clips_of(frames, options.clips.length);
-    INFO("frames " << frames << ", k " << options.clips.length << ", m " << options.kmeans.clusters << ", K "
+    const long clips = clips_of(frames, frames_per_clip(options));
+    INFO(mocapseg::method_name(options.method) << " method, frames " << frames << ", k " << frames_per_clip(options) << ", m " << options.kmeans.clusters << ", K "
                    << options.graph.neighbours << ", sigma " << options.graph.sigma << ", min_segment " << options.filters.min_segment);
     if (clips < 2) {
         REQUIRE_THROWS_AS(mocapseg::segment(features, 120.0, options), mocapseg::Error);
@@ -126,7 +144,7 @@ bool segments_validly(const Eigen::MatrixXd& features, const mocapseg::Options& 
                                             std::to_string(clips) + " clip(s)"));
         return false;
     }
-    if (options.kmeans.clusters > clips) {
+    if (options.method == mocapseg::Method::paper && options.kmeans.clusters > clips) {
         REQUIRE_THROWS_AS(mocapseg::segment(features, 120.0, options), mocapseg::Error);
         REQUIRE_THROWS_WITH(mocapseg::segment(features, 120.0, options),
                             Catch::Contains("clusters m = " + std::to_string(options.kmeans.clusters) +
@@ -150,7 +168,7 @@ TEST_CASE("random motions of awkward lengths give a valid result or the document
     int errors = 0;
     for (int trial = 0; trial < 40; ++trial) {
         const mocapseg::Options options = random_options(random);
-        for (const long frames : awkward_lengths(random, options.clips.length)) {
+        for (const long frames : awkward_lengths(random, frames_per_clip(options))) {
             const Eigen::MatrixXd features = features_of(motion_angles(random, frames, 30.0));
             (segments_validly(features, options) ? results : errors) += 1;
         }
@@ -162,6 +180,7 @@ TEST_CASE("random motions of awkward lengths give a valid result or the document
 
 TEST_CASE("the edges of the clip arithmetic, by hand") {
     mocapseg::Options options;
+    options.method = mocapseg::Method::paper;
     options.clips.length = 15;
     options.kmeans.clusters = 2;
     options.filters.min_segment = 1;
@@ -199,7 +218,7 @@ TEST_CASE("held poses: a motion that never moves, or moves between still poses")
     for (int trial = 0; trial < 6; ++trial) {
         mocapseg::Options options = random_options(random);
         options.kmeans.clusters = std::min(options.kmeans.clusters, 3);
-        const long frames = random.between(4 * options.clips.length, 30 * options.clips.length);
+        const long frames = random.between(4 * frames_per_clip(options), 30 * frames_per_clip(options));
         Eigen::MatrixXd angles = motion_angles(random, frames, 30.0);
         const long still_until = trial % 2 == 0 ? frames : frames / 2;  // all still, or the first half
         for (long f = 1; f < still_until; ++f) angles.row(f) = angles.row(0);
@@ -234,7 +253,7 @@ TEST_CASE("huge angles (1e6 degrees and beyond) give unit quaternions and valid 
     Random random(1000000);
     for (int trial = 0; trial < 6; ++trial) {
         mocapseg::Options options = random_options(random);
-        const long frames = random.between(3 * options.clips.length, 30 * options.clips.length);
+        const long frames = random.between(3 * frames_per_clip(options), 30 * frames_per_clip(options));
         segments_validly(features_of(motion_angles(random, frames, 1e6)), options);
     }
 }
@@ -262,16 +281,16 @@ TEST_CASE("streaming and in-memory segmentation agree, and every run is the same
     for (int trial = 0; trial < 4; ++trial) {
         mocapseg::Options options = random_options(random);
         options.kmeans.clusters = std::min(options.kmeans.clusters, 4);
-        const long frames = random.between(8 * options.clips.length, 40 * options.clips.length);
+        const long frames = random.between(8 * frames_per_clip(options), 40 * frames_per_clip(options));
         const Eigen::MatrixXd features = features_of(motion_angles(random, frames, 30.0));
         const invariants::Traced whole = invariants::traced_segment(features, 120.0, options);
         mocapseg::Trace trace;
-        mocapseg::Segmenter streaming(options, static_cast<int>(features.cols()), &trace);
+        mocapseg::Segmenter streaming(options, static_cast<int>(features.cols()), 120.0, &trace);
         for (Eigen::Index f = 0; f < features.rows(); ++f) {
             const Eigen::VectorXd row = features.row(f).transpose();
             streaming.push(row.data());
         }
-        mocapseg::Segmentation segmentation = streaming.finish(120.0);
+        mocapseg::Segmentation segmentation = streaming.finish();
         const invariants::Traced streamed = invariants::traced(std::move(segmentation), trace);
         CHECK(streamed.labels_clustered == whole.labels_clustered);
         CHECK(streamed.labels_final == whole.labels_final);
@@ -325,10 +344,15 @@ TEST_CASE("files with huge angles and held poses go through the readers to a val
             for (Eigen::Index f = 1; f < angles.rows(); ++f) angles.row(f) = angles.row(0);
         const fs::path path = folder / (scale > 0 ? "huge.amc" : "still.amc");
         std::ofstream(path, std::ios::binary) << amc_text(angles);
-        INFO(path.string());
-        const invariants::Traced r = invariants::traced_segment_file(path.string(), options, input);
-        CHECK(r.frames == 200);
-        CHECK(invariants::result_violation(r, options).empty());
+        for (const mocapseg::Method method : {mocapseg::Method::paper, mocapseg::Method::kernel}) {
+            options.method = method;
+            INFO(path.string() << ", " << mocapseg::method_name(method) << " method");
+            const invariants::Traced r = invariants::traced_segment_file(path.string(), options, input);
+            CHECK(r.frames == 200);
+            CHECK(invariants::result_violation(r, options).empty());
+            // Without change the kernel method makes one segment.
+            if (method == mocapseg::Method::kernel && scale == 0.0) CHECK(r.cuts.empty());
+        }
     }
     // One frame is a recording too short to segment, and the error names the file.
     const fs::path one = folder / "one.amc";

@@ -8,6 +8,8 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
+#include <vector>
 
 namespace {
 
@@ -22,8 +24,10 @@ Eigen::MatrixXd two_behaviours(int frames, int change) {
     return x;
 }
 
+// The paper's method with few clusters (most tests here are about its stages' order).
 mocapseg::Options small_options() {
     mocapseg::Options o;
+    o.method = mocapseg::Method::paper;
     o.kmeans.clusters = 2;
     o.filters.min_segment = 5;
     return o;
@@ -60,23 +64,29 @@ TEST_CASE("the last clip is shorter and the segments cover every frame exactly o
 
 TEST_CASE("the same input and options give the same result") {
     const Eigen::MatrixXd x = two_behaviours(3000, 1300);
-    mocapseg::Options o;
-    o.kmeans.clusters = 4;
-    const invariants::Traced a = invariants::traced_segment(x, 120.0, o);
-    const invariants::Traced b = invariants::traced_segment(x, 120.0, o);
-    CHECK(a.labels_clustered == b.labels_clustered);
-    CHECK(a.labels_final == b.labels_final);
-    REQUIRE(a.cuts.size() == b.cuts.size());
-    for (std::size_t i = 0; i < a.cuts.size(); ++i) CHECK(a.cuts[i].frame == b.cuts[i].frame);
+    for (const mocapseg::Method method : {mocapseg::Method::paper, mocapseg::Method::kernel}) {
+        mocapseg::Options o;
+        o.method = method;
+        o.kmeans.clusters = 4;
+        const invariants::Traced a = invariants::traced_segment(x, 120.0, o);
+        const invariants::Traced b = invariants::traced_segment(x, 120.0, o);
+        CHECK(a.labels_clustered == b.labels_clustered);
+        CHECK(a.labels_final == b.labels_final);
+        REQUIRE(a.cuts.size() == b.cuts.size());
+        for (std::size_t i = 0; i < a.cuts.size(); ++i) {
+            CHECK(a.cuts[i].frame == b.cuts[i].frame);
+            CHECK((a.cuts[i].score == b.cuts[i].score || (std::isnan(a.cuts[i].score) && std::isnan(b.cuts[i].score))));
+        }
+    }
 }
 
 TEST_CASE("the streaming segmenter equals the matrix entry point") {
     const Eigen::MatrixXd x = two_behaviours(900, 450);
     mocapseg::Trace trace;
-    mocapseg::Segmenter s(small_options(), 8, &trace);
+    mocapseg::Segmenter s(small_options(), 8, 120.0, &trace);
     const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows = x;
     for (Eigen::Index f = 0; f < rows.rows(); ++f) s.push(rows.row(f).data());
-    mocapseg::Segmentation segmentation = s.finish(120.0);
+    mocapseg::Segmentation segmentation = s.finish();
     const invariants::Traced streamed = invariants::traced(std::move(segmentation), trace);
     const invariants::Traced whole = invariants::traced_segment(x, 120.0, small_options());
     CHECK(streamed.labels_final == whole.labels_final);
@@ -129,7 +139,97 @@ TEST_CASE("option validation names the option") {
 
 TEST_CASE("segment_file names the file in pipeline errors") {
     mocapseg::Options o;
+    o.method = mocapseg::Method::paper;
     o.kmeans.clusters = 1000;  // the sample has 240 clips
     REQUIRE_THROWS_WITH(mocapseg::segment_file(test_support::sample_data("sample.amc"), o),
                         Catch::Contains("sample.amc") && Catch::Contains("clusters m = 1000"));
+}
+
+namespace {
+
+// A recording in 14 unit quaternions per frame (the feature layout): behaviour b moves a joint set of
+// its own about a pose of its own, so that both the kind of movement and the pose change at a cut.
+Eigen::MatrixXd quaternion_behaviours(const std::vector<long>& lengths, double fps) {
+    long frames = 0;
+    for (const long n : lengths) frames += n;
+    Eigen::MatrixXd x(frames, 56);
+    long f = 0;
+    for (std::size_t b = 0; b < lengths.size(); ++b)
+        for (long i = 0; i < lengths[b]; ++i, ++f) {
+            const double t = static_cast<double>(f) / fps;
+            for (int j = 0; j < 14; ++j) {
+                const bool moving = static_cast<int>(j % 4) == static_cast<int>(b % 4);
+                const double angle = 0.4 * static_cast<double>(b % 3) + (moving ? 0.6 * std::sin(2.0 * 3.14159 * 1.3 * t + j) : 0.0);
+                x.block<1, 4>(f, 4 * j) << std::cos(angle / 2), std::sin(angle / 2) * (j % 2 ? 0.6 : 0.8), 0.0,
+                    std::sin(angle / 2) * (j % 2 ? 0.8 : 0.6);
+            }
+        }
+    return x;
+}
+
+}  // namespace
+
+TEST_CASE("kernel method: each change is cut once, near it, with a score above the floor") {
+    const mocapseg::Options o;   // the defaults: the kernel method
+    REQUIRE(o.method == mocapseg::Method::kernel);
+    const invariants::Traced r = invariants::traced_segment(quaternion_behaviours({900, 720, 1080}, 120.0), 120.0, o);
+    REQUIRE(invariants::result_violation(r, o).empty());
+    REQUIRE(r.cuts.size() == 2);
+    // Changes after frames 900 and 1620; cuts land on clip boundaries (15 frames) within 0.25 s.
+    CHECK(std::abs(r.cuts[0].frame - 901) <= 30);
+    CHECK(std::abs(r.cuts[1].frame - 1621) <= 30);
+    for (const mocapseg::Cut& cut : r.cuts) {
+        CHECK(cut.score >= o.score.floor);
+        CHECK(cut.score <= 2.0);
+    }
+    CHECK(r.segments[0].label == 0);
+    CHECK(r.segments[2].label == 2);
+}
+
+TEST_CASE("kernel method: a recording without change is one segment") {
+    const mocapseg::Options o;
+    SECTION("10,000 identical frames") {
+        const Eigen::MatrixXd held = quaternion_behaviours({1}, 120.0).replicate(10000, 1);
+        const invariants::Traced r = invariants::traced_segment(held, 120.0, o);
+        CHECK(r.cuts.empty());
+        CHECK(r.segments.size() == 1);
+    }
+    SECTION("all zeros") {
+        const invariants::Traced r = invariants::traced_segment(Eigen::MatrixXd::Zero(10000, 56), 120.0, o);
+        CHECK(r.cuts.empty());
+    }
+    SECTION("pure noise (independent random unit quaternions per frame), eight times") {
+        // The search does cut noise now and then, where chance lines up; those cuts score 0.05 to
+        // 0.16, below the floor (0.3), while the development recordings' weakest true cut scores 0.64.
+        for (int seed = 1; seed <= 8; ++seed) {
+            std::mt19937_64 random(static_cast<std::uint64_t>(seed));
+            std::normal_distribution<double> normal;
+            Eigen::MatrixXd noise(10000, 56);
+            for (Eigen::Index f = 0; f < noise.rows(); ++f)
+                for (int j = 0; j < 14; ++j) {
+                    const Eigen::Vector4d q(normal(random), normal(random), normal(random), normal(random));
+                    noise.block<1, 4>(f, 4 * j) = q.normalized().transpose();
+                }
+            const invariants::Traced r = invariants::traced_segment(noise, 120.0, o);
+            INFO("seed " << seed);
+            CHECK(r.cuts.empty());
+        }
+    }
+    SECTION("one behaviour held for 60 s, longer than the longest segment the search sees whole (20 s)") {
+        const invariants::Traced r = invariants::traced_segment(quaternion_behaviours({7200}, 120.0), 120.0, o);
+        CHECK(r.cuts.empty());
+    }
+}
+
+TEST_CASE("kernel method: durations follow the frame rate") {
+    // The same motion at 120 fps and sampled every 4th frame at 30 fps: clips of 15 and 4 frames.
+    const Eigen::MatrixXd x120 = quaternion_behaviours({900, 720, 1080}, 120.0);
+    Eigen::MatrixXd x30(x120.rows() / 4, 56);
+    for (Eigen::Index f = 0; f < x30.rows(); ++f) x30.row(f) = x120.row(4 * f);
+    const mocapseg::Options o;
+    const invariants::Traced a = invariants::traced_segment(x120, 120.0, o);
+    const invariants::Traced b = invariants::traced_segment(x30, 30.0, o);
+    CHECK(b.clips == (b.frames + 3) / 4);
+    REQUIRE(a.cuts.size() == b.cuts.size());
+    for (std::size_t c = 0; c < a.cuts.size(); ++c) CHECK(std::abs(a.cuts[c].time_s - b.cuts[c].time_s) <= 0.25);
 }

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <atomic>
 #include <iostream>
+#include <map>
 #include <mutex>
 #include <optional>
 #include <sstream>
@@ -19,6 +20,10 @@
 namespace cli {
 
 void add_pipeline_options(CLI::App& app, mocapseg::Options& o, mocapseg::InputOptions& input) {
+    const std::map<std::string, mocapseg::Method> methods{{"kernel", mocapseg::Method::kernel}, {"paper", mocapseg::Method::paper}};
+    app.add_option("--method", o.method,
+                   "kernel: kernel change points, durations in seconds (default); paper: Hu et al. exactly as published")
+        ->transform(CLI::CheckedTransformer(methods))->default_str(mocapseg::method_name(o.method));
     // One flag per field of the options' one list; validate() checks the values (exit 2 if one cannot work).
     mocapseg::Options::fields(o, [&app](auto& value, const mocapseg::OptionField& field) {
         const std::string rule = *field.rule ? std::string(" (") + field.rule + ")" : "";

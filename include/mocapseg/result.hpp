@@ -9,6 +9,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <variant>
 #include <vector>
@@ -18,6 +19,10 @@ namespace mocapseg {
 struct Cut {
     long frame = 0;        // 1-based first frame of the new segment
     double time_s = 0.0;   // (frame - 1) / fps
+    // How different the two sides are: the kernel's MMD^2 between up to 2 s either side, 0 (alike)
+    // to 2 (nothing in common); cuts below the floor (0.3) are not made. NaN where the method gives
+    // no score (--method paper).
+    double score = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct Segment {
@@ -25,7 +30,8 @@ struct Segment {
     long end_frame = 0;    // 1-based, inclusive
     double start_s = 0.0;  // (start_frame - 1) / fps
     double end_s = 0.0;    // end_frame / fps
-    int label = 0;         // cluster label from k-means (0..m-1); equal labels: the same kind of motion
+    int label = 0;         // paper method: k-means cluster (0..m-1), equal labels the same kind of motion;
+                           // kernel method: the segment's number (0, 1, ...), segments are not grouped
 };
 
 /// One segmented recording: `segments` cover frames 1..frames contiguously, and each cut is the
@@ -41,14 +47,18 @@ struct Segmentation {
 /// One setting that produced a segmentation, as outputs print it: "k" = 15, "sigma" = 50.0.
 struct Parameter {
     std::string key;
-    std::variant<long long, unsigned long long, double> value;
+    std::variant<long long, unsigned long long, double, std::string> value;
 };
 
 /// The timed stages of the pipeline, in the order they run.
-enum class Stage { read, features, clip_pca, graph, embedding, kmeans, filters };
-constexpr std::size_t stage_count = 7;
+/// (The kernel method times its kernel as "graph" and its search, placement and scores as
+/// "change_points"; the paper's method leaves "change_points" at 0, the kernel method "embedding",
+/// "kmeans" and "filters".)
+enum class Stage { read, features, clip_pca, graph, embedding, kmeans, filters, change_points };
+constexpr std::size_t stage_count = 8;
 
-/// The stage's key in outputs: "read", "features", "clip_pca", "graph", "embedding", "kmeans", "filters".
+/// The stage's key in outputs: "read", "features", "clip_pca", "graph", "embedding", "kmeans", "filters",
+/// "change_points".
 const char* stage_key(Stage stage);
 
 /// Wall time of each stage, in milliseconds.
@@ -62,6 +72,6 @@ struct StageTimes {
 
 /// Every stage, in order, for loops over StageTimes.
 constexpr std::array<Stage, stage_count> all_stages = {Stage::read,      Stage::features, Stage::clip_pca, Stage::graph,
-                                                       Stage::embedding, Stage::kmeans,   Stage::filters};
+                                                       Stage::embedding, Stage::kmeans,   Stage::filters,  Stage::change_points};
 
 }  // namespace mocapseg

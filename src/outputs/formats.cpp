@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <sstream>
 #include <variant>
 
@@ -22,7 +23,11 @@ std::string to_json(const Segmentation& r, const std::vector<Parameter>& paramet
     j["parameters"] = nlohmann::ordered_json::object();
     for (const Parameter& p : parameters) std::visit([&](auto value) { j["parameters"][p.key] = value; }, p.value);
     j["cuts"] = nlohmann::ordered_json::array();
-    for (const Cut& c : r.cuts) j["cuts"].push_back({{"frame", c.frame}, {"time_s", c.time_s}});
+    for (const Cut& c : r.cuts) {
+        nlohmann::ordered_json cut = {{"frame", c.frame}, {"time_s", c.time_s}};
+        if (!std::isnan(c.score)) cut["score"] = c.score;   // the paper's method gives none
+        j["cuts"].push_back(cut);
+    }
     j["segments"] = nlohmann::ordered_json::array();
     for (const Segment& s : r.segments)
         j["segments"].push_back({{"start_frame", s.start_frame},

@@ -256,7 +256,9 @@ std::string parameter_text(const std::vector<Parameter>& parameters) {
         text += p.key + " ";
         std::visit(
             [&text](auto value) {
-                if constexpr (std::is_floating_point_v<decltype(value)>) text += shortest(value);
+                using T = decltype(value);
+                if constexpr (std::is_same_v<T, std::string>) text += value;
+                else if constexpr (std::is_floating_point_v<T>) text += shortest(value);
                 else text += std::to_string(value);
             },
             p.value);

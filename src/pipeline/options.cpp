@@ -1,14 +1,60 @@
 #include "mocapseg/pipeline/options.hpp"
 
+#include "mocapseg/detail/format.hpp"
+
+#include <algorithm>
+#include <cmath>
 #include <type_traits>
 
 namespace mocapseg {
 
+const char* method_name(Method method) { return method == Method::paper ? "paper" : "kernel"; }
+
+Method method_from_name(const std::string& name) {
+    if (name == "kernel") return Method::kernel;
+    if (name == "paper") return Method::paper;
+    throw OptionError("invalid options: method must be kernel or paper, got '" + name + "'");
+}
+
+namespace {
+
+int clips_of(double seconds, double clip_seconds) { return static_cast<int>(std::lround(seconds / clip_seconds)); }
+
+}  // namespace
+
+KernelClips kernel_clips(const Options& options, double fps) {
+    const KernelOptions& k = options.kernel;
+    KernelClips c;
+    // At least 2 frames, so that a clip has a direction of motion for Algorithm 1.
+    const double frames = std::round(k.clip_duration * fps);
+    if (!(frames <= 1e5)) throw OptionError("invalid options: a clip of " + detail::shortest(k.clip_duration) + " s at " +
+                                            detail::shortest(fps) + " fps is longer than 100000 frames");
+    c.clip_length = std::max(2, static_cast<int>(frames));
+    c.clip_seconds = c.clip_length / fps;
+    c.pose_window = std::max(1, clips_of(k.pose_window, c.clip_seconds));
+    const ChangePointOptions& p = options.change_points;
+    // The shortest segment is rounded up: "at least 1 s" must not allow 0.9 s.
+    c.change_points.min_clips = std::max(1L, static_cast<long>(std::ceil(p.min_segment / c.clip_seconds - 1e-9)));
+    c.change_points.max_clips = std::max<Eigen::Index>(2 * c.change_points.min_clips, clips_of(p.max_segment, c.clip_seconds));
+    c.change_points.penalty = p.penalty / c.clip_seconds;
+    c.placement.window = clips_of(options.placement.window, c.clip_seconds);
+    c.placement.guard = clips_of(options.placement.guard, c.clip_seconds);
+    c.score.window = std::max(1, clips_of(options.score.window, c.clip_seconds));
+    c.score.floor = options.score.floor;
+    const Eigen::Index width = std::max<Eigen::Index>(c.change_points.max_clips - 1, 2 * c.score.window - 1);
+    // The band holds clips x width floats: 100000 is far beyond any use (a 3600 s segment at 0.125 s clips is 28800).
+    if (width > 100000)
+        throw OptionError("invalid options: the longest segment (" + detail::shortest(p.max_segment) +
+                          " s) or score window is more than 100000 clips of " + detail::shortest(c.clip_seconds) + " s");
+    c.band_width = static_cast<int>(width);
+    return c;
+}
+
 void validate(const Options& options) { check_fields(options); }
 
 std::vector<Parameter> parameters(const Options& options) {
-    std::vector<Parameter> list;
-    Options::fields(options, [&list](const auto& value, const OptionField& field) {
+    std::vector<Parameter> list{{"method", std::string(method_name(options.method))}};
+    Options::method_fields(options, [&list](const auto& value, const OptionField& field) {
         using T = std::decay_t<decltype(value)>;
         if constexpr (std::is_floating_point_v<T>) list.push_back({field.key, static_cast<double>(value)});
         else if constexpr (std::is_unsigned_v<T>) list.push_back({field.key, static_cast<unsigned long long>(value)});

@@ -7,7 +7,12 @@
 #include "mocapseg/error.hpp"
 #include "mocapseg/stages/filters.hpp"
 #include "mocapseg/stages/kmeans.hpp"
+#include "mocapseg/stages/change_points.hpp"
+#include "mocapseg/stages/clip_kernel.hpp"
+#include "mocapseg/stages/cut_placement.hpp"
+#include "mocapseg/stages/cut_score.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <utility>
@@ -47,13 +52,29 @@ std::vector<Segment> segments_of(const std::vector<int>& clip_labels, long frame
 
 }  // namespace
 
-Segmenter::Segmenter(const Options& options, int dimension, Observer* observer)
-    : options_((validate(options), options)), dimension_(dimension), observer_(observer),
-      clip_(options.clips.length, dimension), band_(band_width(options.graph.sigma), /*compact=*/true) {
+namespace {
+
+double checked_fps(double fps) {
+    if (!(fps > 0.0) || !std::isfinite(fps)) throw Error("frame rate must be positive and finite, got " + shortest(fps));
+    return fps;
+}
+
+}  // namespace
+
+Segmenter::Segmenter(const Options& options, int dimension, double fps, Observer* observer)
+    : options_((validate(options), options)), dimension_(dimension), fps_(checked_fps(fps)),
+      kernel_(kernel_clips(options, fps)),
+      clip_length_(options.method == Method::paper ? options.clips.length : kernel_.clip_length), observer_(observer),
+      means_(options.method == Method::kernel ? dimension : 0), clip_(clip_length_, std::max(dimension, 1)),
+      band_(options.method == Method::paper ? band_width(options.graph.sigma) : kernel_.band_width, /*compact=*/true) {
     if (dimension < 1) throw Error("segmenter: feature dimension must be at least 1");
 }
 
-void Segmenter::reserve(long frames) { band_.reserve(clip_count(std::max(frames, 0L), options_.clips.length)); }
+void Segmenter::reserve(long frames) {
+    const Eigen::Index clips = clip_count(std::max(frames, 0L), clip_length_);
+    band_.reserve(clips);
+    if (options_.method == Method::kernel) means_.reserve(clips);
+}
 
 void Segmenter::push(const double* frame) {
     const Eigen::Map<const Eigen::RowVectorXd> row(frame, dimension_);
@@ -65,7 +86,7 @@ void Segmenter::push(const double* frame) {
     }
     clip_.row(clip_rows_) = row;
     ++frames_;
-    if (++clip_rows_ == options_.clips.length) close_clip();
+    if (++clip_rows_ == clip_length_) close_clip();
 }
 
 void Segmenter::close_clip() {
@@ -73,6 +94,7 @@ void Segmenter::close_clip() {
     {
         StageTimer timer(times_[Stage::clip_pca]);
         basis = clip_pca(clip_.topRows(clip_rows_), options_.pca.variance_kept);
+        if (options_.method == Method::kernel) means_.push(clip_.topRows(clip_rows_));
     }
     StageTimer timer(times_[Stage::graph]);
     band_.push(std::move(basis));
@@ -84,34 +106,38 @@ void Segmenter::add_input_times(double read_ms, double features_ms) {
     times_[Stage::features] += features_ms;
 }
 
-Segmentation Segmenter::finish(double fps) {
-    if (!(fps > 0.0) || !std::isfinite(fps)) throw Error("frame rate must be positive and finite, got " + shortest(fps));
+Segmentation Segmenter::finish() {
     // Times are frame / fps: a tiny rate (a BVH Frame Time of 1e308 s) would make them infinite.
-    if (!std::isfinite(static_cast<double>(frames_) / fps))
-        throw Error("frame rate " + shortest(fps) + " is too small: the times of " + std::to_string(frames_) +
+    if (!std::isfinite(static_cast<double>(frames_) / fps_))
+        throw Error("frame rate " + shortest(fps_) + " is too small: the times of " + std::to_string(frames_) +
                     " frames overflow");
     if (clip_rows_ > 0) close_clip();
     const Eigen::Index clips = band_.clips();
-    const int clip_length = options_.clips.length;
-    const int clusters = options_.kmeans.clusters;
     if (clips < 2)
         throw Error("too few frames to segment: " + std::to_string(frames_) + " frames make " + std::to_string(clips) +
-                    " clip(s) of " + std::to_string(clip_length) + "; at least 2 clips are needed");
+                    " clip(s) of " + std::to_string(clip_length_) + "; at least 2 clips are needed");
+    Observer quiet;
+    Observer& observer = observer_ ? *observer_ : quiet;
+    Segmentation s = options_.method == Method::paper ? finish_paper(observer) : finish_kernel(observer);
+    for (const Stage stage : all_stages) observer.on_stage_time(stage, times_[stage]);
+    return s;
+}
+
+Segmentation Segmenter::finish_paper(Observer& observer) {
+    const Eigen::Index clips = band_.clips();
+    const int clusters = options_.kmeans.clusters;
     if (clusters > clips)
         throw Error("clusters m = " + std::to_string(clusters) + " is larger than the number of clips (" +
                     std::to_string(clips) + "); use a smaller --m or a shorter --k");
-
-    Observer quiet;
-    Observer& observer = observer_ ? *observer_ : quiet;
     Segmentation s;
     s.frames = frames_;
-    s.fps = fps;
+    s.fps = fps_;
     s.clips = static_cast<long>(clips);
     Eigen::SparseMatrix<double> laplacian;   // W is not needed past the graph, L not past its factorisation
     {
         StageTimer timer(times_[Stage::graph]);
         const SimilarityBand band = band_.finish();
-        observer.on_band(band, clip_length);
+        observer.on_band(band, clip_length_);
         Graph graph = build_graph(band, options_.graph);
         laplacian.swap(graph.laplacian);   // SparseMatrix has no move assignment
     }
@@ -135,33 +161,65 @@ Segmentation Segmenter::finish(double fps) {
         observer.on_labels(LabelStage::mode, labels);
         labels = merge_short_segments(labels, f.min_segment);
         observer.on_labels(LabelStage::final, labels);
-        s.segments = segments_of(labels, frames_, clip_length, fps);
+        s.segments = segments_of(labels, frames_, clip_length_, fps_);
         for (std::size_t i = 1; i < s.segments.size(); ++i)
             s.cuts.push_back(Cut{s.segments[i].start_frame, s.segments[i].start_s});
     }
-    for (const Stage stage : all_stages) observer.on_stage_time(stage, times_[stage]);
+    return s;
+}
+
+Segmentation Segmenter::finish_kernel(Observer& observer) {
+    const Eigen::Index clips = band_.clips();
+    Segmentation s;
+    s.frames = frames_;
+    s.fps = fps_;
+    s.clips = static_cast<long>(clips);
+    KernelBand kernel;
+    {
+        StageTimer timer(times_[Stage::graph]);
+        SimilarityBand band = band_.finish();
+        observer.on_band(band, clip_length_);
+        kernel = clip_kernel(std::move(band), means_, kernel_.pose_window, options_.kernel);
+    }
+    ScoredCuts cuts;
+    {
+        StageTimer timer(times_[Stage::change_points]);
+        const std::vector<Eigen::Index> found = change_points(kernel, kernel_.change_points);
+        cuts = score_cuts(kernel, place_cuts(means_, found, kernel_.placement), kernel_.score);
+    }
+    // Each segment its own label: the search finds changes, it does not group behaviours.
+    std::vector<int> labels(static_cast<std::size_t>(clips), 0);
+    for (std::size_t c = 0; c < cuts.cuts.size(); ++c)
+        std::fill(labels.begin() + cuts.cuts[c], labels.end(), static_cast<int>(c + 1));
+    for (const LabelStage stage : {LabelStage::clustered, LabelStage::median, LabelStage::mode, LabelStage::final})
+        observer.on_labels(stage, labels);
+    s.segments = segments_of(labels, frames_, clip_length_, fps_);
+    for (std::size_t i = 1; i < s.segments.size(); ++i)
+        s.cuts.push_back(Cut{s.segments[i].start_frame, s.segments[i].start_s, cuts.scores[i - 1]});
     return s;
 }
 
 Segmentation segment(const Eigen::MatrixXd& features, double fps, const Options& options, Observer* observer) {
-    Segmenter segmenter(options, static_cast<int>(features.cols()), observer);
+    Segmenter segmenter(options, static_cast<int>(features.cols()), fps, observer);
     // Rows are frames; a row-major copy hands each frame over as contiguous values.
     const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows = features;
     for (Eigen::Index f = 0; f < rows.rows(); ++f) segmenter.push(rows.row(f).data());
-    return segmenter.finish(fps);
+    return segmenter.finish();
 }
 
 Segmentation segment_file(const std::string& path, const Options& options, const InputOptions& input,
                           Observer* observer) {
     validate(options);
     MotionSource source(path, input);
-    Segmenter segmenter(options, source.dimension(), observer);
-    segmenter.reserve(source.max_frames());
     std::vector<double> row(static_cast<std::size_t>(source.dimension()));
     try {
+        Segmenter segmenter(options, source.dimension(), source.fps(), observer);
+        segmenter.reserve(source.max_frames());
         while (source.next(row.data())) segmenter.push(row.data());
         segmenter.add_input_times(1e3 * source.read_seconds(), 1e3 * source.feature_seconds());
-        return segmenter.finish(source.fps());
+        return segmenter.finish();
+    } catch (const OptionError&) {
+        throw;   // a setting that cannot work at this file's frame rate stays a usage error
     } catch (const Error& e) {
         if (!e.file().empty()) throw;
         throw Error(path, e.message());   // pipeline errors name the file they came from

@@ -2,8 +2,10 @@
 // The settings of the whole pipeline: one option struct per stage, each with its own defaults and
 // checks, composed in the order the stages run.
 //
-//   mocapseg::Options options;            // the documented defaults
-//   options.kmeans.clusters = 6;          // m
+//   mocapseg::Options options;            // the documented defaults: the kernel method
+//   options.change_points.penalty = 1.5;  // seconds: fewer cuts
+//   options.method = mocapseg::Method::paper;
+//   options.kmeans.clusters = 6;          // m, of the paper's method
 //   options.filters.min_segment = 10;     // in clips
 //   mocapseg::validate(options);          // throws mocapseg::OptionError naming the first bad field
 //
@@ -20,32 +22,91 @@
 #include "mocapseg/stages/filters.hpp"
 #include "mocapseg/stages/graph.hpp"
 #include "mocapseg/stages/kmeans.hpp"
+#include "mocapseg/stages/change_points.hpp"
+#include "mocapseg/stages/clip_kernel.hpp"
+#include "mocapseg/stages/cut_placement.hpp"
+#include "mocapseg/stages/cut_score.hpp"
 
+#include <string>
 #include <vector>
 
 namespace mocapseg {
 
-struct Options {
-    ClipOptions clips;        // k
-    PcaOptions pca;           // variance kept
-    GraphOptions graph;       // sigma, K
-    KMeansOptions kmeans;     // m (also the embedding's eigenvectors), restarts, seed
-    FilterOptions filters;    // median, mode, minimum segment
+/// Which method cuts the recording.
+enum class Method {
+    kernel,   // the default: kernel change points (clip_kernel, change_points, cut_placement, cut_score)
+    paper     // Hu et al. exactly as published: graph, embedding, k-means, filters
+};
 
+/// "kernel" or "paper".
+const char* method_name(Method method);
+/// The method called `name`; throws mocapseg::OptionError naming the choices otherwise.
+Method method_from_name(const std::string& name);
+
+struct Options {
+    Method method = Method::kernel;
+    PcaOptions pca;                   // variance kept (both methods)
+    // The paper's method; its lengths are in clips of k frames, as the paper gives them.
+    ClipOptions clips;                // k
+    GraphOptions graph;               // sigma, K
+    KMeansOptions kmeans;             // m (also the embedding's eigenvectors), restarts, seed
+    FilterOptions filters;            // median, mode, minimum segment
+    // The kernel method; its durations are in seconds, so they mean the same at every frame rate.
+    KernelOptions kernel;             // clip duration, pose window, weight, bandwidth
+    ChangePointOptions change_points; // penalty, shortest and longest segment
+    PlacementOptions placement;       // how far a cut may move, guard
+    CutScoreOptions score;            // score window, floor
+
+    /// Every field of both methods (the command line offers them all).
     template <class Self, class Visit>
     static void fields(Self& self, Visit&& visit) {
-        ClipOptions::fields(self.clips, visit);
         PcaOptions::fields(self.pca, visit);
+        ClipOptions::fields(self.clips, visit);
         GraphOptions::fields(self.graph, visit);
         KMeansOptions::fields(self.kmeans, visit);
         FilterOptions::fields(self.filters, visit);
+        KernelOptions::fields(self.kernel, visit);
+        ChangePointOptions::fields(self.change_points, visit);
+        PlacementOptions::fields(self.placement, visit);
+        CutScoreOptions::fields(self.score, visit);
+    }
+
+    /// The fields `self.method` uses (what a result's "parameters" lists).
+    template <class Self, class Visit>
+    static void method_fields(Self& self, Visit&& visit) {
+        if (self.method == Method::paper) {
+            ClipOptions::fields(self.clips, visit);
+            PcaOptions::fields(self.pca, visit);
+            GraphOptions::fields(self.graph, visit);
+            KMeansOptions::fields(self.kmeans, visit);
+            FilterOptions::fields(self.filters, visit);
+        } else {
+            KernelOptions::fields(self.kernel, visit);
+            PcaOptions::fields(self.pca, visit);
+            ChangePointOptions::fields(self.change_points, visit);
+            PlacementOptions::fields(self.placement, visit);
+            CutScoreOptions::fields(self.score, visit);
+        }
     }
 };
+
+/// The kernel method's settings in clips at frame rate `fps` (durations rounded to whole clips).
+struct KernelClips {
+    int clip_length = 15;            // frames: max(2, round(clip duration x fps))
+    double clip_seconds = 0.125;     // clip_length / fps
+    int pose_window = 16;            // clips, at least 1
+    ChangePointClips change_points;  // min and max segment, penalty in clips
+    PlacementClips placement;
+    CutScoreClips score;
+    int band_width = 159;            // clips: the longest segment's pairs and two score windows fit
+};
+/// Throws mocapseg::OptionError if the settings cannot work at `fps`.
+KernelClips kernel_clips(const Options& options, double fps);
 
 /// Throws mocapseg::OptionError naming the first option that cannot work.
 void validate(const Options& options);
 
-/// Every field of `options` with its key, in the order of Options::fields.
+/// "method" and then every field the method uses, with its key, in the order of Options::method_fields.
 std::vector<Parameter> parameters(const Options& options);
 
 }  // namespace mocapseg

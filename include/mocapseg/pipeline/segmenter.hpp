@@ -1,17 +1,19 @@
 #pragma once
-// The whole method in one call: features -> clips -> clip PCA -> similarity band -> graph ->
-// spectral embedding -> k-means++ -> filters -> segments. Configuration (Options) is separate from
-// the data; the same data and options give the same Segmentation on every run.
+// The whole method in one call. Configuration (Options) is separate from the data; the same data and
+// options give the same Segmentation on every run.
+//   kernel method (default): features -> clips of 0.125 s -> clip PCA -> similarity band -> clip
+//     kernel -> change points -> cut placement -> cut scores and floor -> segments;
+//   paper method: features -> clips of k frames -> clip PCA -> similarity band -> graph -> spectral
+//     embedding -> k-means++ -> filters -> segments.
 //
 //   mocapseg::Options options;                 // the documented defaults
-//   options.kmeans.clusters = 10;
 //   mocapseg::Segmentation s = mocapseg::segment_file("86_01.amc", options);
-//   for (const auto& cut : s.cuts) std::printf("%ld %.3f\n", cut.frame, cut.time_s);
+//   for (const auto& cut : s.cuts) std::printf("%ld %.3f %.2f\n", cut.frame, cut.time_s, cut.score);
 //
 // Streaming use (bounded memory for recordings of any length):
-//   mocapseg::Segmenter segmenter(options, 56);
+//   mocapseg::Segmenter segmenter(options, 56, 120.0);
 //   while (source.next(row)) segmenter.push(row);
-//   mocapseg::Segmentation s = segmenter.finish(120.0);
+//   mocapseg::Segmentation s = segmenter.finish();
 //
 // What happens along the way (the band, the labels of each step, stage times) goes to an optional
 // mocapseg::Observer (pipeline/observer.hpp), not into the result.
@@ -27,11 +29,13 @@
 namespace mocapseg {
 
 /// Streaming segmenter: push feature rows one frame at a time; only the current clip and a window
-/// of clip bases are held.
+/// of clip bases are held (and, for the kernel method, each clip's feature sums).
 class Segmenter {
 public:
-    /// Throws mocapseg::OptionError if `options` cannot work. `observer`, if any, must outlive finish().
-    Segmenter(const Options& options, int dimension, Observer* observer = nullptr);
+    /// `fps`: the recording's frame rate (the kernel method's durations become clips with it).
+    /// Throws mocapseg::OptionError if `options` cannot work at that rate, mocapseg::Error if the
+    /// rate is not positive and finite. `observer`, if any, must outlive finish().
+    Segmenter(const Options& options, int dimension, double fps, Observer* observer = nullptr);
     /// Room for `frames` frames, so that the similarity band does not grow by copying (a million
     /// frames' band is 40 MB); an upper bound will do, as memory reserved but never used is never
     /// touched.
@@ -39,17 +43,23 @@ public:
     void push(const double* frame);
     long frames() const { return frames_; }
     /// Runs the rest of the pipeline. Throws mocapseg::Error if there are fewer than 2 clips or
-    /// more clusters than clips.
-    Segmentation finish(double fps);
+    /// (paper method) more clusters than clips.
+    Segmentation finish();
     /// Adds time spent outside the segmenter (reading, features) to the stage times it reports.
     void add_input_times(double read_ms, double features_ms);
 
 private:
     void close_clip();
+    Segmentation finish_paper(Observer& observer);
+    Segmentation finish_kernel(Observer& observer);
 
     Options options_;
     int dimension_;
+    double fps_;
+    KernelClips kernel_;            // the kernel method's settings in clips at fps_
+    int clip_length_;
     Observer* observer_;
+    ClipMeans means_;               // kernel method only
     Eigen::MatrixXd clip_;          // clip length x dimension, filled row by row
     int clip_rows_ = 0;
     long frames_ = 0;

@@ -1,0 +1,50 @@
+#pragma once
+// Fine placement of each cut by the pose on either side. The change-point search sees poses averaged
+// over seconds (clip_kernel.hpp), which blurs where a change happens; here each cut moves, within
+// `window` clips, to where the clips' own mean poses switch from resembling the segment before to
+// resembling the segment after it.
+//
+//   std::vector<Eigen::Index> placed = mocapseg::place_cuts(means, cuts, {8, 4});
+//
+// For a cut c between neighbours a and b (the cuts around it, or the ends): the reference poses are
+// the frame-weighted means of clips [a, c - guard) and [c + guard, b) (the guard keeps the
+// transition itself out of them); each clip in [c - window, c + window] (kept inside (a, b)) costs
+// its squared distance to the reference of the side it falls on, times its frames; the cut goes where
+// the total is least. Features are first divided by their standard deviation over the recording
+// (plus 1e-3), so that every joint counts alike whatever its range of motion. Cuts move
+// independently; the result is sorted and without duplicates.
+#include "mocapseg/detail/option_field.hpp"
+#include "mocapseg/stages/clip_kernel.hpp"
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace mocapseg {
+
+/// The placement stage's settings, in seconds.
+struct PlacementOptions {
+    double window = 1.0;   // s: how far a cut may move either way
+    double guard = 0.5;    // s: around the cut, left out of the reference poses
+
+    template <class Self, class Visit>
+    static void fields(Self& self, Visit&& visit) {
+        visit(self.window, OptionField{"placement_window_s", "placement-window",
+                                       "kernel method: seconds a cut may move to fit the poses (0: off)", "placement window",
+                                       "in [0, 3600] seconds", 0, 3600});
+        visit(self.guard, OptionField{"placement_guard_s", "placement-guard",
+                                      "kernel method: seconds around a cut left out of the reference poses",
+                                      "placement guard", "in [0, 3600] seconds", 0, 3600});
+    }
+};
+
+/// The same settings in clips.
+struct PlacementClips {
+    Eigen::Index window = 8;
+    Eigen::Index guard = 4;
+};
+
+std::vector<Eigen::Index> place_cuts(const ClipMeans& means, const std::vector<Eigen::Index>& cuts,
+                                     const PlacementClips& settings);
+
+}  // namespace mocapseg

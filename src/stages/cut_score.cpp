@@ -1,0 +1,44 @@
+#include "mocapseg/stages/cut_score.hpp"
+
+#include "mocapseg/error.hpp"
+
+#include <algorithm>
+#include <string>
+
+namespace mocapseg {
+
+double cut_score(const KernelBand& kernel, Eigen::Index before, Eigen::Index cut, Eigen::Index after, Eigen::Index window) {
+    const Eigen::Index first = std::max(before, cut - window);
+    const Eigen::Index last = std::min(after, cut + window);
+    const auto n1 = static_cast<double>(cut - first);
+    const auto n2 = static_cast<double>(last - cut);
+    if (n1 < 1 || n2 < 1) return 0.0;
+    const double score = kernel.block_sum(first, cut) / (n1 * n1) + kernel.block_sum(cut, last) / (n2 * n2) -
+                         2.0 * kernel.cross_sum(first, cut, last) / (n1 * n2);
+    return std::max(0.0, score);   // a float rounding below 0 is a perfect match
+}
+
+ScoredCuts score_cuts(const KernelBand& kernel, const std::vector<Eigen::Index>& cuts, const CutScoreClips& settings) {
+    if (settings.window < 1 || 2 * settings.window - 1 > kernel.width)
+        throw Error("cut score: a window of " + std::to_string(settings.window) + " clips either side does not fit a band of width " +
+                    std::to_string(kernel.width));
+    ScoredCuts s;
+    s.cuts = cuts;
+    auto score_at = [&](std::size_t k) {
+        const Eigen::Index before = k == 0 ? 0 : s.cuts[k - 1];
+        const Eigen::Index after = k + 1 == s.cuts.size() ? kernel.clips : s.cuts[k + 1];
+        return cut_score(kernel, before, s.cuts[k], after, settings.window);
+    };
+    for (std::size_t k = 0; k < s.cuts.size(); ++k) s.scores.push_back(score_at(k));
+    while (!s.scores.empty()) {
+        const auto weakest = static_cast<std::size_t>(std::min_element(s.scores.begin(), s.scores.end()) - s.scores.begin());
+        if (s.scores[weakest] >= settings.floor) break;
+        s.cuts.erase(s.cuts.begin() + static_cast<std::ptrdiff_t>(weakest));
+        s.scores.erase(s.scores.begin() + static_cast<std::ptrdiff_t>(weakest));
+        if (weakest > 0) s.scores[weakest - 1] = score_at(weakest - 1);   // its neighbours see a new side
+        if (weakest < s.cuts.size()) s.scores[weakest] = score_at(weakest);
+    }
+    return s;
+}
+
+}  // namespace mocapseg
