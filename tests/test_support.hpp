@@ -1,5 +1,6 @@
 #pragma once
 // Shared helpers of the Catch2 tests: data locations and skipping when the CMU data is absent.
+#include <mocapseg/stages/clip_kernel.hpp>
 #include <mocapseg/stages/graph.hpp>
 
 #include <catch2/catch.hpp>
@@ -59,6 +60,16 @@ mocapseg::SimilarityBand make_band(Eigen::Index clips, int width, Similarity sim
         for (int d = 1; d <= width && i + d < clips; ++d)
             band.values[static_cast<std::size_t>(i * width + d - 1)] = similarity(i, d);
     return band;
+}
+
+/// A kernel band equal to `similarity` (pose weight 0), built through mocapseg::clip_kernel.
+template <class Similarity>
+mocapseg::KernelBand make_kernel(Eigen::Index clips, int width, Similarity similarity) {
+    mocapseg::ClipMeans means(1);
+    for (Eigen::Index i = 0; i < clips; ++i) means.push(Eigen::MatrixXd::Zero(2, 1));
+    mocapseg::KernelOptions options;
+    options.pose_weight = 0.0;
+    return mocapseg::clip_kernel(make_band(clips, width, similarity), means, 1, options);
 }
 
 inline bool cmu_available() { return std::filesystem::exists(cmu_data("86.asf")); }

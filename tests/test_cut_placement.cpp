@@ -1,0 +1,43 @@
+// Fine placement of cuts by the poses on either side.
+#include "test_support.hpp"
+
+#include <mocapseg/stages/cut_placement.hpp>
+
+namespace {
+
+// Clips of 15 frames whose mean poses are rows of `poses` (dimension = columns).
+mocapseg::ClipMeans clips_of(const Eigen::MatrixXd& poses) {
+    mocapseg::ClipMeans means(static_cast<int>(poses.cols()));
+    for (Eigen::Index i = 0; i < poses.rows(); ++i) means.push(poses.row(i).replicate(15, 1));
+    return means;
+}
+
+}  // namespace
+
+TEST_CASE("a cut moves to where the pose changes, within its window") {
+    Eigen::MatrixXd poses = Eigen::MatrixXd::Zero(40, 1);
+    poses.bottomRows(27).setOnes();   // the pose changes at clip 13
+    const mocapseg::ClipMeans means = clips_of(poses);
+    CHECK(mocapseg::place_cuts(means, {10}, {8, 2}) == std::vector<Eigen::Index>{13});
+    CHECK(mocapseg::place_cuts(means, {16}, {8, 2}) == std::vector<Eigen::Index>{13});
+    // Out of reach: the cut moves as far as its window lets it, toward the change.
+    CHECK(mocapseg::place_cuts(means, {5}, {3, 1}) == std::vector<Eigen::Index>{8});
+    // Window 0 leaves cuts alone.
+    CHECK(mocapseg::place_cuts(means, {10}, {0, 2}) == std::vector<Eigen::Index>{10});
+}
+
+TEST_CASE("every feature counts by its own spread: a small change outweighs a large steady swing") {
+    // Feature 0 swings by 10 every clip and does not change; feature 1 steps by 0.1 at clip 20.
+    Eigen::MatrixXd poses(40, 2);
+    for (Eigen::Index i = 0; i < 40; ++i) poses.row(i) << (i % 2 ? 10.0 : -10.0), (i < 20 ? 0.0 : 0.1);
+    CHECK(mocapseg::place_cuts(clips_of(poses), {17}, {6, 2}) == std::vector<Eigen::Index>{20});
+}
+
+TEST_CASE("two cuts that find the same change become one; the result is sorted") {
+    // Poses 0, 1, 2 on clips 0-9, 10-19, 20-29. Cuts 8 and 12 both move to the change at 10 (worked
+    // out by hand: each clip goes to the side whose reference pose is nearer), 22 moves to 20.
+    Eigen::MatrixXd poses = Eigen::MatrixXd::Zero(30, 1);
+    poses.middleRows(10, 10).setConstant(1.0);
+    poses.bottomRows(10).setConstant(2.0);
+    CHECK(mocapseg::place_cuts(clips_of(poses), {8, 12, 22}, {5, 1}) == std::vector<Eigen::Index>{10, 20});
+}
