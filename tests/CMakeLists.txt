@@ -14,7 +14,8 @@ foreach(source ${MOCAPSEG_TEST_SOURCES})
   target_compile_definitions(${target} PRIVATE
     MOCAPSEG_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
     MOCAPSEG_SAMPLE_DATA="${PROJECT_SOURCE_DIR}/data"
-    MOCAPSEG_CMU_DATA="${PROJECT_SOURCE_DIR}/../shared/data/cmu86")
+    MOCAPSEG_CMU_DATA="${PROJECT_SOURCE_DIR}/../shared/data/cmu86"
+    MOCAPSEG_EXERCISE_DATA="${PROJECT_SOURCE_DIR}/../shared/data/cmu-exercise")
   if(TARGET mocapseg-cli)
     target_compile_definitions(${target} PRIVATE MOCAPSEG_CLI="$<TARGET_FILE:mocapseg-cli>")
     add_dependencies(${target} mocapseg-cli)

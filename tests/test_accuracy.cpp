@@ -1,39 +1,163 @@
-// Guards the README's accuracy table: the default pipeline on the CMU trials 86_01 and 86_09 (and on
-// the project's synthetic sample) against the human-marked cuts. The bounds are the measured values
-// minus 0.01, so accuracy cannot silently regress.
+// Guards the README's accuracy tables: both methods on the four development recordings (CMU 86_01,
+// 86_09: Barbič et al.'s cuts; 13_29, 14_14: Fox et al.'s exercise labels) and on the synthetic
+// sample, against the human-marked cuts. Bounds are the measured values minus 0.01, so accuracy
+// cannot silently regress. Also: the kernel method's cuts at 120, 60 and 30 fps, and a one-hour
+// recording chained from the four.
 #include "test_support.hpp"
 
 #include <mocapseg/eval/metrics.hpp>
 #include <mocapseg/eval/truth.hpp>
+#include <mocapseg/features/motion_source.hpp>
 #include <mocapseg/pipeline/segmenter.hpp>
+
+#include <cmath>
 
 namespace {
 
-mocapseg::Evaluation evaluate_default(const std::vector<std::string>& motions, const mocapseg::TruthSet& truth) {
+struct Expected {
+    const char* trial;
+    double accuracy;   // A, measured
+    double f1;         // F1 at 0.5 s, measured
+};
+
+std::vector<std::string> development_files() {
+    return {test_support::cmu_data("86_01.amc"), test_support::cmu_data("86_09.amc"), test_support::exercise_data("13_29.amc"),
+            test_support::exercise_data("14_14.amc")};
+}
+
+mocapseg::TruthSet development_truth() {
+    mocapseg::TruthSet truth;
+    for (const std::string& file : {test_support::cmu_data("truth/barbic2004.tsv"), test_support::cmu_data("truth/aca_labels.tsv"),
+                                    test_support::exercise_data("truth/fox2014_cuts.tsv"),
+                                    test_support::exercise_data("truth/fox2014_labels.tsv")})
+        truth = mocapseg::merge_truth(std::move(truth), mocapseg::read_truth(file));
+    return truth;
+}
+
+mocapseg::Evaluation evaluate_files(const std::vector<std::string>& motions, const mocapseg::TruthSet& truth,
+                                    const mocapseg::Options& options) {
     std::map<std::string, mocapseg::Prediction> predictions;
     for (const std::string& motion : motions)
-        predictions[mocapseg::trial_name(motion)] = mocapseg::to_prediction(mocapseg::segment_file(motion, mocapseg::Options{}));
+        predictions[mocapseg::trial_name(motion)] = mocapseg::to_prediction(mocapseg::segment_file(motion, options));
     return mocapseg::evaluate(predictions, truth);
+}
+
+// Each recording, each source's mean and the overall mean at least the measured values - 0.01.
+void check_table(const mocapseg::Evaluation& e, const std::vector<Expected>& expected, const Expected& mean) {
+    REQUIRE(e.trials.size() == expected.size());
+    for (const Expected& x : expected)
+        for (const mocapseg::TrialEvaluation& t : e.trials)
+            if (t.trial == x.trial) {
+                INFO(t.trial << ": A " << t.metrics.accuracy << ", F1 at 0.5 s " << t.metrics.tolerant.f1);
+                CHECK(t.metrics.accuracy >= x.accuracy - 0.01);
+                CHECK(t.metrics.tolerant.f1 >= x.f1 - 0.01);
+            }
+    INFO("mean A " << e.mean.accuracy << ", F1 at 0.5 s " << e.mean.tolerant.f1);
+    CHECK(e.mean.accuracy >= mean.accuracy - 0.01);
+    CHECK(e.mean.tolerant.f1 >= mean.f1 - 0.01);
+}
+
+mocapseg::Options paper() {
+    mocapseg::Options o;
+    o.method = mocapseg::Method::paper;
+    return o;
+}
+
+// The feature rows of a motion file, every `step`-th frame.
+Eigen::MatrixXd features_of(const std::string& path, int step = 1) {
+    mocapseg::MotionSource source(path);
+    std::vector<double> row(static_cast<std::size_t>(source.dimension()));
+    std::vector<Eigen::VectorXd> rows;
+    for (long f = 0; source.next(row.data()); ++f)
+        if (f % step == 0) rows.push_back(Eigen::Map<Eigen::VectorXd>(row.data(), source.dimension()));
+    Eigen::MatrixXd x(static_cast<Eigen::Index>(rows.size()), source.dimension());
+    for (std::size_t f = 0; f < rows.size(); ++f) x.row(static_cast<Eigen::Index>(f)) = rows[f].transpose();
+    return x;
 }
 
 }  // namespace
 
-TEST_CASE("default pipeline on CMU 86_01 + 86_09 keeps its measured accuracy") {
-    MOCAPSEG_REQUIRE_CMU_DATA();
-    const mocapseg::TruthSet truth = mocapseg::merge_truth(mocapseg::read_truth(test_support::cmu_data("truth/barbic2004.tsv")),
-                                                           mocapseg::read_truth(test_support::cmu_data("truth/aca_labels.tsv")));
-    const mocapseg::Evaluation e =
-        evaluate_default({test_support::cmu_data("86_01.amc"), test_support::cmu_data("86_09.amc")}, truth);
-    INFO("mean A " << e.mean.accuracy << ", F1 at 0.5 s " << e.mean.tolerant.f1 << ", frame accuracy " << e.mean.frame_accuracy);
-    CHECK(e.mean.accuracy >= 0.9614 - 0.01);
-    CHECK(e.mean.tolerant.f1 >= 0.944 - 0.01);
-    CHECK(e.mean.frame_accuracy >= 0.633 - 0.01);
+TEST_CASE("kernel method (default) on the four development recordings keeps its measured accuracy") {
+    MOCAPSEG_REQUIRE_DEVELOPMENT_DATA();
+    const mocapseg::Evaluation e = evaluate_files(development_files(), development_truth(), mocapseg::Options{});
+    check_table(e, {{"86_01", 0.9891, 1.0}, {"86_09", 0.9270, 0.889}, {"13_29", 0.9736, 1.0}, {"14_14", 0.9843, 1.0}},
+                {"mean", 0.9685, 0.972});
+    // No recording below F1 0.8 (issue 11's target), and each source's mean.
+    for (const mocapseg::TrialEvaluation& t : e.trials) CHECK(t.metrics.tolerant.f1 >= 0.8);
+    const auto mean_of = [&](const char* a, const char* b, auto metric) {
+        double sum = 0;
+        for (const mocapseg::TrialEvaluation& t : e.trials)
+            if (t.trial == a || t.trial == b) sum += metric(t.metrics);
+        return sum / 2;
+    };
+    const auto accuracy = [](const mocapseg::TrialMetrics& m) { return m.accuracy; };
+    const auto f1 = [](const mocapseg::TrialMetrics& m) { return m.tolerant.f1; };
+    CHECK(mean_of("86_01", "86_09", accuracy) >= 0.958 - 0.01);
+    CHECK(mean_of("86_01", "86_09", f1) >= 0.944 - 0.01);
+    CHECK(mean_of("13_29", "14_14", accuracy) >= 0.979 - 0.01);
+    CHECK(mean_of("13_29", "14_14", f1) >= 1.0 - 0.01);
 }
 
-TEST_CASE("default pipeline finds the synthetic sample's cuts") {
-    const mocapseg::Evaluation e =
-        evaluate_default({test_support::sample_data("sample.amc")}, mocapseg::read_truth(test_support::sample_data("sample_truth.tsv")));
-    INFO("A " << e.mean.accuracy << ", F1 at 0.5 s " << e.mean.tolerant.f1);
-    CHECK(e.mean.accuracy >= 0.9956 - 0.01);
-    CHECK(e.mean.tolerant.f1 >= 1.0 - 0.01);
+TEST_CASE("--method paper is the paper's method as it was: the same numbers on the four recordings") {
+    MOCAPSEG_REQUIRE_DEVELOPMENT_DATA();
+    const mocapseg::Evaluation e = evaluate_files(development_files(), development_truth(), paper());
+    check_table(e, {{"86_01", 0.9989, 1.0}, {"86_09", 0.9239, 0.889}, {"13_29", 0.9397, 0.600}, {"14_14", 0.8620, 0.909}},
+                {"mean", 0.9311, 0.849});
+}
+
+TEST_CASE("both methods find the synthetic sample's cuts") {
+    const mocapseg::TruthSet truth = mocapseg::read_truth(test_support::sample_data("sample_truth.tsv"));
+    const mocapseg::Evaluation kernel = evaluate_files({test_support::sample_data("sample.amc")}, truth, mocapseg::Options{});
+    CHECK(kernel.mean.accuracy >= 1.0 - 0.01);
+    CHECK(kernel.mean.tolerant.f1 >= 1.0 - 0.01);
+    const mocapseg::Evaluation published = evaluate_files({test_support::sample_data("sample.amc")}, truth, paper());
+    CHECK(published.mean.accuracy >= 0.9956 - 0.01);
+    CHECK(published.mean.tolerant.f1 >= 1.0 - 0.01);
+}
+
+TEST_CASE("kernel method: 86_01 and 13_29 at 120, 60 and 30 fps give the same cuts within 0.25 s") {
+    MOCAPSEG_REQUIRE_DEVELOPMENT_DATA();
+    for (const std::string& file : {test_support::cmu_data("86_01.amc"), test_support::exercise_data("13_29.amc")}) {
+        const mocapseg::Segmentation full = mocapseg::segment(features_of(file), 120.0, mocapseg::Options{});
+        REQUIRE(full.cuts.size() >= 5);
+        for (const int step : {2, 4}) {   // as a 60 or 30 fps BVH would hold the same motion
+            const mocapseg::Segmentation low = mocapseg::segment(features_of(file, step), 120.0 / step, mocapseg::Options{});
+            INFO(file << " at " << 120 / step << " fps");
+            REQUIRE(low.cuts.size() == full.cuts.size());
+            for (std::size_t c = 0; c < full.cuts.size(); ++c) CHECK(std::abs(low.cuts[c].time_s - full.cuts[c].time_s) <= 0.25);
+        }
+    }
+}
+
+TEST_CASE("kernel method: a one-hour recording chained from the four scores within 0.05 F1 of its parts") {
+    MOCAPSEG_REQUIRE_DEVELOPMENT_DATA();
+    const mocapseg::TruthSet truth = development_truth();
+    const std::vector<std::string> files = development_files();
+    std::vector<Eigen::MatrixXd> parts;
+    for (const std::string& file : files) parts.push_back(features_of(file));
+    const mocapseg::Evaluation separate = evaluate_files(files, truth, mocapseg::Options{});
+
+    // The four end to end, again and again, until an hour (432,000 frames at 120 fps) is reached;
+    // truth: each part's cuts shifted, and a cut at every junction (its frames: the last of a part).
+    mocapseg::Segmenter segmenter(mocapseg::Options{}, 56, 120.0);
+    mocapseg::TrialTruth chained;
+    chained.has_cuts = true;
+    long frames = 0;
+    for (int round = 0; frames < 432000; ++round)
+        for (std::size_t p = 0; p < parts.size(); ++p) {
+            if (frames > 0) chained.cuts.push_back({frames, frames, frames, "junction"});
+            for (const mocapseg::TruthCut& cut : truth.at(mocapseg::trial_name(files[p])).cuts)
+                chained.cuts.push_back({cut.earliest + frames, cut.most_likely + frames, cut.latest + frames, cut.label_before});
+            const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows = parts[p];
+            for (Eigen::Index f = 0; f < rows.rows(); ++f) segmenter.push(rows.row(f).data());
+            frames += static_cast<long>(rows.rows());
+        }
+    chained.frames = frames;
+    const mocapseg::Segmentation s = segmenter.finish();
+    const mocapseg::TrialMetrics m = mocapseg::evaluate_trial(mocapseg::to_prediction(s), chained);
+    INFO(frames << " frames, " << s.cuts.size() << " cuts predicted, " << chained.cuts.size() << " true; F1 at 0.5 s "
+                << m.tolerant.f1 << " against " << separate.mean.tolerant.f1 << " for the parts");
+    CHECK(frames >= 432000);
+    CHECK(m.tolerant.f1 >= separate.mean.tolerant.f1 - 0.05);
+    CHECK(m.accuracy >= separate.mean.accuracy - 0.05);
 }

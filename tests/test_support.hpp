@@ -16,6 +16,7 @@ namespace test_support {
 inline std::string test_data(const std::string& name) { return std::string(MOCAPSEG_TEST_DATA) + "/" + name; }
 inline std::string sample_data(const std::string& name) { return std::string(MOCAPSEG_SAMPLE_DATA) + "/" + name; }
 inline std::string cmu_data(const std::string& name) { return std::string(MOCAPSEG_CMU_DATA) + "/" + name; }
+inline std::string exercise_data(const std::string& name) { return std::string(MOCAPSEG_EXERCISE_DATA) + "/" + name; }
 /// The bytes of the file at `path`.
 inline std::string read_text(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
@@ -73,8 +74,19 @@ mocapseg::KernelBand make_kernel(Eigen::Index clips, int width, Similarity simil
 }
 
 inline bool cmu_available() { return std::filesystem::exists(cmu_data("86.asf")); }
+inline bool exercise_available() { return std::filesystem::exists(exercise_data("13.asf")); }
 
 }  // namespace test_support
+
+// Ends the current test case with a visible message unless both development data sets are there.
+#define MOCAPSEG_REQUIRE_DEVELOPMENT_DATA()                                                                  \
+    do {                                                                                                     \
+        if (!test_support::cmu_available() || !test_support::exercise_available()) {                         \
+            WARN("skipped: development data not found at " << test_support::cmu_data("") << " and "         \
+                                                           << test_support::exercise_data(""));               \
+            return;                                                                                          \
+        }                                                                                                    \
+    } while (false)
 
 // Ends the current test case with a visible message when ../shared/data/cmu86 is not there.
 #define MOCAPSEG_REQUIRE_CMU_DATA()                                                              \
