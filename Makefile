@@ -5,7 +5,7 @@ ASAN_BUILD ?= build-asan
 JOBS ?= $(shell nproc)
 CLI = $(BUILD)/apps/mocapseg-cli
 
-.PHONY: deps build demo test sanitize fuzz bench clean
+.PHONY: deps build demo test validate sanitize fuzz bench clean
 
 deps:
 	@scripts/install-deps.sh
@@ -20,13 +20,17 @@ demo: build
 	$(CLI) eval --truth data/sample_truth.tsv data/sample.amc
 
 test: build
-	ctest --test-dir $(BUILD) -j $(JOBS) --output-on-failure
+	ctest --test-dir $(BUILD) -j $(JOBS) --output-on-failure -LE validate
 	scripts/check-consumer.sh $(BUILD)
+
+# Leave-one-recording-out and sensitivity tables on the development recordings (../shared/data).
+validate: deps
+	@scripts/validate.sh $(BUILD)
 
 sanitize: deps
 	@cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOCAPSEG_SANITIZE=ON >/dev/null
 	@cmake --build $(ASAN_BUILD) -j $(JOBS)
-	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir $(ASAN_BUILD) -j $(JOBS) --output-on-failure
+	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir $(ASAN_BUILD) -j $(JOBS) --output-on-failure -LE validate
 
 fuzz: deps
 	scripts/fuzz.sh 60

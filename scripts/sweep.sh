@@ -14,7 +14,7 @@ summary() {
 }
 printf '%-6s %-4s %-5s %-4s | %-22s | %s\n' sigma K mode min "cmu A F1 frameacc" "synthetic A F1"
 for s in $sigmas; do for k in $neighbours; do for w in $modes; do for n in $mins; do
-  opts=(--sigma "$s" --neighbours "$k" --mode-window "$w" --min-segment "$n")
+  opts=(--method paper --sigma "$s" --neighbours "$k" --mode-window "$w" --min-segment "$n")
   cmu_row=$("$cli" eval --format json "${opts[@]}" --truth "$cmu/truth/barbic2004.tsv" --truth "$cmu/truth/aca_labels.tsv" \
               "$cmu/86_01.amc" "$cmu/86_09.amc" | summary)
   synth_row=$("$cli" eval --format json "${opts[@]}" --truth data/sample_truth.tsv data/sample.amc | summary)

@@ -31,3 +31,14 @@ if(TARGET mocapseg-cli)
             ${Python3_EXECUTABLE} -B -m pytest -q -p no:cacheprovider
             ${PROJECT_SOURCE_DIR}/tools/blender/test_mocapseg_markers.py)
 endif()
+
+# `make validate` (scripts/validate.sh): leave-one-recording-out and sensitivity tables on the
+# development recordings. Labelled "validate" so that `make test` (ctest -LE validate) leaves it out.
+add_executable(mocapseg-validate validate.cpp)
+target_link_libraries(mocapseg-validate PRIVATE mocapseg::mocapseg)
+target_compile_options(mocapseg-validate PRIVATE ${MOCAPSEG_WARNINGS})
+target_compile_definitions(mocapseg-validate PRIVATE
+  MOCAPSEG_CMU_DATA="${PROJECT_SOURCE_DIR}/../shared/data/cmu86"
+  MOCAPSEG_EXERCISE_DATA="${PROJECT_SOURCE_DIR}/../shared/data/cmu-exercise")
+add_test(NAME "validate: leave-one-recording-out and sensitivity" COMMAND mocapseg-validate)
+set_tests_properties("validate: leave-one-recording-out and sensitivity" PROPERTIES LABELS validate SKIP_RETURN_CODE 77)

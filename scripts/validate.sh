@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Leave-one-recording-out and sensitivity tables on the four development recordings (issue 11):
+# builds the validator and runs the ctest label "validate", which `make test` leaves out.
+# Usage: scripts/validate.sh [BUILD_DIR]   (default build; needs ../shared/data)
+set -euo pipefail
+build=${1:-build}
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$build" -j "$(nproc)" --target mocapseg-validate
+ctest --test-dir "$build" -L validate --output-on-failure --verbose | sed -n 's/^[0-9]*: //p'

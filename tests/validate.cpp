@@ -1,0 +1,228 @@
+// `make validate`: validation that cannot fool itself, on the four development recordings.
+//
+// 1. Leave-one-recording-out: every candidate (the kernel method over a grid of penalty, pose weight
+//    and pose bandwidth, and the paper's method with its defaults) is scored on three recordings and
+//    the choice is scored on the fourth. The choice rule is the one that set the defaults: the
+//    candidate whose worst score (mean F1 at 0.5 s + mean A over the three) at 0.75x, 1x and 1.25x
+//    its penalty (the paper's: its sigma) is highest, ties to the middle of the grid.
+// 2. Sensitivity: each default of the kernel method x0.75 and x1.25 on its own; mean F1 at 0.5 s may
+//    fall by at most 0.05.
+// Prints both tables and the in-sample one; exits 1 if a target of issue 11 is missed (leave-one-out
+// mean A >= 0.95 and F1 >= 0.90, sensitivity drop <= 0.05), 0 otherwise, 77 (skipped) without data.
+#include <mocapseg/eval/metrics.hpp>
+#include <mocapseg/eval/truth.hpp>
+#include <mocapseg/features/motion_source.hpp>
+#include <mocapseg/pipeline/segmenter.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <type_traits>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace {
+
+const std::string cmu = MOCAPSEG_CMU_DATA, exercise = MOCAPSEG_EXERCISE_DATA;
+const std::vector<std::string> trials{"86_01", "86_09", "13_29", "14_14"};
+
+struct Recording {
+    std::string trial;
+    Eigen::MatrixXd features;
+    mocapseg::TrialTruth truth;
+};
+
+struct Score {
+    double accuracy = 0, f1 = 0;
+};
+using Scores = std::map<std::string, Score>;   // trial -> score
+
+Eigen::MatrixXd features_of(const std::string& path) {
+    mocapseg::MotionSource source(path);
+    std::vector<double> row(static_cast<std::size_t>(source.dimension()));
+    std::vector<double> all;
+    while (source.next(row.data())) all.insert(all.end(), row.begin(), row.end());
+    const Eigen::Index dim = source.dimension();
+    return Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+        all.data(), static_cast<Eigen::Index>(all.size()) / dim, dim);
+}
+
+std::vector<Recording> load() {
+    mocapseg::TruthSet truth;
+    for (const std::string& file : {cmu + "/truth/barbic2004.tsv", cmu + "/truth/aca_labels.tsv", exercise + "/truth/fox2014_cuts.tsv",
+                                    exercise + "/truth/fox2014_labels.tsv"})
+        truth = mocapseg::merge_truth(std::move(truth), mocapseg::read_truth(file));
+    std::vector<Recording> recordings;
+    for (const std::string& trial : trials)
+        recordings.push_back({trial, features_of((trial[0] == '8' ? cmu : exercise) + "/" + trial + ".amc"), truth.at(trial)});
+    return recordings;
+}
+
+Scores score(const std::vector<Recording>& recordings, const mocapseg::Options& options) {
+    Scores s;
+    for (const Recording& r : recordings) {
+        const mocapseg::TrialMetrics m =
+            mocapseg::evaluate_trial(mocapseg::to_prediction(mocapseg::segment(r.features, 120.0, options)), r.truth);
+        s[r.trial] = {m.accuracy, m.tolerant.f1};
+    }
+    return s;
+}
+
+double mean(const Scores& s, const std::vector<std::string>& of, double Score::*metric) {
+    double sum = 0;
+    for (const std::string& t : of) sum += s.at(t).*metric;
+    return sum / static_cast<double>(of.size());
+}
+
+void print_row(const char* name, const Scores& s) {
+    std::printf("| %-34s |", name);
+    for (const std::string& t : trials) std::printf(" %.3f / %.3f |", s.at(t).accuracy, s.at(t).f1);
+    std::printf(" %.3f / %.3f | %.3f / %.3f | %.3f / %.3f |\n", mean(s, {"86_01", "86_09"}, &Score::accuracy),
+                mean(s, {"86_01", "86_09"}, &Score::f1), mean(s, {"13_29", "14_14"}, &Score::accuracy),
+                mean(s, {"13_29", "14_14"}, &Score::f1), mean(s, trials, &Score::accuracy), mean(s, trials, &Score::f1));
+}
+
+void print_header(const char* first) {
+    std::printf("| %-34s | 86_01 A / F1 | 86_09 A / F1 | 13_29 A / F1 | 14_14 A / F1 | 86 mean | exercise mean | mean |\n", first);
+    std::printf("|---|---|---|---|---|---|---|---|\n");
+}
+
+struct Candidate {
+    std::string name;
+    mocapseg::Options options;
+    std::function<void(mocapseg::Options&, double)> scale;   // the tuned value x factor
+};
+
+}  // namespace
+
+int main() {
+    if (!std::filesystem::exists(cmu + "/86.asf") || !std::filesystem::exists(exercise + "/13.asf")) {
+        std::printf("skipped: development data not found at %s and %s\n", cmu.c_str(), exercise.c_str());
+        return 77;
+    }
+    const std::vector<Recording> recordings = load();
+    std::map<std::string, Scores> memo;
+    const auto scores_of = [&](const std::string& key, const mocapseg::Options& o) -> const Scores& {
+        auto found = memo.find(key);
+        if (found == memo.end()) found = memo.emplace(key, score(recordings, o)).first;
+        return found->second;
+    };
+
+    const mocapseg::Options defaults;
+    std::printf("In-sample, defaults (A / F1 at 0.5 s)\n\n");
+    print_header("method");
+    print_row("kernel (default)", scores_of("kernel default", defaults));
+    mocapseg::Options paper = defaults;
+    paper.method = mocapseg::Method::paper;
+    print_row("paper (--method paper)", scores_of("paper default", paper));
+
+    const auto value = [](const Scores& s, const std::vector<std::string>& on) {
+        return mean(s, on, &Score::f1) + mean(s, on, &Score::accuracy);
+    };
+    // Leave-one-out over `candidates`; returns the held-out scores.
+    const auto leave_one_out = [&](const std::vector<Candidate>& candidates, const char* title) {
+        // The worst of the three scores at 0.75x, 1x, 1.25x, and their mean to break ties.
+        const auto robust = [&](const Candidate& c, const std::vector<std::string>& on) {
+            double worst = 1e9, sum = 0;
+            for (const double f : {0.75, 1.0, 1.25}) {
+                mocapseg::Options o = c.options;
+                c.scale(o, f);
+                const double v = value(scores_of(c.name + " x" + std::to_string(f), o), on);
+                worst = std::min(worst, v);
+                sum += v;
+            }
+            return std::make_pair(std::round(worst * 1e9) / 1e9, std::round(sum * 1e9) / 1e9);
+        };
+        const auto choose = [&](const std::vector<std::string>& on) {
+            std::pair<double, double> best{-1e9, -1e9};
+            std::vector<std::size_t> tied;
+            for (std::size_t c = 0; c < candidates.size(); ++c) {
+                const auto r = robust(candidates[c], on);
+                if (r > best) tied.clear(), best = r;
+                if (r == best) tied.push_back(c);
+            }
+            return tied[tied.size() / 2];
+        };
+        std::printf("\nLeave-one-recording-out, %s (%zu candidates)\n\n", title, candidates.size());
+        std::printf("| held out | chosen on the other three | A | F1 at 0.5 s |\n|---|---|---|---|\n");
+        Scores held_out;
+        for (const std::string& held : trials) {
+            std::vector<std::string> others;
+            for (const std::string& t : trials)
+                if (t != held) others.push_back(t);
+            const Candidate& c = candidates[choose(others)];
+            held_out[held] = scores_of(c.name + " x" + std::to_string(1.0), c.options).at(held);
+            std::printf("| %s | %s | %.3f | %.3f |\n", held.c_str(), c.name.c_str(), held_out[held].accuracy, held_out[held].f1);
+        }
+        std::printf("| 86 mean | | %.3f | %.3f |\n", mean(held_out, {"86_01", "86_09"}, &Score::accuracy),
+                    mean(held_out, {"86_01", "86_09"}, &Score::f1));
+        std::printf("| exercise mean | | %.3f | %.3f |\n", mean(held_out, {"13_29", "14_14"}, &Score::accuracy),
+                    mean(held_out, {"13_29", "14_14"}, &Score::f1));
+        std::printf("| **mean** | | **%.3f** | **%.3f** |\n", mean(held_out, trials, &Score::accuracy), mean(held_out, trials, &Score::f1));
+        std::printf("(the same rule on all four chooses: %s)\n", candidates[choose(trials)].name.c_str());
+        return held_out;
+    };
+    const auto kernel_candidate = [&](double penalty, double weight, double bandwidth) {
+        mocapseg::Options o = defaults;
+        o.kernel.pose_weight = weight;
+        o.kernel.pose_bandwidth = bandwidth;
+        o.change_points.penalty = penalty;
+        char name[96];
+        std::snprintf(name, sizeof name, "kernel penalty %g w %g h %g", penalty, weight, bandwidth);
+        return Candidate{name, o, [](mocapseg::Options& x, double f) { x.change_points.penalty *= f; }};
+    };
+    const std::vector<double> penalties{0.75, 0.875, 1.0, 1.0625, 1.125, 1.1875, 1.25, 1.3125, 1.375, 1.5, 1.625, 1.75, 2.0};
+    // (a) The search's one count parameter, the kernel's shape at its defaults.
+    std::vector<Candidate> by_penalty;
+    for (const double penalty : penalties)
+        by_penalty.push_back(kernel_candidate(penalty, defaults.kernel.pose_weight, defaults.kernel.pose_bandwidth));
+    const Scores a = leave_one_out(by_penalty, "(a) the penalty chosen, kernel shape fixed");
+    // (b) Penalty, pose weight and pose bandwidth together, and the paper's method as one more candidate.
+    std::vector<Candidate> joint;
+    for (const double weight : {1.0, 2.0, 3.0, 5.0})
+        for (const double bandwidth : {0.125, 0.25, 0.5})
+            for (const double penalty : penalties) joint.push_back(kernel_candidate(penalty, weight, bandwidth));
+    joint.push_back({"paper sigma 50", paper, [](mocapseg::Options& x, double f) { x.graph.sigma *= f; }});
+    const Scores b = leave_one_out(joint, "(b) penalty, pose weight and pose bandwidth chosen together, or the paper's method");
+
+    std::printf("\nSensitivity: each kernel-method default x0.75 and x1.25 alone (mean A / mean F1 at 0.5 s)\n\n");
+    std::printf("| option | default | x0.75 | x1.25 | largest F1 drop |\n|---|---|---|---|---|\n");
+    const double base_f1 = mean(scores_of("kernel default", defaults), trials, &Score::f1);
+    // The method's durations and weights, by key (the variance kept is a share, the paper's 0.9, and stays).
+    std::vector<std::pair<std::string, double>> tunable;
+    mocapseg::Options::method_fields(defaults, [&](const auto& v, const mocapseg::OptionField& field) {
+        if constexpr (std::is_floating_point_v<std::decay_t<decltype(v)>>)
+            if (std::string(field.key) != "variance") tunable.emplace_back(field.key, static_cast<double>(v));
+    });
+    const auto scaled = [&](const std::string& key, double factor) {
+        mocapseg::Options o = defaults;
+        mocapseg::Options::method_fields(o, [&](auto& v, const mocapseg::OptionField& field) {
+            if constexpr (std::is_floating_point_v<std::decay_t<decltype(v)>>)
+                if (key == field.key) v *= factor;
+        });
+        return o;
+    };
+    double worst_drop = 0;
+    for (const auto& [key, value] : tunable) {
+        double drop = 0;
+        std::printf("| %s | %g |", key.c_str(), value);
+        for (const double f : {0.75, 1.25}) {
+            const Scores& s = scores_of(key + " x" + std::to_string(f), scaled(key, f));
+            std::printf(" %.3f / %.3f |", mean(s, trials, &Score::accuracy), mean(s, trials, &Score::f1));
+            drop = std::max(drop, base_f1 - mean(s, trials, &Score::f1));
+        }
+        worst_drop = std::max(worst_drop, drop);
+        std::printf(" %.3f |\n", drop);
+    }
+    bool ok = worst_drop <= 0.05 + 1e-9;
+    for (const auto& [name, held_out] : {std::make_pair("(a)", a), std::make_pair("(b)", b)}) {
+        const double loo_a = mean(held_out, trials, &Score::accuracy), loo_f1 = mean(held_out, trials, &Score::f1);
+        std::printf("\nTargets %s: leave-one-out mean A %.3f (>= 0.95), F1 %.3f (>= 0.90)", name, loo_a, loo_f1);
+        ok = ok && loo_a >= 0.95 && loo_f1 >= 0.90;
+    }
+    std::printf("\nLargest sensitivity drop of mean F1: %.3f (<= 0.05)\n", worst_drop);
+    std::printf("%s\n", ok ? "all met" : "NOT MET");
+    return ok ? 0 : 1;
+}
