@@ -49,6 +49,7 @@ constexpr long kCaseFrames = 10616;
 constexpr double kCaseTargetMs = 30.0;          // end to end, median
 constexpr double kLinearTarget = 1.5;           // time per frame, largest size over smallest
 constexpr double kMemoryTargetMb = 100.0;       // peak resident memory at 1,000,000 frames
+constexpr double kMethodRatioTarget = 1.3;     // default (kernel) method end to end over --method paper, same run
 constexpr long kMemoryTargetFrames = 1000000;
 constexpr long kSweepFrameBudget = 2000000;     // a child repeats its size until about this many frames
 
@@ -383,6 +384,9 @@ int main(int argc, char** argv) {
         const mocapseg::Options options;
 
         const EndToEnd end_to_end = time_end_to_end(case_file, options, runs);
+        mocapseg::Options paper_options;
+        paper_options.method = mocapseg::Method::paper;
+        const EndToEnd paper = time_end_to_end(case_file, paper_options, runs);
         const std::vector<StageResult>& stages = end_to_end.stages;
         const int threads_after_case = thread_count();
         const std::vector<SweepRow> sweep = skip_scaling ? std::vector<SweepRow>{} : run_sweep(writer, dir, sizes, runs);
@@ -391,9 +395,12 @@ int main(int argc, char** argv) {
         std::cout << "mocapseg-bench: " << writer.description() << ", " << kCaseFrames << " frames ("
                   << fixed(static_cast<double>(case_file.bytes) / 1e6, 1) << " MB of AMC), " << end_to_end.clips
                   << " clips, " << end_to_end.cuts << " cuts\n"
-                  << "options: k = " << options.clips.length << ", m = " << options.kmeans.clusters
-                  << ", sigma = " << options.graph.sigma << " clips (band " << mocapseg::band_width(options.graph.sigma)
-                  << "), K = " << options.graph.neighbours << "; " << runs << " runs after 1 warm-up\n"
+                  << "default (kernel) method: clips of " << options.kernel.clip_duration << " s, penalty "
+                  << options.change_points.penalty << " s, segments " << options.change_points.min_segment << " to "
+                  << options.change_points.max_segment << " s; --method paper: k = " << paper_options.clips.length
+                  << ", m = " << paper_options.kmeans.clusters << ", sigma = " << paper_options.graph.sigma << " clips (band "
+                  << mocapseg::band_width(paper_options.graph.sigma) << "), K = " << paper_options.graph.neighbours << "; "
+                  << runs << " runs after 1 warm-up\n"
                   << "threads: Eigen " << Eigen::nbThreads() << ", process " << threads_after_case
                   << "; load average " << fixed(load_before, 2) << " before, " << fixed(load_after, 2)
                   << " after (on a loaded machine trust min more than median)\n\n";
@@ -412,8 +419,15 @@ int main(int argc, char** argv) {
         const bool case_ok = end_to_end.stats.median <= kCaseTargetMs;
         print_stage_line("end to end (segment_file)", end_to_end.stats,
                          std::string("target <= ") + fixed(kCaseTargetMs, 0) + " ms median: " + verdict(case_ok));
-        std::cout << "deterministic (same cuts and labels every run): " << (end_to_end.deterministic ? "yes" : "NO")
-                  << "\n";
+        print_stage_line("paper method end to end", paper.stats);
+        // The kernel method may cost at most 1.3 times the paper's method, measured in the same run.
+        const double ratio = std::min(end_to_end.stats.median / paper.stats.median, end_to_end.stats.min / paper.stats.min);
+        const bool ratio_ok = ratio <= kMethodRatioTarget;
+        std::cout << "default over paper method: " << fixed(end_to_end.stats.median / paper.stats.median, 2) << "x (median), "
+                  << fixed(end_to_end.stats.min / paper.stats.min, 2) << "x (min); target <= " << fixed(kMethodRatioTarget, 1)
+                  << "x: " << verdict(ratio_ok) << "\n";
+        std::cout << "deterministic (same cuts and labels every run): "
+                  << (end_to_end.deterministic && paper.deterministic ? "yes" : "NO") << "\n";
 
         json report = {
             {"input", {{"source", writer.description()}, {"frames", kCaseFrames}, {"amc_bytes", case_file.bytes},
@@ -426,8 +440,11 @@ int main(int argc, char** argv) {
             {"runs", runs},
             {"end_to_end", to_json(end_to_end.stats)},
             {"end_to_end_stage_times_ms", to_json(end_to_end.median_times)},
-            {"deterministic", end_to_end.deterministic},
-            {"targets", {{"end_to_end_median_ms", kCaseTargetMs}, {"end_to_end_met", case_ok}}}};
+            {"paper_end_to_end", to_json(paper.stats)},
+            {"paper_end_to_end_stage_times_ms", to_json(paper.median_times)},
+            {"deterministic", end_to_end.deterministic && paper.deterministic},
+            {"targets", {{"end_to_end_median_ms", kCaseTargetMs}, {"end_to_end_met", case_ok},
+                         {"over_paper_max", kMethodRatioTarget}, {"over_paper", ratio}, {"over_paper_met", ratio_ok}}}};
         for (const StageResult& s : stages) report["stages"].push_back({{"stage", s.name}, {"stats", to_json(s.stats)}});
 
         if (!sweep.empty()) {
