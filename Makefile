@@ -22,6 +22,7 @@ demo: build
 test: build
 	ctest --test-dir $(BUILD) -j $(JOBS) --output-on-failure -LE validate
 	scripts/check-consumer.sh $(BUILD)
+	scripts/check-layers.sh
 
 # Leave-one-recording-out and sensitivity tables on the development recordings (../shared/data).
 validate: deps

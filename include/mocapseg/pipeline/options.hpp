@@ -60,8 +60,8 @@ struct Options {
     /// Every field of both methods (the command line offers them all).
     template <class Self, class Visit>
     static void fields(Self& self, Visit&& visit) {
-        PcaOptions::fields(self.pca, visit);
         ClipOptions::fields(self.clips, visit);
+        PcaOptions::fields(self.pca, visit);
         GraphOptions::fields(self.graph, visit);
         KMeansOptions::fields(self.kmeans, visit);
         FilterOptions::fields(self.filters, visit);
