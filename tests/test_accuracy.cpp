@@ -98,7 +98,7 @@ TEST_CASE("kernel method (default) on the four development recordings keeps its 
     CHECK(mean_of("13_29", "14_14", f1) >= 1.0 - 0.01);
 }
 
-TEST_CASE("--method paper is the paper's method as it was: the same numbers on the four recordings") {
+TEST_CASE("the paper's method (method paper) is as it was: the same numbers on the four recordings") {
     MOCAPSEG_REQUIRE_DEVELOPMENT_DATA();
     const mocapseg::Evaluation e = evaluate_files(development_files(), development_truth(), paper());
     check_table(e, {{"86_01", 0.9989, 1.0}, {"86_09", 0.9239, 0.889}, {"13_29", 0.9397, 0.600}, {"14_14", 0.8620, 0.909}},

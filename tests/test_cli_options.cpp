@@ -49,13 +49,15 @@ fs::path two_joint_bvh(const fs::path& dir) {
     return path;
 }
 
-std::string small_run() { return "--m 2 --min-segment 5 "; }
+// The paper's method with few clusters: the rig below changes which joint moves but not the mean pose,
+// which the kernel method weighs at 1/4 (pose weight 3) and does not cut.
+std::string small_run() { return "--method paper --m 2 --min-segment 5 "; }
 
 }  // namespace
 
-TEST_CASE("option --fps sets the rate: the same cuts, times at the given rate") {
-    const Run plain = cli(sample());
-    const Run slow = cli("--fps 60 " + sample());
+TEST_CASE("option --fps sets the rate: the paper's method keeps its cut frames, times at the given rate") {
+    const Run plain = cli("--method paper " + sample());
+    const Run slow = cli("--method paper --fps 60 " + sample());
     REQUIRE(plain.status == 0);
     REQUIRE(slow.status == 0);
     const json a = json::parse(plain.out);
@@ -71,6 +73,18 @@ TEST_CASE("option --fps sets the rate: the same cuts, times at the given rate") 
         CHECK(b["cuts"][c].at("time_s").get<double>() == static_cast<double>(frame - 1) / 60.0);
     }
     CHECK(b.at("segments").back().at("end_s").get<double>() == 3600.0 / 60.0);
+}
+
+TEST_CASE("option --fps sets the rate: the kernel method's clips stay 0.125 s, so they hold fewer frames") {
+    const json a = json::parse(cli(sample()).out);
+    const json b = json::parse(cli("--fps 60 " + sample()).out);
+    CHECK(a.at("clips") == 240);   // 15 frames at 120 fps
+    CHECK(b.at("clips") == 450);   // round(0.125 x 60) = 8 frames
+    REQUIRE_FALSE(b.at("cuts").empty());
+    for (const json& cut : b.at("cuts")) {
+        CHECK((cut.at("frame").get<long>() - 1) % 8 == 0);
+        CHECK(cut.at("time_s").get<double>() == static_cast<double>(cut.at("frame").get<long>() - 1) / 60.0);
+    }
 }
 
 TEST_CASE("option --joint-map names the BVH joints of a rig no built-in map knows, --joints picks the feature joints") {

@@ -28,10 +28,12 @@ struct CutScoreOptions {
 
     template <class Self, class Visit>
     static void fields(Self& self, Visit&& visit) {
-        visit(self.window, OptionField{"score_window_s", "score-window", "kernel method: seconds either side a cut's score compares",
-                                       "score window", "positive, at most 3600 seconds", 0, 3600, true});
-        visit(self.floor, OptionField{"score_floor", "score-floor", "kernel method: cuts scoring less are not made (0..2)",
-                                      "score floor", "in [0, 2]", 0, 2});
+        // The window must be positive (a cut compares at least one clip either side); any floor in the scale works.
+        visit(self.window,
+              OptionField{"score_window_s", "score-window", "kernel method: seconds either side a cut's score compares", "score window",
+                          "positive, at most 3600 seconds", 0, 3600, true});
+        visit(self.floor,
+              OptionField{"score_floor", "score-floor", "kernel method: cuts scoring less are not made (0..2)", "score floor", "in [0, 2]", 0, 2});
     }
 };
 
