@@ -221,6 +221,12 @@ TEST_CASE("kernel method: a recording without change is one segment") {
     }
 }
 
+TEST_CASE("kernel method: a frame rate at which a clip would be absurdly long is refused") {
+    // 0.125 s at a million frames per second is 125,000 frames a clip.
+    REQUIRE_THROWS_WITH(mocapseg::segment(quaternion_behaviours({200}, 120.0), 1e6, mocapseg::Options{}),
+                        Catch::Contains("longer than 100000 frames"));
+}
+
 TEST_CASE("kernel method: durations follow the frame rate") {
     // The same motion at 120 fps and sampled every 4th frame at 30 fps: clips of 15 and 4 frames.
     const Eigen::MatrixXd x120 = quaternion_behaviours({900, 720, 1080}, 120.0);

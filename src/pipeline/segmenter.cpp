@@ -7,7 +7,7 @@
 #include "mocapseg/error.hpp"
 #include "mocapseg/stages/filters.hpp"
 #include "mocapseg/stages/kmeans.hpp"
-#include "mocapseg/stages/change_points.hpp"
+#include "mocapseg/stages/change_points.hpp"   // the kernel method's stages
 #include "mocapseg/stages/clip_kernel.hpp"
 #include "mocapseg/stages/cut_placement.hpp"
 #include "mocapseg/stages/cut_score.hpp"
@@ -218,8 +218,6 @@ Segmentation segment_file(const std::string& path, const Options& options, const
         while (source.next(row.data())) segmenter.push(row.data());
         segmenter.add_input_times(1e3 * source.read_seconds(), 1e3 * source.feature_seconds());
         return segmenter.finish();
-    } catch (const OptionError&) {
-        throw;   // a setting that cannot work at this file's frame rate stays a usage error
     } catch (const Error& e) {
         if (!e.file().empty()) throw;
         throw Error(path, e.message());   // pipeline errors name the file they came from

@@ -17,17 +17,16 @@
 //       std::cout << "--" << field.flag << " " << value << "  " << field.help << "\n";
 //   });
 #include "mocapseg/result.hpp"
+#include "mocapseg/stages/change_points.hpp"
+#include "mocapseg/stages/clip_kernel.hpp"
 #include "mocapseg/stages/clip_pca.hpp"
 #include "mocapseg/stages/clips.hpp"
+#include "mocapseg/stages/cut_placement.hpp"
+#include "mocapseg/stages/cut_score.hpp"
 #include "mocapseg/stages/filters.hpp"
 #include "mocapseg/stages/graph.hpp"
 #include "mocapseg/stages/kmeans.hpp"
-#include "mocapseg/stages/change_points.hpp"
-#include "mocapseg/stages/clip_kernel.hpp"
-#include "mocapseg/stages/cut_placement.hpp"
-#include "mocapseg/stages/cut_score.hpp"
 
-#include <string>
 #include <vector>
 
 namespace mocapseg {
@@ -40,8 +39,6 @@ enum class Method {
 
 /// "kernel" or "paper".
 const char* method_name(Method method);
-/// The method called `name`; throws mocapseg::OptionError naming the choices otherwise.
-Method method_from_name(const std::string& name);
 
 struct Options {
     Method method = Method::kernel;
@@ -100,7 +97,8 @@ struct KernelClips {
     CutScoreClips score;
     int band_width = 159;            // clips: the longest segment's pairs and two score windows fit
 };
-/// Throws mocapseg::OptionError if the settings cannot work at `fps`.
+/// Throws mocapseg::Error if the settings cannot work at `fps` (a clip or the band far too long at that
+/// rate: a property of the input's rate, so not an OptionError, which validate() finds before any input).
 KernelClips kernel_clips(const Options& options, double fps);
 
 /// Throws mocapseg::OptionError naming the first option that cannot work.

@@ -33,8 +33,8 @@ namespace mocapseg {
 class Segmenter {
 public:
     /// `fps`: the recording's frame rate (the kernel method's durations become clips with it).
-    /// Throws mocapseg::OptionError if `options` cannot work at that rate, mocapseg::Error if the
-    /// rate is not positive and finite. `observer`, if any, must outlive finish().
+    /// Throws mocapseg::OptionError if `options` cannot work, mocapseg::Error if the rate is not
+    /// positive and finite or the kernel method's durations are far too long at it. `observer`, if any, must outlive finish().
     Segmenter(const Options& options, int dimension, double fps, Observer* observer = nullptr);
     /// Room for `frames` frames, so that the similarity band does not grow by copying (a million
     /// frames' band is 40 MB); an upper bound will do, as memory reserved but never used is never
