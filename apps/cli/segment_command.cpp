@@ -18,6 +18,7 @@
 #include <fstream>
 #include <iostream>
 #include <iterator>
+#include <map>
 #include <mutex>
 #include <optional>
 #include <sstream>
@@ -28,6 +29,10 @@ namespace cli {
 namespace fs = std::filesystem;
 
 void add_pipeline_options(CLI::App& app, mocapseg::Options& o, mocapseg::InputOptions& input) {
+    const std::map<std::string, mocapseg::Method> methods{{"kernel", mocapseg::Method::kernel}, {"paper", mocapseg::Method::paper}};
+    app.add_option("--method", o.method,
+                   "kernel: kernel change points, durations in seconds (default); paper: Hu et al. exactly as published")
+        ->transform(CLI::CheckedTransformer(methods))->default_str(mocapseg::method_name(o.method));
     // One flag per field of the options' one list; validate() checks the values (exit 2 if one cannot work).
     mocapseg::Options::fields(o, [&app](auto& value, const mocapseg::OptionField& field) {
         const std::string rule = *field.rule ? std::string(" (") + field.rule + ")" : "";
@@ -61,7 +66,11 @@ std::string with_flags(const std::string& message) {
         const std::size_t end = message.find('\'', name);
         if (end == std::string::npos) break;
         std::string flag = message.substr(name, end - name);
-        std::replace(flag.begin(), flag.end(), '_', '-');
+        std::replace(flag.begin(), flag.end(), '_', '-');   // asf, joint_map, force: flag = key
+        const mocapseg::Options options;
+        mocapseg::Options::fields(options, [&](const auto&, const mocapseg::OptionField& field) {
+            if (message.compare(name, end - name, field.key) == 0) flag = field.flag;
+        });
         out += message.substr(from, at - from) + "--" + flag;
         from = end + 1;
     }

@@ -15,9 +15,13 @@
 #include "mocapseg/features/joint_map.hpp"
 #include "mocapseg/features/motion_source.hpp"
 
+#include "mocapseg/stages/change_points.hpp"
+#include "mocapseg/stages/clip_kernel.hpp"
 #include "mocapseg/stages/clip_pca.hpp"
 #include "mocapseg/stages/clips.hpp"
 #include "mocapseg/stages/cut_count.hpp"
+#include "mocapseg/stages/cut_placement.hpp"
+#include "mocapseg/stages/cut_score.hpp"
 #include "mocapseg/stages/embedding.hpp"
 #include "mocapseg/stages/filters.hpp"
 #include "mocapseg/stages/graph.hpp"

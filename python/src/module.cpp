@@ -50,6 +50,13 @@ nb::ndarray<nb::numpy, double> frames_array(const Eigen::MatrixXd& m) {
 mocapseg::Options options_from(nb::dict given) {
     nb::dict kwargs = nb::steal<nb::dict>(PyDict_Copy(given.ptr()));
     mocapseg::Options options;
+    if (kwargs.contains("method")) {   // "kernel" (the default) or "paper", as --method
+        const std::string method = nb::cast<std::string>(kwargs["method"]);
+        if (method == mocapseg::method_name(mocapseg::Method::paper)) options.method = mocapseg::Method::paper;
+        else if (method != mocapseg::method_name(mocapseg::Method::kernel))
+            throw mocapseg::OptionError("invalid option 'method': must be \"kernel\" or \"paper\", got \"" + method + "\"");
+        PyDict_DelItemString(kwargs.ptr(), "method");
+    }
     mocapseg::Options::fields(options, [&kwargs](auto& value, const mocapseg::OptionField& field) {
         if (!kwargs.contains(field.key)) return;
         using T = std::decay_t<decltype(value)>;
@@ -64,9 +71,9 @@ mocapseg::Options options_from(nb::dict given) {
         PyDict_DelItemString(kwargs.ptr(), field.key);
     });
     if (nb::len(kwargs) > 0) {
-        std::string known;
+        std::string known = "method";
         mocapseg::Options::fields(options, [&known](auto&, const mocapseg::OptionField& field) {
-            known += (known.empty() ? "" : ", ") + std::string(field.key);
+            known += ", " + std::string(field.key);
         });
         const std::string name = nb::cast<std::string>(nb::str(kwargs.keys()[0]));
         throw nb::type_error(("unknown option '" + name + "'; the options are " + known).c_str());
@@ -112,12 +119,12 @@ Motion read_motion(const std::string& path, const mocapseg::InputOptions& input)
 }
 
 mocapseg::Fit fit_rows(const Rows& rows, double fps, const mocapseg::Options& options) {
-    mocapseg::Segmenter segmenter(options, static_cast<int>(rows.shape(1)));
+    mocapseg::Segmenter segmenter(options, static_cast<int>(rows.shape(1)), fps);
     const double* data = rows.data();
     const auto dimension = rows.shape(1);
     segmenter.reserve(static_cast<long>(rows.shape(0)));
     for (size_t f = 0; f < rows.shape(0); ++f) segmenter.push(data + f * dimension);
-    return segmenter.fit(fps);
+    return segmenter.fit();
 }
 
 const char* dof_name(mocapseg::Dof dof) {

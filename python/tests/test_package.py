@@ -25,11 +25,15 @@ def test_sample_gives_the_cli_cuts_and_lands_on_the_truth():
 
 
 def test_options_are_the_cli_flags_and_reach_the_pipeline():
-    result = mocapseg.segment(SAMPLE, m=4, median_window=5, min_segment=10)
-    assert result.cuts.tolist() == cli_cuts("--m", 4, "--median-window", 5, "--min-segment", 10, SAMPLE)
+    result = mocapseg.segment(SAMPLE, method="paper", m=4, median_window=5, min_segment=10)
+    assert result.cuts.tolist() == cli_cuts("--method", "paper", "--m", 4, "--median-window", 5, "--min-segment", 10, SAMPLE)
     params = result.to_dict()["parameters"]
     assert (params["m"], params["median_window"], params["min_segment"]) == (4, 5, 10)
-    assert set(mocapseg.OPTIONS) == set(params)
+    assert set(params) - {"method"} <= set(mocapseg.OPTIONS)
+    kernel = mocapseg.segment(SAMPLE, penalty_s=2.0)
+    assert kernel.cuts.tolist() == cli_cuts("--penalty", 2, SAMPLE)
+    with pytest.raises(mocapseg.Error, match="invalid option 'method'"):
+        mocapseg.segment(SAMPLE, method="spectral")
 
 
 def test_86_01_gives_the_cli_cuts_inside_the_human_intervals(cmu):
@@ -80,10 +84,10 @@ def test_an_array_of_two_motions_is_cut_at_the_change():
     x = np.zeros((1500, 8))
     x[:750, :4] = wave[:750]
     x[750:, 4:] = wave[750:]
-    result = mocapseg.segment(x, 120.0, m=2, min_segment=5)
+    result = mocapseg.segment(x, 120.0, method="paper", m=2, min_segment=5)
     assert result.cuts.tolist() == [751]
     # Fortran order and float32 are converted, and give the same cuts.
-    assert mocapseg.segment(np.asfortranarray(x), 120.0, m=2, min_segment=5).cuts.tolist() == [751]
+    assert mocapseg.segment(np.asfortranarray(x), 120.0, method="paper", m=2, min_segment=5).cuts.tolist() == [751]
 
 
 def test_read_gives_the_features_the_segmenter_uses():

@@ -8,10 +8,15 @@
 #include "mocapseg/error.hpp"
 #include "mocapseg/stages/filters.hpp"
 #include "mocapseg/stages/kmeans.hpp"
+#include "mocapseg/stages/change_points.hpp"   // the kernel method's stages
+#include "mocapseg/stages/clip_kernel.hpp"
+#include "mocapseg/stages/cut_placement.hpp"
+#include "mocapseg/stages/cut_score.hpp"
 
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 namespace mocapseg {
@@ -49,13 +54,29 @@ std::vector<Segment> segments_of(const std::vector<LabelRun>& runs, long frames,
 
 }  // namespace
 
-Segmenter::Segmenter(const Options& options, int dimension, Observer* observer)
-    : options_((validate(options), options)), dimension_(dimension), observer_(observer),
-      clip_(options.clips.length, dimension), band_(band_width(options.graph.sigma), /*compact=*/true) {
+namespace {
+
+double checked_fps(double fps) {
+    if (!(fps > 0.0) || !std::isfinite(fps)) throw Error("frame rate must be positive and finite, got " + shortest(fps));
+    return fps;
+}
+
+}  // namespace
+
+Segmenter::Segmenter(const Options& options, int dimension, double fps, Observer* observer)
+    : options_((validate(options), options)), dimension_(dimension), fps_(checked_fps(fps)),
+      kernel_(kernel_clips(options, fps)),
+      clip_length_(options.method == Method::paper ? options.clips.length : kernel_.clip_length), observer_(observer),
+      means_(options.method == Method::kernel ? dimension : 0), clip_(clip_length_, std::max(dimension, 1)),
+      band_(options.method == Method::paper ? band_width(options.graph.sigma) : kernel_.band_width, /*compact=*/true) {
     if (dimension < 1) throw Error("segmenter: feature dimension must be at least 1");
 }
 
-void Segmenter::reserve(long frames) { band_.reserve(clip_count(std::max(frames, 0L), options_.clips.length)); }
+void Segmenter::reserve(long frames) {
+    const Eigen::Index clips = clip_count(std::max(frames, 0L), clip_length_);
+    band_.reserve(clips);
+    if (options_.method == Method::kernel) means_.reserve(clips);
+}
 
 void Segmenter::push(const double* frame) {
     const Eigen::Map<const Eigen::RowVectorXd> row(frame, dimension_);
@@ -67,7 +88,7 @@ void Segmenter::push(const double* frame) {
     }
     clip_.row(clip_rows_) = row;
     ++frames_;
-    if (++clip_rows_ == options_.clips.length) close_clip();
+    if (++clip_rows_ == clip_length_) close_clip();
 }
 
 void Segmenter::close_clip() {
@@ -75,6 +96,7 @@ void Segmenter::close_clip() {
     {
         StageTimer timer(times_[Stage::clip_pca]);
         basis = clip_pca(clip_.topRows(clip_rows_), options_.pca.variance_kept);
+        if (options_.method == Method::kernel) means_.push(clip_.topRows(clip_rows_));
     }
     StageTimer timer(times_[Stage::graph]);
     band_.push(std::move(basis));
@@ -86,45 +108,74 @@ void Segmenter::add_input_times(double read_ms, double features_ms) {
     times_[Stage::features] += features_ms;
 }
 
-Segmentation Segmenter::finish(double fps) { return fit(fps).segment(observer_); }
+Segmentation Segmenter::finish() { return fit().segment(observer_); }
 
-Fit Segmenter::fit(double fps) {
-    if (!(fps > 0.0) || !std::isfinite(fps)) throw Error("frame rate must be positive and finite, got " + shortest(fps));
+Fit Segmenter::fit() {
     // Times are frame / fps: a tiny rate (a BVH Frame Time of 1e308 s) would make them infinite.
-    if (!std::isfinite(static_cast<double>(frames_) / fps))
-        throw Error("frame rate " + shortest(fps) + " is too small: the times of " + std::to_string(frames_) +
+    if (!std::isfinite(static_cast<double>(frames_) / fps_))
+        throw Error("frame rate " + shortest(fps_) + " is too small: the times of " + std::to_string(frames_) +
                     " frames overflow");
     if (clip_rows_ > 0) close_clip();
     const Eigen::Index clips = band_.clips();
-    const int clip_length = options_.clips.length;
-    const int clusters = options_.kmeans.clusters;
     if (clips < 2)
         throw Error("too few frames to segment: " + std::to_string(frames_) + " frames make " + std::to_string(clips) +
-                    " clip(s) of " + std::to_string(clip_length) + "; at least 2 clips are needed");
-    if (clusters > clips)
-        throw Error("clusters m = " + std::to_string(clusters) + " is larger than the number of clips (" +
-                    std::to_string(clips) + "); use a smaller option 'm' or a shorter option 'k'");
-
+                    " clip(s) of " + std::to_string(clip_length_) + "; at least 2 clips are needed");
     Observer quiet;
     Observer& observer = observer_ ? *observer_ : quiet;
     Fit fit;
     fit.options_ = options_;
     fit.frames_ = frames_;
-    fit.fps_ = fps;
+    fit.fps_ = fps_;
+    fit.clip_length_ = clip_length_;
+    if (options_.method == Method::paper) fit_paper(observer, fit);
+    else fit_kernel(observer, fit);
+    fit.times_ = times_;
+    return fit;
+}
+
+void Segmenter::fit_paper(Observer& observer, Fit& fit) {
+    const Eigen::Index clips = band_.clips();
+    const int clusters = options_.kmeans.clusters;
+    if (clusters > clips)
+        throw Error("clusters m = " + std::to_string(clusters) + " is larger than the number of clips (" +
+                    std::to_string(clips) + "); use a smaller option 'm' or a shorter option 'k'");
     Eigen::SparseMatrix<double> laplacian;   // W is not needed past the graph, L not past its factorisation
     {
         StageTimer timer(times_[Stage::graph]);
         const SimilarityBand band = band_.finish();
-        observer.on_band(band, clip_length);
+        observer.on_band(band, clip_length_);
         Graph graph = build_graph(band, options_.graph);
         laplacian.swap(graph.laplacian);   // SparseMatrix has no move assignment
     }
+    StageTimer timer(times_[Stage::embedding]);
+    fit.embedding_ = spectral_embedding(std::move(laplacian), clusters);
+}
+
+void Segmenter::fit_kernel(Observer& observer, Fit& fit) {
+    const Eigen::Index clips = band_.clips();
+    KernelBand kernel;
     {
-        StageTimer timer(times_[Stage::embedding]);
-        fit.embedding_ = spectral_embedding(std::move(laplacian), clusters);
+        StageTimer timer(times_[Stage::graph]);
+        SimilarityBand band = band_.finish();
+        observer.on_band(band, clip_length_);
+        kernel = clip_kernel(std::move(band), means_, kernel_.pose_window, options_.kernel);
     }
-    fit.times_ = times_;
-    return fit;
+    ScoredCuts cuts;
+    {
+        StageTimer timer(times_[Stage::change_points]);
+        const std::vector<Eigen::Index> found = change_points(kernel, kernel_.change_points);
+        cuts = score_cuts(kernel, place_cuts(means_, found, kernel_.placement), kernel_.score);
+    }
+    // Each segment its own label: the search finds changes, it does not group behaviours.
+    fit.labels_.assign(static_cast<std::size_t>(clips), 0);
+    for (std::size_t c = 0; c < cuts.cuts.size(); ++c)
+        std::fill(fit.labels_.begin() + cuts.cuts[c], fit.labels_.end(), static_cast<int>(c + 1));
+    fit.scores_ = cuts.scores;
+    // Another number of cuts is placed on the clips' mean features (with_cut_count's cost).
+    fit.embedding_.vectors.resize(clips, means_.dimension());
+    for (Eigen::Index c = 0; c < clips; ++c)
+        for (int d = 0; d < means_.dimension(); ++d)
+            fit.embedding_.vectors(c, d) = static_cast<double>(means_.sum(c)[d]) / means_.frames(c);
 }
 
 Segmentation Fit::segment(Observer* observer) const { return segment(nullptr, observer); }
@@ -135,18 +186,16 @@ Segmentation Fit::segment(const long* cuts, Observer* observer_or_null) const {
     Observer quiet;
     Observer& observer = observer_or_null ? *observer_or_null : quiet;
     StageTimes times = times_;
-    KMeansResult clustered;
-    {
-        StageTimer timer(times[Stage::kmeans]);
-        clustered = kmeans(embedding_.vectors, options_.kmeans);
-    }
-    std::vector<int> labels = std::move(clustered.labels);
-    observer.on_labels(LabelStage::clustered, labels);
-    Segmentation s;
-    s.frames = frames_;
-    s.fps = fps_;
-    s.clips = clips();
-    {
+    std::vector<int> labels;
+    std::vector<LabelRun> runs;
+    if (options_.method == Method::paper) {
+        KMeansResult clustered;
+        {
+            StageTimer timer(times[Stage::kmeans]);
+            clustered = kmeans(embedding_.vectors, options_.kmeans);
+        }
+        labels = std::move(clustered.labels);
+        observer.on_labels(LabelStage::clustered, labels);
         StageTimer timer(times[Stage::filters]);
         const FilterOptions& f = options_.filters;
         labels = adaptive_median_filter(labels, f.median_window);
@@ -154,26 +203,48 @@ Segmentation Fit::segment(const long* cuts, Observer* observer_or_null) const {
         labels = mode_filter(labels, f.mode_window);
         observer.on_labels(LabelStage::mode, labels);
         labels = merge_short_segments(labels, f.min_segment);
-        std::vector<LabelRun> runs = label_runs(labels);
+        runs = label_runs(labels);
+        if (cuts) runs = with_cut_count(embedding_.vectors, std::move(runs), clustered.centers, *cuts, f.min_segment);
+    } else {
+        labels = labels_;
+        runs = label_runs(labels);
         if (cuts) {
-            runs = with_cut_count(embedding_.vectors, std::move(runs), clustered.centers, *cuts, f.min_segment);
-            for (const LabelRun& run : runs) std::fill_n(labels.begin() + run.first, run.size, run.label);
+            Eigen::MatrixXd centres(static_cast<Eigen::Index>(runs.size()), embedding_.vectors.cols());
+            for (std::size_t r = 0; r < runs.size(); ++r)
+                centres.row(static_cast<Eigen::Index>(r)) = embedding_.vectors.middleRows(runs[r].first, runs[r].size).colwise().mean();
+            runs = with_cut_count(embedding_.vectors, std::move(runs), centres, *cuts, 1);
+            for (std::size_t r = 0; r < runs.size(); ++r) runs[r].label = static_cast<int>(r);   // each its own label
         }
-        observer.on_labels(LabelStage::final, labels);
-        s.segments = segments_of(runs, frames_, options_.clips.length, fps_);
-        for (std::size_t i = 1; i < s.segments.size(); ++i)
-            s.cuts.push_back(Cut{s.segments[i].start_frame, s.segments[i].start_s});
+        for (const LabelStage stage : {LabelStage::clustered, LabelStage::median, LabelStage::mode})
+            observer.on_labels(stage, labels);
+    }
+    for (const LabelRun& run : runs) std::fill_n(labels.begin() + run.first, run.size, run.label);
+    observer.on_labels(LabelStage::final, labels);
+    Segmentation s;
+    s.frames = frames_;
+    s.fps = fps_;
+    s.clips = clips();
+    s.segments = segments_of(runs, frames_, clip_length_, fps_);
+    // A cut the method made keeps its score; a placed one, and every cut of the paper's method, has none.
+    std::vector<Eigen::Index> own;   // the kernel method's cuts, in clips
+    for (const LabelRun& run : label_runs(labels_))
+        if (run.first > 0) own.push_back(run.first);
+    for (std::size_t i = 1; i < s.segments.size(); ++i) {
+        double score = std::numeric_limits<double>::quiet_NaN();
+        const auto found = std::find(own.begin(), own.end(), runs[i].first);
+        if (found != own.end()) score = scores_[static_cast<std::size_t>(found - own.begin())];
+        s.cuts.push_back(Cut{s.segments[i].start_frame, s.segments[i].start_s, score});
     }
     for (const Stage stage : all_stages) observer.on_stage_time(stage, times[stage]);
     return s;
 }
 
 Fit fit(const Eigen::MatrixXd& features, double fps, const Options& options, Observer* observer) {
-    Segmenter segmenter(options, static_cast<int>(features.cols()), observer);
+    Segmenter segmenter(options, static_cast<int>(features.cols()), fps, observer);
     // Rows are frames; a row-major copy hands each frame over as contiguous values.
     const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows = features;
     for (Eigen::Index f = 0; f < rows.rows(); ++f) segmenter.push(rows.row(f).data());
-    return segmenter.fit(fps);
+    return segmenter.fit();
 }
 
 Segmentation segment(const Eigen::MatrixXd& features, double fps, const Options& options, Observer* observer) {
@@ -183,13 +254,13 @@ Segmentation segment(const Eigen::MatrixXd& features, double fps, const Options&
 Fit fit_file(const std::string& path, const Options& options, const InputOptions& input, Observer* observer) {
     validate(options);
     MotionSource source(path, input);
-    Segmenter segmenter(options, source.dimension(), observer);
-    segmenter.reserve(source.max_frames());
     std::vector<double> row(static_cast<std::size_t>(source.dimension()));
     try {
+        Segmenter segmenter(options, source.dimension(), source.fps(), observer);
+        segmenter.reserve(source.max_frames());
         while (source.next(row.data())) segmenter.push(row.data());
         segmenter.add_input_times(1e3 * source.read_seconds(), 1e3 * source.feature_seconds());
-        return segmenter.fit(source.fps());
+        return segmenter.fit();
     } catch (const Error& e) {
         if (!e.file().empty()) throw;
         throw Error(path, e.message());   // pipeline errors name the file they came from

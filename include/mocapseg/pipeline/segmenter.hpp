@@ -1,19 +1,21 @@
 #pragma once
-// The whole method in one call: features -> clips -> clip PCA -> similarity band -> graph ->
-// spectral embedding -> k-means++ -> filters -> segments. Configuration (Options) is separate from
-// the data; the same data and options give the same Segmentation on every run.
+// The whole method in one call. Configuration (Options) is separate from the data; the same data and
+// options give the same Segmentation on every run.
+//   kernel method (default): features -> clips of 0.125 s -> clip PCA -> similarity band -> clip
+//     kernel -> change points -> cut placement -> cut scores and floor -> segments;
+//   paper method: features -> clips of k frames -> clip PCA -> similarity band -> graph -> spectral
+//     embedding -> k-means++ -> filters -> segments.
 //
 //   mocapseg::Options options;                 // the documented defaults
-//   options.kmeans.clusters = 10;
 //   mocapseg::Segmentation s = mocapseg::segment_file("86_01.amc", options);
-//   for (const auto& cut : s.cuts) std::printf("%ld %.3f\n", cut.frame, cut.time_s);
+//   for (const auto& cut : s.cuts) std::printf("%ld %.3f %.2f\n", cut.frame, cut.time_s, cut.score);
 //
 // Streaming use (bounded memory for recordings of any length):
-//   mocapseg::Segmenter segmenter(options, 56);
+//   mocapseg::Segmenter segmenter(options, 56, 120.0);
 //   while (source.next(row)) segmenter.push(row);
-//   mocapseg::Segmentation s = segmenter.finish(120.0);
+//   mocapseg::Segmentation s = segmenter.finish();
 //
-// The costly part, up to the spectral embedding, does not depend on how many segments come out; a
+// The costly part (paper: up to the embedding) does not depend on how many segments come out; a
 // Fit keeps it, so the labelling can be repeated, e.g. with the number of cuts the caller wants:
 //   mocapseg::Fit fit = mocapseg::fit_file("86_01.amc", options);
 //   mocapseg::Segmentation own = fit.segment();      // as segment_file()
@@ -34,19 +36,23 @@
 
 namespace mocapseg {
 
-/// A recording taken through the spectral embedding. Labelling it (k-means, filters) is cheap and
-/// may be repeated; the same Fit and arguments give the same Segmentation.
+/// A recording taken through the costly part of its method: the paper's method up to the spectral
+/// embedding (k-means and the filters are cheap and may be repeated); the kernel method through its
+/// change-point search, keeping each clip's mean features. The same Fit and arguments give the same
+/// Segmentation.
 class Fit {
 public:
-    /// The method's own segmentation: k-means, then the filters.
+    /// The method's own segmentation (the paper's: k-means, then the filters).
     Segmentation segment(Observer* observer = nullptr) const;
-    /// Exactly `cuts` cuts: the method's segments with cuts merged away or added (with_cut_count).
-    /// Throws mocapseg::Error unless 0 <= cuts < clips().
+    /// Exactly `cuts` cuts: the method's segments with cuts merged away or added (with_cut_count), on
+    /// the spectral embedding (paper) or the clips' mean features (kernel; a cut the method made keeps
+    /// its score, a placed one has NaN). Throws mocapseg::Error unless 0 <= cuts < clips().
     Segmentation segment(long cuts, Observer* observer = nullptr) const;
 
     long frames() const { return frames_; }
     double fps() const { return fps_; }
     long clips() const { return static_cast<long>(embedding_.vectors.rows()); }
+    /// Paper: the clips x m spectral embedding; kernel: the clips' mean features.
     const Embedding& embedding() const { return embedding_; }
     const Options& options() const { return options_; }
 
@@ -57,16 +63,21 @@ private:
     Options options_;
     long frames_ = 0;
     double fps_ = 0.0;
+    int clip_length_ = 0;
     Embedding embedding_;
-    StageTimes times_;   // up to the embedding
+    std::vector<int> labels_;     // kernel method: each clip's segment
+    std::vector<double> scores_;  // kernel method: each cut's score
+    StageTimes times_;            // of the stages run so far
 };
 
 /// Streaming segmenter: push feature rows one frame at a time; only the current clip and a window
-/// of clip bases are held.
+/// of clip bases are held (and, for the kernel method, each clip's feature sums).
 class Segmenter {
 public:
-    /// Throws mocapseg::OptionError if `options` cannot work. `observer`, if any, must outlive finish().
-    Segmenter(const Options& options, int dimension, Observer* observer = nullptr);
+    /// `fps`: the recording's frame rate (the kernel method's durations become clips with it).
+    /// Throws mocapseg::OptionError if `options` cannot work, mocapseg::Error if the rate is not
+    /// positive and finite or the kernel method's durations are far too long at it. `observer`, if any, must outlive finish().
+    Segmenter(const Options& options, int dimension, double fps, Observer* observer = nullptr);
     /// Room for `frames` frames, so that the similarity band does not grow by copying (a million
     /// frames' band is 40 MB); an upper bound will do, as memory reserved but never used is never
     /// touched.
@@ -74,19 +85,26 @@ public:
     void push(const double* frame);
     long frames() const { return frames_; }
     /// Runs the rest of the pipeline. Throws mocapseg::Error if there are fewer than 2 clips or
-    /// more clusters than clips.
-    Segmentation finish(double fps);
-    /// Runs the pipeline through the embedding (see Fit); throws as finish() does.
-    Fit fit(double fps);
+    /// (paper method) more clusters than clips.
+    Segmentation finish();
+    /// Runs the pipeline up to what does not depend on the number of cuts (see Fit); throws as
+    /// finish() does.
+    Fit fit();
     /// Adds time spent outside the segmenter (reading, features) to the stage times it reports.
     void add_input_times(double read_ms, double features_ms);
 
 private:
     void close_clip();
+    void fit_paper(Observer& observer, Fit& fit);
+    void fit_kernel(Observer& observer, Fit& fit);
 
     Options options_;
     int dimension_;
+    double fps_;
+    KernelClips kernel_;            // the kernel method's settings in clips at fps_
+    int clip_length_;
     Observer* observer_;
+    ClipMeans means_;               // kernel method only
     Eigen::MatrixXd clip_;          // clip length x dimension, filled row by row
     int clip_rows_ = 0;
     long frames_ = 0;
