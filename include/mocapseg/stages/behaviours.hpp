@@ -1,0 +1,115 @@
+#pragma once
+// Behaviours: the segments of one or several recordings grouped so that alike motion gets one id,
+// however far apart in time (walk ... jump ... walk) or in which file it happens.
+//
+//   mocapseg::BehaviourSummariser summariser(56, 15);      // fed clip by clip while streaming
+//   summariser.add_clip(clip_frames, clip_pca(clip_frames)); // ... for every clip, in time order
+//   mocapseg::SegmentSummary s = summariser.summarise(1, 550, 120.0, 0.5);   // frames 1..550
+//   auto ids = mocapseg::group_behaviours({{s, t, u}, {v, w}});   // two recordings
+//   // ids[1][0] == ids[0][2]: segment 0 of the second recording is the behaviour of segment 2 of the first
+//
+// A segment is summarised by three things, computed from its frames with `trim_s` left out at each
+// end (transitions belong to neither behaviour):
+//   - pose: its mean feature row;
+//   - motion: the mean |x(t) - x(t-1)| of every feature, the profile of which joints move how fast;
+//   - subspace: the mean projector a a^T of its clips' leading PCA axes, the directions the motion
+//     takes in feature space (unit Frobenius norm).
+// Within one recording two segments are alike when
+//     (1 - cos(motion_A, motion_B)) / motion_scale + |pose_A - pose_B| / pose_scale <= 1.
+// The cosine ignores speed (so a frame rate, or a slower repetition, does not matter) and pose
+// separates behaviours whose joints move alike (clap standing vs clap walking). Across recordings the
+// pose is not comparable: another subject, another calibration shift the mean angles by more than two
+// exercises of one subject differ. There the subspace is used: 1 - <P_A, P_B> / (|P_A| |P_B|) <=
+// cross_threshold. README "Behaviours" gives the measurements behind the defaults.
+//
+// Grouping, in two steps:
+//   1. each recording on its own: average-linkage agglomerative clustering on the within-recording
+//      dissimilarity, merging while the closest pair of groups is at most 1 on average: the number of
+//      behaviours is where alike ends;
+//   2. the groups of all recordings: average linkage again, on the mean subspace distance of their
+//      segments, merging only groups that share no recording (step 1 already kept those apart) while
+//      that mean is at most cross_threshold.
+// So a batch never changes how one recording's segments are grouped; it only names the groups alike.
+// Ids are 0-based and numbered by first appearance: recording by recording, segment by segment.
+#include "mocapseg/stages/clip_pca.hpp"
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <vector>
+
+namespace mocapseg {
+
+struct BehaviourOptions {
+    double motion_scale = 0.086;    // motion-profile cosine distance worth one unit of dissimilarity
+    double pose_scale = 0.54;       // mean-pose Euclidean distance worth one unit of dissimilarity
+    double cross_threshold = 0.45;  // largest mean subspace distance of one behaviour across recordings
+    double trim_s = 0.5;            // seconds left out at each end of a segment
+};
+
+/// Throws mocapseg::Error naming the first option that cannot work.
+void validate(const BehaviourOptions& options);
+
+/// What grouping needs of one segment; its size depends only on the feature dimension d
+/// (2d + d(d+1)/2 + 1 floats: 6.6 kB for the 56 default features), never on the segment's length.
+struct SegmentSummary {
+    std::vector<float> pose;      // d: mean feature row
+    std::vector<float> motion;    // d: mean |x(t) - x(t-1)| per feature
+    // d(d+1)/2 + 1: the mean projector's upper triangle row by row, off-diagonal entries times
+    // sqrt(2) so that a dot product is the Frobenius product, scaled to unit norm; the last entry is
+    // 1 (and the rest 0) for a segment in which every clip holds still, so held poses are alike only
+    // to each other, as in clip_similarity().
+    std::vector<float> subspace;
+};
+
+/// Collects, while a recording streams, what summarise() needs: per block of clips the sums of the
+/// feature rows and of |x(t) - x(t-1)|, and per clip its leading axis quantised to 8 bits (d bytes).
+/// Blocks start as one clip and double in length whenever there would be more than `max_blocks`,
+/// so the sums take at most max_blocks x 2d floats (1.8 MB by default) for any length; the axes take
+/// d bytes per clip (3.7 MB at a million frames).
+class BehaviourSummariser {
+public:
+    BehaviourSummariser(int dimension, int clip_length, long max_blocks = 4096);
+
+    /// The next clip: its frames (rows, at most clip_length, only the last clip shorter) and its
+    /// PCA basis.
+    void add_clip(const Eigen::Ref<const Eigen::MatrixXd>& frames, const ClipBasis& basis);
+
+    long frames() const { return frames_; }
+    long clips() const { return clips_; }
+
+    /// Summary of frames first_frame..last_frame (1-based, inclusive) at `fps`, from the blocks that
+    /// lie inside it once trim_s is left out at each end (else inside it untrimmed, else that overlap
+    /// it). Throws mocapseg::Error if the range is empty or outside the frames added.
+    SegmentSummary summarise(long first_frame, long last_frame, double fps, double trim_s) const;
+
+private:
+    long block_first_frame(long block) const;   // 1-based
+    long block_last_frame(long block) const;
+
+    int dimension_;
+    int clip_length_;
+    long max_blocks_;
+    long clips_per_block_ = 1;
+    long frames_ = 0;
+    long clips_ = 0;
+    std::vector<float> sums_;             // per block: d pose sums, then d motion sums
+    std::vector<long> block_frames_;      // frames per block
+    std::vector<long> block_steps_;       // frame-to-frame steps per block
+    std::vector<std::int8_t> axes_;       // per clip: leading axis x 127, zeros for a held clip
+    Eigen::VectorXd last_frame_;          // the previous frame, for the step across clip boundaries
+};
+
+/// Dissimilarity of two segments of one recording (see the header comment); 1 is the limit of alike.
+double within_dissimilarity(const SegmentSummary& a, const SegmentSummary& b, const BehaviourOptions& options);
+
+/// 1 - <P_A, P_B> / (|P_A| |P_B|), in [0, 1]: 0 for the same directions of motion.
+double subspace_distance(const SegmentSummary& a, const SegmentSummary& b);
+
+/// Groups the segments of several recordings: recordings[r][i] summarises segment i of recording r,
+/// and the result has the same shape, holding behaviour ids. Throws mocapseg::Error if summaries
+/// differ in size.
+std::vector<std::vector<int>> group_behaviours(const std::vector<std::vector<SegmentSummary>>& recordings,
+                                               const BehaviourOptions& options = {});
+
+}  // namespace mocapseg

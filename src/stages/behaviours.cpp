@@ -1,0 +1,357 @@
+#include "mocapseg/stages/behaviours.hpp"
+
+#include "mocapseg/error.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <string>
+
+namespace mocapseg {
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+const float kSqrt2 = static_cast<float>(std::sqrt(2.0));   // off-diagonal weight of a packed Frobenius product
+
+std::string shortest(double value) {
+    std::ostringstream text;
+    text << value;
+    return text.str();
+}
+
+// Agglomerative clustering with a nearest-neighbour cache: `score(a, b)` (a < b, both active) is the
+// linkage of two current clusters, normalised so that 1 is the largest that may merge; `merge(a, b)`
+// folds cluster b into a. Each merge rescans only the clusters whose nearest neighbour was one of the
+// two, so n items take about n^2 score calls in practice. Returns, per item, the slot of its final
+// cluster. Ties go to the lowest indices, so the result is deterministic.
+template <class Score, class Merge>
+std::vector<int> agglomerate(int n, Score score, Merge merge) {
+    std::vector<int> slot(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) slot[static_cast<std::size_t>(i)] = i;
+    std::vector<char> active(static_cast<std::size_t>(n), 1);
+    std::vector<int> nearest(static_cast<std::size_t>(n), -1);
+    std::vector<double> nearest_score(static_cast<std::size_t>(n), kInfinity);
+    const auto pair_score = [&](int a, int b) { return a < b ? score(a, b) : score(b, a); };
+    const auto rescan = [&](int i) {
+        nearest[static_cast<std::size_t>(i)] = -1;
+        nearest_score[static_cast<std::size_t>(i)] = kInfinity;
+        for (int j = 0; j < n; ++j) {
+            if (j == i || !active[static_cast<std::size_t>(j)]) continue;
+            const double s = pair_score(i, j);
+            if (s < nearest_score[static_cast<std::size_t>(i)]) {
+                nearest_score[static_cast<std::size_t>(i)] = s;
+                nearest[static_cast<std::size_t>(i)] = j;
+            }
+        }
+    };
+    for (int i = 0; i < n; ++i) rescan(i);
+    for (;;) {
+        int best = -1;
+        for (int i = 0; i < n; ++i)
+            if (active[static_cast<std::size_t>(i)] && nearest[static_cast<std::size_t>(i)] >= 0 &&
+                (best < 0 || nearest_score[static_cast<std::size_t>(i)] < nearest_score[static_cast<std::size_t>(best)]))
+                best = i;
+        if (best < 0 || !(nearest_score[static_cast<std::size_t>(best)] <= 1.0)) break;
+        const int a = std::min(best, nearest[static_cast<std::size_t>(best)]);
+        const int b = std::max(best, nearest[static_cast<std::size_t>(best)]);
+        merge(a, b);
+        active[static_cast<std::size_t>(b)] = 0;
+        for (int i = 0; i < n; ++i)
+            if (slot[static_cast<std::size_t>(i)] == b) slot[static_cast<std::size_t>(i)] = a;
+        for (int z = 0; z < n; ++z) {
+            if (z == a || !active[static_cast<std::size_t>(z)]) continue;
+            const int old = nearest[static_cast<std::size_t>(z)];
+            if (old == a || old == b) {
+                rescan(z);
+                continue;
+            }
+            const double s = pair_score(z, a);
+            if (s < nearest_score[static_cast<std::size_t>(z)] ||
+                (s == nearest_score[static_cast<std::size_t>(z)] && a < old)) {
+                nearest_score[static_cast<std::size_t>(z)] = s;
+                nearest[static_cast<std::size_t>(z)] = a;
+            }
+        }
+        rescan(a);
+    }
+    return slot;
+}
+
+// Index of pair (i, j), i < j, in a packed strict upper triangle of n x n.
+std::size_t pair_index(int n, int i, int j) {
+    const auto ni = static_cast<std::size_t>(n), ii = static_cast<std::size_t>(i);
+    return ii * (2 * ni - ii - 1) / 2 + static_cast<std::size_t>(j - i - 1);
+}
+
+// Step 1: one recording's segments, average linkage on within_dissimilarity. Labels from 0 in order of
+// first appearance.
+std::vector<int> group_recording(const std::vector<SegmentSummary>& segments, const BehaviourOptions& options) {
+    const int n = static_cast<int>(segments.size());
+    // Sums of pair dissimilarities between clusters; the averages divide by the product of the sizes.
+    std::vector<float> sums(n < 2 ? 0 : pair_index(n, n - 2, n - 1) + 1);
+    for (int i = 0; i < n; ++i)
+        for (int j = i + 1; j < n; ++j)
+            sums[pair_index(n, i, j)] = static_cast<float>(within_dissimilarity(
+                segments[static_cast<std::size_t>(i)], segments[static_cast<std::size_t>(j)], options));
+    std::vector<double> size(static_cast<std::size_t>(n), 1.0);
+    const auto sum = [&](int a, int b) -> float& { return sums[a < b ? pair_index(n, a, b) : pair_index(n, b, a)]; };
+    const std::vector<int> slot = agglomerate(
+        n, [&](int a, int b) { return sum(a, b) / (size[static_cast<std::size_t>(a)] * size[static_cast<std::size_t>(b)]); },
+        [&](int a, int b) {
+            for (int z = 0; z < n; ++z)
+                if (z != a && z != b) sum(a, z) += sum(b, z);
+            size[static_cast<std::size_t>(a)] += size[static_cast<std::size_t>(b)];
+        });
+    std::map<int, int> number;
+    std::vector<int> labels;
+    for (int s : slot) labels.push_back(number.emplace(s, static_cast<int>(number.size())).first->second);
+    return labels;
+}
+
+void require_size(const std::vector<float>& values, std::size_t expected, const char* what, std::size_t recording,
+                  std::size_t segment) {
+    if (values.size() != expected)
+        throw Error("group_behaviours: expected a " + std::string(what) + " of " + std::to_string(expected) +
+                    " values in every summary, found " + std::to_string(values.size()) + " (recording " +
+                    std::to_string(recording + 1) + ", segment " + std::to_string(segment + 1) + ")");
+}
+
+double dot(const std::vector<float>& a, const std::vector<float>& b) {
+    double s = 0.0;
+    for (std::size_t i = 0; i < a.size(); ++i) s += static_cast<double>(a[i]) * b[i];
+    return s;
+}
+
+}  // namespace
+
+void validate(const BehaviourOptions& o) {
+    const auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
+    if (!positive(o.motion_scale))
+        throw Error("invalid options: behaviour motion scale must be positive, got " + shortest(o.motion_scale));
+    if (!positive(o.pose_scale))
+        throw Error("invalid options: behaviour pose scale must be positive, got " + shortest(o.pose_scale));
+    if (!(o.cross_threshold >= 0.0 && o.cross_threshold <= 1.0))
+        throw Error("invalid options: behaviour cross threshold must be in [0, 1], got " + shortest(o.cross_threshold));
+    if (!(o.trim_s >= 0.0 && std::isfinite(o.trim_s)))
+        throw Error("invalid options: behaviour trim must be a non-negative number of seconds, got " + shortest(o.trim_s));
+}
+
+BehaviourSummariser::BehaviourSummariser(int dimension, int clip_length, long max_blocks)
+    : dimension_(dimension), clip_length_(clip_length), max_blocks_(max_blocks), last_frame_(dimension) {
+    if (dimension < 1) throw Error("behaviour summariser: feature dimension must be at least 1");
+    if (clip_length < 1) throw Error("behaviour summariser: clip length must be at least 1");
+    if (max_blocks < 2) throw Error("behaviour summariser: at least 2 blocks are needed");
+}
+
+void BehaviourSummariser::add_clip(const Eigen::Ref<const Eigen::MatrixXd>& frames, const ClipBasis& basis) {
+    const Eigen::Index d = dimension_;
+    if (frames.cols() != d || frames.rows() < 1 || frames.rows() > clip_length_ ||
+        (frames_ % clip_length_) != 0)
+        throw Error("behaviour summariser: expected a clip of 1.." + std::to_string(clip_length_) + " frames of " +
+                    std::to_string(d) + " values after whole clips, found " + std::to_string(frames.rows()) + " x " +
+                    std::to_string(frames.cols()) + " after " + std::to_string(frames_) + " frames");
+    if (basis.axes.cols() > 0 && basis.axes.rows() != d)
+        throw Error("behaviour summariser: expected a basis of dimension " + std::to_string(d) + ", found " +
+                    std::to_string(basis.axes.rows()));
+    long block = clips_ / clips_per_block_;
+    if (block == max_blocks_) {   // coarsen: pairs of blocks become one, half as many
+        const long kept = max_blocks_ / 2;
+        for (long b = 0; b < kept; ++b) {
+            for (Eigen::Index k = 0; k < 2 * d; ++k)
+                sums_[static_cast<std::size_t>(b * 2 * d + k)] =
+                    sums_[static_cast<std::size_t>(2 * b * 2 * d + k)] + sums_[static_cast<std::size_t>((2 * b + 1) * 2 * d + k)];
+            block_frames_[static_cast<std::size_t>(b)] =
+                block_frames_[static_cast<std::size_t>(2 * b)] + block_frames_[static_cast<std::size_t>(2 * b + 1)];
+            block_steps_[static_cast<std::size_t>(b)] =
+                block_steps_[static_cast<std::size_t>(2 * b)] + block_steps_[static_cast<std::size_t>(2 * b + 1)];
+        }
+        sums_.resize(static_cast<std::size_t>(kept * 2 * d));
+        block_frames_.resize(static_cast<std::size_t>(kept));
+        block_steps_.resize(static_cast<std::size_t>(kept));
+        clips_per_block_ *= 2;
+        block = clips_ / clips_per_block_;
+    }
+    if (block == static_cast<long>(block_frames_.size())) {
+        sums_.resize(sums_.size() + static_cast<std::size_t>(2 * d), 0.0f);
+        block_frames_.push_back(0);
+        block_steps_.push_back(0);
+    }
+    const Eigen::VectorXd pose_sum = frames.colwise().sum().transpose();
+    Eigen::VectorXd step_sum = (frames.bottomRows(frames.rows() - 1) - frames.topRows(frames.rows() - 1))
+                                   .cwiseAbs().colwise().sum().transpose();
+    long steps = static_cast<long>(frames.rows()) - 1;
+    if (frames_ > 0) {   // the step from the previous clip's last frame into this one
+        step_sum += (frames.row(0).transpose() - last_frame_).cwiseAbs();
+        ++steps;
+    }
+    float* sums = sums_.data() + static_cast<std::size_t>(block * 2 * d);
+    for (Eigen::Index k = 0; k < d; ++k) {
+        sums[k] += static_cast<float>(pose_sum[k]);
+        sums[d + k] += static_cast<float>(step_sum[k]);
+    }
+    block_frames_[static_cast<std::size_t>(block)] += frames.rows();
+    block_steps_[static_cast<std::size_t>(block)] += steps;
+    for (Eigen::Index k = 0; k < d; ++k)
+        axes_.push_back(basis.axes.cols() == 0 ? std::int8_t{0}
+                                                : static_cast<std::int8_t>(std::lround(127.0 * std::clamp(basis.axes(k, 0), -1.0, 1.0))));
+    last_frame_ = frames.row(frames.rows() - 1).transpose();
+    frames_ += frames.rows();
+    ++clips_;
+}
+
+long BehaviourSummariser::block_first_frame(long block) const { return block * clips_per_block_ * clip_length_ + 1; }
+
+long BehaviourSummariser::block_last_frame(long block) const {
+    return std::min(frames_, (block + 1) * clips_per_block_ * clip_length_);
+}
+
+SegmentSummary BehaviourSummariser::summarise(long first_frame, long last_frame, double fps, double trim_s) const {
+    if (first_frame < 1 || last_frame < first_frame || last_frame > frames_)
+        throw Error("behaviour summariser: expected frames within 1.." + std::to_string(frames_) + ", found " +
+                    std::to_string(first_frame) + ".." + std::to_string(last_frame));
+    const long blocks = static_cast<long>(block_frames_.size());
+    const long trim = std::lround(std::max(0.0, trim_s) * fps);
+    const auto blocks_within = [&](long lo, long hi) {
+        std::vector<long> chosen;
+        for (long b = 0; b < blocks; ++b)
+            if (block_first_frame(b) >= lo && block_last_frame(b) <= hi) chosen.push_back(b);
+        return chosen;
+    };
+    std::vector<long> chosen;
+    if (last_frame - first_frame >= 2 * trim) chosen = blocks_within(first_frame + trim, last_frame - trim);
+    if (chosen.empty()) chosen = blocks_within(first_frame, last_frame);
+    if (chosen.empty())   // shorter than a block: every block it touches
+        for (long b = 0; b < blocks; ++b)
+            if (block_last_frame(b) >= first_frame && block_first_frame(b) <= last_frame) chosen.push_back(b);
+
+    const Eigen::Index d = dimension_;
+    Eigen::VectorXd pose = Eigen::VectorXd::Zero(d), motion = Eigen::VectorXd::Zero(d);
+    long frames = 0, steps = 0;
+    std::vector<long> moving_clips;
+    for (long b : chosen) {
+        const float* sums = sums_.data() + static_cast<std::size_t>(b * 2 * d);
+        for (Eigen::Index k = 0; k < d; ++k) {
+            pose[k] += sums[k];
+            motion[k] += sums[d + k];
+        }
+        frames += block_frames_[static_cast<std::size_t>(b)];
+        steps += block_steps_[static_cast<std::size_t>(b)];
+        for (long c = b * clips_per_block_; c < std::min(clips_, (b + 1) * clips_per_block_); ++c) {
+            const std::int8_t* axis = axes_.data() + static_cast<std::size_t>(c * d);
+            if (std::any_of(axis, axis + d, [](std::int8_t v) { return v != 0; })) moving_clips.push_back(c);
+        }
+    }
+    SegmentSummary s;
+    s.pose.resize(static_cast<std::size_t>(d));
+    s.motion.resize(static_cast<std::size_t>(d));
+    for (Eigen::Index k = 0; k < d; ++k) {
+        s.pose[static_cast<std::size_t>(k)] = static_cast<float>(pose[k] / static_cast<double>(frames));
+        s.motion[static_cast<std::size_t>(k)] = steps > 0 ? static_cast<float>(motion[k] / static_cast<double>(steps)) : 0.0f;
+    }
+    s.subspace.assign(static_cast<std::size_t>(d * (d + 1) / 2 + 1), 0.0f);
+    if (moving_clips.empty()) {
+        s.subspace.back() = 1.0f;
+        return s;
+    }
+    Eigen::MatrixXf axes(d, static_cast<Eigen::Index>(moving_clips.size()));
+    for (std::size_t j = 0; j < moving_clips.size(); ++j)
+        for (Eigen::Index k = 0; k < d; ++k)
+            axes(k, static_cast<Eigen::Index>(j)) = axes_[static_cast<std::size_t>(moving_clips[j] * d + k)] / 127.0f;
+    Eigen::MatrixXf projector = Eigen::MatrixXf::Zero(d, d);
+    projector.selfadjointView<Eigen::Upper>().rankUpdate(axes);
+    std::size_t at = 0;
+    double norm2 = 0.0;
+    for (Eigen::Index i = 0; i < d; ++i)
+        for (Eigen::Index j = i; j < d; ++j) {
+            const float v = projector(i, j) * (i == j ? 1.0f : kSqrt2);
+            s.subspace[at++] = v;
+            norm2 += static_cast<double>(v) * v;
+        }
+    const float scale = static_cast<float>(1.0 / std::sqrt(norm2));
+    for (std::size_t i = 0; i + 1 < s.subspace.size(); ++i) s.subspace[i] *= scale;
+    return s;
+}
+
+double within_dissimilarity(const SegmentSummary& a, const SegmentSummary& b, const BehaviourOptions& options) {
+    const double na = std::sqrt(dot(a.motion, a.motion)), nb = std::sqrt(dot(b.motion, b.motion));
+    // Two still segments move alike; a still and a moving one not at all.
+    const double cosine = na == 0.0 || nb == 0.0 ? (na == nb ? 1.0 : 0.0) : dot(a.motion, b.motion) / (na * nb);
+    double pose2 = 0.0;
+    for (std::size_t k = 0; k < a.pose.size(); ++k) {
+        const double diff = static_cast<double>(a.pose[k]) - b.pose[k];
+        pose2 += diff * diff;
+    }
+    return std::max(0.0, 1.0 - cosine) / options.motion_scale + std::sqrt(pose2) / options.pose_scale;
+}
+
+double subspace_distance(const SegmentSummary& a, const SegmentSummary& b) {
+    return std::clamp(1.0 - dot(a.subspace, b.subspace), 0.0, 1.0);
+}
+
+std::vector<std::vector<int>> group_behaviours(const std::vector<std::vector<SegmentSummary>>& recordings,
+                                               const BehaviourOptions& options) {
+    validate(options);
+    const SegmentSummary* first = nullptr;
+    for (const auto& recording : recordings)
+        if (!recording.empty()) {
+            first = &recording.front();
+            break;
+        }
+    std::vector<std::vector<int>> ids(recordings.size());
+    if (first == nullptr) return ids;
+    for (std::size_t r = 0; r < recordings.size(); ++r)
+        for (std::size_t i = 0; i < recordings[r].size(); ++i) {
+            require_size(recordings[r][i].pose, first->pose.size(), "pose", r, i);
+            require_size(recordings[r][i].motion, first->pose.size(), "motion profile", r, i);
+            require_size(recordings[r][i].subspace, first->subspace.size(), "subspace", r, i);
+        }
+
+    // Step 1, then the groups of step 2: per group its recording, its segment count and the sum of its
+    // segments' unit subspaces (the mean cross distance of two groups is 1 - <sum_A, sum_B> / (n_A n_B)).
+    struct Group {
+        std::vector<std::size_t> recordings;
+        double segments = 0.0;
+        std::vector<double> subspace_sum;
+    };
+    std::vector<Group> groups;
+    std::vector<std::vector<int>> group_of(recordings.size());
+    for (std::size_t r = 0; r < recordings.size(); ++r) {
+        const std::vector<int> local = group_recording(recordings[r], options);
+        const int offset = static_cast<int>(groups.size());
+        for (std::size_t i = 0; i < local.size(); ++i) {
+            const auto g = static_cast<std::size_t>(offset + local[i]);
+            if (g == groups.size()) groups.push_back(Group{{r}, 0.0, std::vector<double>(first->subspace.size(), 0.0)});
+            groups[g].segments += 1.0;
+            for (std::size_t k = 0; k < first->subspace.size(); ++k) groups[g].subspace_sum[k] += recordings[r][i].subspace[k];
+            group_of[r].push_back(offset + local[i]);
+        }
+    }
+    const double threshold = std::max(options.cross_threshold, std::numeric_limits<double>::min());
+    const std::vector<int> slot = agglomerate(
+        static_cast<int>(groups.size()),
+        [&](int a, int b) {
+            const Group& x = groups[static_cast<std::size_t>(a)];
+            const Group& y = groups[static_cast<std::size_t>(b)];
+            for (std::size_t r : x.recordings)
+                if (std::find(y.recordings.begin(), y.recordings.end(), r) != y.recordings.end()) return kInfinity;
+            double product = 0.0;
+            for (std::size_t k = 0; k < x.subspace_sum.size(); ++k) product += x.subspace_sum[k] * y.subspace_sum[k];
+            return std::clamp(1.0 - product / (x.segments * y.segments), 0.0, 1.0) / threshold;
+        },
+        [&](int a, int b) {
+            Group& x = groups[static_cast<std::size_t>(a)];
+            Group& y = groups[static_cast<std::size_t>(b)];
+            x.recordings.insert(x.recordings.end(), y.recordings.begin(), y.recordings.end());
+            x.segments += y.segments;
+            for (std::size_t k = 0; k < x.subspace_sum.size(); ++k) x.subspace_sum[k] += y.subspace_sum[k];
+        });
+    std::map<int, int> number;
+    for (std::size_t r = 0; r < recordings.size(); ++r)
+        for (int g : group_of[r])
+            ids[r].push_back(number.emplace(slot[static_cast<std::size_t>(g)], static_cast<int>(number.size())).first->second);
+    return ids;
+}
+
+}  // namespace mocapseg

@@ -1,0 +1,268 @@
+#include "mocapseg/error.hpp"
+#include "mocapseg/stages/behaviours.hpp"
+
+#include "test_support.hpp"
+
+#include <cmath>
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kClip = 15;
+constexpr double kFps = 120.0;
+
+// A motion of `frames` frames of dimension d: feature `joint` swings as sin(2 pi f t) with the given
+// amplitude around `pose`, everything else holds `pose`, plus a tiny deterministic wobble on feature
+// `(joint + 1) % d` so that clips have a well-defined second axis.
+Eigen::MatrixXd swing(long frames, int d, int joint, double amplitude, double hz, double pose, double phase = 0.0) {
+    Eigen::MatrixXd x = Eigen::MatrixXd::Constant(frames, d, pose);
+    for (long f = 0; f < frames; ++f) {
+        const double t = static_cast<double>(f) / kFps;
+        x(f, joint) += amplitude * std::sin(2 * kPi * hz * t + phase);
+        x(f, (joint + 1) % d) += 0.01 * amplitude * std::cos(2 * kPi * 3.1 * hz * t);
+    }
+    return x;
+}
+
+// Feeds `motion` clip by clip, as the segmenter does.
+mocapseg::BehaviourSummariser summarise_all(const Eigen::MatrixXd& motion, long max_blocks = 4096) {
+    mocapseg::BehaviourSummariser s(static_cast<int>(motion.cols()), kClip, max_blocks);
+    for (long first = 0; first < motion.rows(); first += kClip) {
+        const long n = std::min<long>(kClip, motion.rows() - first);
+        const auto frames = motion.middleRows(first, n);
+        s.add_clip(frames, mocapseg::clip_pca(frames, 0.9));
+    }
+    return s;
+}
+
+Eigen::MatrixXd concat(const std::vector<Eigen::MatrixXd>& parts) {
+    Eigen::Index rows = 0;
+    for (const auto& p : parts) rows += p.rows();
+    Eigen::MatrixXd x(rows, parts.front().cols());
+    Eigen::Index at = 0;
+    for (const auto& p : parts) {
+        x.middleRows(at, p.rows()) = p;
+        at += p.rows();
+    }
+    return x;
+}
+
+// Summaries of consecutive segments of `lengths` frames each.
+std::vector<mocapseg::SegmentSummary> summaries(const Eigen::MatrixXd& motion, const std::vector<long>& lengths) {
+    const mocapseg::BehaviourSummariser s = summarise_all(motion);
+    std::vector<mocapseg::SegmentSummary> out;
+    long first = 1;
+    for (long n : lengths) {
+        out.push_back(s.summarise(first, first + n - 1, kFps, 0.5));
+        first += n;
+    }
+    return out;
+}
+
+mocapseg::SegmentSummary summary(std::vector<float> pose, std::vector<float> motion, std::vector<float> subspace) {
+    mocapseg::SegmentSummary s;
+    s.pose = std::move(pose);
+    s.motion = std::move(motion);
+    s.subspace = std::move(subspace);
+    return s;
+}
+
+}  // namespace
+
+TEST_CASE("the header's example: walk, jump, walk in one recording is behaviours 0, 1, 0") {
+    // "walk" swings feature 0 at 1 Hz, "jump" feature 5 at 2 Hz around another pose; 5 s each.
+    const int d = 8;
+    const Eigen::MatrixXd motion = concat({swing(600, d, 0, 0.3, 1.0, 0.1), swing(600, d, 5, 0.3, 2.0, 0.4),
+                                           swing(600, d, 0, 0.3, 1.0, 0.1, 0.7)});
+    const auto ids = mocapseg::group_behaviours({summaries(motion, {600, 600, 600})});
+    REQUIRE(ids.size() == 1);
+    CHECK(ids[0] == std::vector<int>{0, 1, 0});
+}
+
+TEST_CASE("identical segments get one behaviour, however many") {
+    const Eigen::MatrixXd once = swing(480, 6, 2, 0.2, 1.5, 0.0);
+    const Eigen::MatrixXd motion = concat({once, once, once, once});
+    const auto ids = mocapseg::group_behaviours({summaries(motion, {480, 480, 480, 480})});
+    CHECK(ids[0] == std::vector<int>{0, 0, 0, 0});
+}
+
+TEST_CASE("clearly different motions get different behaviours, numbered by first appearance") {
+    const int d = 12;
+    // Four motions: different joints, and one joint at rest in two poses far apart.
+    const Eigen::MatrixXd a = swing(480, d, 0, 0.3, 1.0, 0.0), b = swing(480, d, 4, 0.3, 1.0, 0.0),
+                          c = swing(480, d, 8, 0.3, 1.0, 0.0), e = swing(480, d, 8, 0.3, 1.0, 0.5);
+    const Eigen::MatrixXd motion = concat({c, a, c, b, e, a});
+    const auto ids = mocapseg::group_behaviours({summaries(motion, {480, 480, 480, 480, 480, 480})});
+    CHECK(ids[0] == std::vector<int>{0, 1, 0, 2, 3, 1});
+}
+
+TEST_CASE("the number of behaviours follows the data, not a fixed count") {
+    const int d = 10;
+    std::vector<Eigen::MatrixXd> parts;
+    std::vector<long> lengths;
+    for (int k = 0; k < 7; ++k) {   // seven distinct motions, each twice
+        parts.push_back(swing(360, d, k, 0.3, 1.0, 0.0));
+        parts.push_back(swing(360, d, k, 0.3, 1.0, 0.0, 1.0));
+        lengths.insert(lengths.end(), {360, 360});
+    }
+    const auto ids = mocapseg::group_behaviours({summaries(concat(parts), lengths)});
+    CHECK(ids[0] == std::vector<int>{0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 6, 6});
+}
+
+TEST_CASE("speed does not make another behaviour, pose does") {
+    const int d = 8;
+    // The same swing at twice the amplitude and frequency: the motion profile is a multiple of the first.
+    const Eigen::MatrixXd slow = swing(600, d, 3, 0.2, 1.0, 0.0), fast = swing(600, d, 3, 0.4, 2.0, 0.0),
+                          shifted = swing(600, d, 3, 0.2, 1.0, 0.6);
+    const auto ids = mocapseg::group_behaviours({summaries(concat({slow, fast, shifted}), {600, 600, 600})});
+    CHECK(ids[0] == std::vector<int>{0, 0, 1});
+}
+
+TEST_CASE("across recordings the same motion is named alike even with a shifted pose") {
+    const int d = 8;
+    // Recording 2 is recording 1's behaviours in another order, every feature offset by 0.5 (another
+    // subject's calibration), plus one behaviour recording 1 does not have.
+    const Eigen::MatrixXd a1 = swing(480, d, 0, 0.3, 1.0, 0.0), b1 = swing(480, d, 4, 0.3, 2.0, 0.0);
+    const Eigen::MatrixXd a2 = swing(480, d, 0, 0.3, 1.0, 0.5), b2 = swing(480, d, 4, 0.3, 2.0, 0.5),
+                          c2 = swing(480, d, 6, 0.3, 1.0, 0.5);
+    const auto first = summaries(concat({a1, b1}), {480, 480});
+    const auto second = summaries(concat({b2, c2, a2}), {480, 480, 480});
+    // The pose shift alone is beyond what one recording calls alike.
+    CHECK(mocapseg::within_dissimilarity(first[0], second[2], {}) > 1.0);
+    const auto ids = mocapseg::group_behaviours({first, second});
+    REQUIRE(ids.size() == 2);
+    CHECK(ids[0] == std::vector<int>{0, 1});
+    CHECK(ids[1] == std::vector<int>{1, 2, 0});
+}
+
+TEST_CASE("a batch only renames: it never changes how one recording is grouped") {
+    const int d = 10;
+    std::vector<std::vector<mocapseg::SegmentSummary>> recordings;
+    for (int r = 0; r < 3; ++r) {
+        std::vector<Eigen::MatrixXd> parts;
+        for (int k : {r, r + 3, r, 7 - r, r + 3}) parts.push_back(swing(360, d, k, 0.3, 1.0 + 0.3 * r, 0.1 * r));
+        recordings.push_back(summaries(concat(parts), {360, 360, 360, 360, 360}));
+    }
+    const auto together = mocapseg::group_behaviours(recordings);
+    for (std::size_t r = 0; r < recordings.size(); ++r) {
+        const auto alone = mocapseg::group_behaviours({recordings[r]});
+        // Same partition: two segments share an id alone exactly when they share one in the batch.
+        for (std::size_t i = 0; i < alone[0].size(); ++i)
+            for (std::size_t j = 0; j < alone[0].size(); ++j)
+                CHECK((alone[0][i] == alone[0][j]) == (together[r][i] == together[r][j]));
+    }
+}
+
+TEST_CASE("subspace distance: 0 for the same directions, 1 for orthogonal ones, (e1.v)^2 in between") {
+    // One clip each: the projector is a a^T, so <P_A, P_B> = (a.b)^2.
+    const int d = 4;
+    const auto one_clip = [&](const Eigen::Vector4d& axis) {
+        mocapseg::BehaviourSummariser s(d, kClip);
+        mocapseg::ClipBasis basis;
+        basis.axes = axis.normalized();
+        basis.weights = Eigen::VectorXd::Ones(1);
+        s.add_clip(Eigen::MatrixXd::Zero(kClip, d), basis);
+        return s.summarise(1, kClip, kFps, 0.0);
+    };
+    const auto e1 = one_clip({1, 0, 0, 0}), e2 = one_clip({0, 1, 0, 0}), v = one_clip({1, 1, 0, 0});
+    CHECK(mocapseg::subspace_distance(e1, e1) == Approx(0.0).margin(1e-6));
+    CHECK(mocapseg::subspace_distance(e1, e2) == Approx(1.0).margin(1e-6));
+    CHECK(mocapseg::subspace_distance(e1, v) == Approx(0.5).margin(0.01));   // 8-bit axes: ~0.4% error
+    CHECK(mocapseg::subspace_distance(v, e2) == Approx(0.5).margin(0.01));
+}
+
+TEST_CASE("within dissimilarity: motion cosine over its scale plus pose distance over its scale") {
+    // motion (1, 0) vs (1, 1): cos = 1/sqrt(2); pose (0, 0) vs (0.3, 0.4): distance 0.5.
+    const auto a = summary({0, 0}, {1, 0}, {1, 0, 0, 0}), b = summary({0.3f, 0.4f}, {1, 1}, {1, 0, 0, 0});
+    mocapseg::BehaviourOptions o;
+    o.motion_scale = 0.2;
+    o.pose_scale = 0.25;
+    const double expected = (1 - 1 / std::sqrt(2.0)) / 0.2 + 0.5 / 0.25;
+    CHECK(mocapseg::within_dissimilarity(a, b, o) == Approx(expected).epsilon(1e-6));
+    CHECK(mocapseg::within_dissimilarity(b, a, o) == Approx(expected).epsilon(1e-6));
+    CHECK(mocapseg::within_dissimilarity(a, a, o) == Approx(0.0).margin(1e-12));
+    // Still segments: alike to each other, unlike a moving one with the same pose.
+    const auto still = summary({0, 0}, {0, 0}, {0, 0, 0, 1});
+    CHECK(mocapseg::within_dissimilarity(still, still, o) == 0.0);
+    CHECK(mocapseg::within_dissimilarity(still, a, o) == Approx(1 / 0.2));
+}
+
+TEST_CASE("summaries: mean pose and mean step are exact; the size does not grow with the segment") {
+    const int d = 4;
+    Eigen::MatrixXd x(90, d);
+    // Steps of 1, 2, 0 per frame; feature 3 is 100 during the first clip only.
+    for (int f = 0; f < 90; ++f) x.row(f) << f, 2.0 * f, 5.0, f < kClip ? 100.0 : 0.0;
+    const mocapseg::BehaviourSummariser s = summarise_all(x);
+    const mocapseg::SegmentSummary all = s.summarise(1, 90, kFps, 0.0);
+    CHECK(all.pose[0] == Approx(44.5));
+    CHECK(all.pose[1] == Approx(89.0));
+    CHECK(all.pose[2] == Approx(5.0));
+    CHECK(all.motion[0] == Approx(1.0));
+    CHECK(all.motion[1] == Approx(2.0));
+    CHECK(all.motion[2] == Approx(0.0).margin(1e-9));
+    CHECK(all.pose[3] == Approx(1500.0 / 90));
+    const mocapseg::SegmentSummary part = s.summarise(16, 45, kFps, 0.0);   // clips 2 and 3 exactly
+    CHECK(part.pose[0] == Approx(29.5));
+    CHECK(all.subspace.size() == static_cast<std::size_t>(d * (d + 1) / 2 + 1));
+    CHECK(part.subspace.size() == all.subspace.size());
+    // Trimming 0.1 s (12 frames) of frames 1..90 leaves 13..78: the whole clips 2..5 (16..75), so
+    // neither the first clip's 100s nor the last clip's frames count.
+    const mocapseg::SegmentSummary trimmed = s.summarise(1, 90, kFps, 0.1);
+    CHECK(trimmed.pose[0] == Approx(44.5));
+    CHECK(trimmed.pose[3] == Approx(0.0).margin(1e-9));
+    CHECK(s.summarise(1, 60, kFps, 0.1).pose[0] == Approx(29.5));   // 13..48: clips 2, 3 (values 15..44)
+}
+
+TEST_CASE("summaries stay close when the blocks coarsen for long recordings") {
+    const int d = 6;
+    const Eigen::MatrixXd motion = concat({swing(3000, d, 1, 0.3, 1.0, 0.0), swing(3000, d, 4, 0.3, 1.0, 0.2)});
+    const mocapseg::BehaviourSummariser fine = summarise_all(motion);
+    const mocapseg::BehaviourSummariser coarse = summarise_all(motion, 16);   // 400 clips in 16 blocks
+    for (const auto* s : {&fine, &coarse}) CHECK(s->clips() == 400);
+    const auto a = fine.summarise(1, 3000, kFps, 0.5), b = coarse.summarise(1, 3000, kFps, 0.5);
+    for (int k = 0; k < d; ++k) CHECK(b.pose[static_cast<std::size_t>(k)] == Approx(a.pose[static_cast<std::size_t>(k)]).margin(0.01));
+    CHECK(mocapseg::within_dissimilarity(a, b, {}) < 0.1);
+    const auto ids = mocapseg::group_behaviours(
+        {{coarse.summarise(1, 3000, kFps, 0.5), coarse.summarise(3001, 6000, kFps, 0.5)}});
+    CHECK(ids[0] == std::vector<int>{0, 1});
+}
+
+TEST_CASE("a held pose is alike only to another held pose") {
+    const int d = 4;
+    const Eigen::MatrixXd held = Eigen::MatrixXd::Constant(300, d, 0.2);
+    const auto s = summaries(concat({held, swing(300, d, 1, 0.3, 1.0, 0.2), held}), {300, 300, 300});
+    CHECK(s[0].subspace.back() == 1.0f);
+    CHECK(mocapseg::subspace_distance(s[0], s[2]) == 0.0);
+    CHECK(mocapseg::subspace_distance(s[0], s[1]) == 1.0);
+    CHECK(mocapseg::group_behaviours({s})[0] == std::vector<int>{0, 1, 0});
+}
+
+TEST_CASE("empty input, one segment, and results that are the same on every run") {
+    CHECK(mocapseg::group_behaviours({}).empty());
+    CHECK(mocapseg::group_behaviours({{}, {}}) == std::vector<std::vector<int>>{{}, {}});
+    const auto s = summaries(swing(600, 5, 0, 0.3, 1.0, 0.0), {600});
+    CHECK(mocapseg::group_behaviours({{}, s}) == std::vector<std::vector<int>>{{}, {0}});
+    const auto many = summaries(concat({swing(500, 5, 0, 0.3, 1.0, 0.0), swing(500, 5, 2, 0.3, 1.0, 0.0),
+                                        swing(500, 5, 0, 0.3, 1.1, 0.05)}),
+                                {500, 500, 500});
+    CHECK(mocapseg::group_behaviours({many, s}) == mocapseg::group_behaviours({many, s}));
+}
+
+TEST_CASE("errors: frames outside the recording, summaries of different sizes, bad options") {
+    const mocapseg::BehaviourSummariser s = summarise_all(swing(100, 4, 0, 0.3, 1.0, 0.0));
+    CHECK_THROWS_WITH(s.summarise(0, 10, kFps, 0.5), Catch::Contains("expected frames within 1..100, found 0..10"));
+    CHECK_THROWS_WITH(s.summarise(50, 101, kFps, 0.5), Catch::Contains("found 50..101"));
+    CHECK_THROWS_WITH(s.summarise(20, 19, kFps, 0.5), Catch::Contains("found 20..19"));
+    const auto four = summaries(swing(300, 4, 0, 0.3, 1.0, 0.0), {300});
+    const auto five = summaries(swing(300, 5, 0, 0.3, 1.0, 0.0), {300});
+    CHECK_THROWS_WITH(mocapseg::group_behaviours({four, five}),
+                      Catch::Contains("expected a pose of 4 values in every summary, found 5 (recording 2, segment 1)"));
+    mocapseg::BehaviourOptions bad;
+    bad.pose_scale = 0.0;
+    CHECK_THROWS_WITH(mocapseg::group_behaviours({four}, bad), Catch::Contains("pose scale must be positive"));
+    bad = {};
+    bad.cross_threshold = 1.5;
+    CHECK_THROWS_WITH(mocapseg::validate(bad), Catch::Contains("cross threshold must be in [0, 1], got 1.5"));
+    mocapseg::BehaviourSummariser wrong(4, kClip);
+    CHECK_THROWS_WITH(wrong.add_clip(Eigen::MatrixXd::Zero(16, 4), {}), Catch::Contains("expected a clip of 1..15 frames"));
+}
