@@ -1,7 +1,7 @@
 #include "mocapseg/io/bvh.hpp"
 
 #include "mocapseg/error.hpp"
-#include "mocapseg/features/extractor.hpp"
+#include "io/line_reader.hpp"
 #include "detail/text_scan.hpp"
 
 #include <algorithm>
@@ -23,12 +23,6 @@ namespace {
 
 bool is_blank(std::string_view line) { return text::trim(line).empty(); }
 
-void split_tokens(std::string_view line, std::vector<std::string_view>& tokens) {
-    tokens.clear();
-    for (std::string_view token = text::next_token(line); !token.empty(); token = text::next_token(line))
-        tokens.push_back(token);
-}
-
 // The token starting at `begin`, quoted for a message.
 std::string token_at(const char* begin, const char* end) {
     return text::in_quotes(
@@ -49,85 +43,11 @@ std::optional<BvhChannel> channel_from_name(std::string_view name) {
     return std::nullopt;
 }
 
-// Lines of a file through one large buffer: a line is a view into the buffer, valid until the next
-// call, without its line ending (LF or CRLF). Only a line longer than the buffer makes it grow.
-class LineReader {
-public:
-    explicit LineReader(const std::string& path)
-        : path_(path), file_(std::fopen(path.c_str(), "rb"), &std::fclose), buffer_(1 << 20) {
-        if (!file_) throw Error(path, std::string("cannot open file: ") + std::strerror(errno));
-    }
-
-    /// False at the end of the file.
-    bool next(std::string_view& line) {
-        for (;;) {
-            const char* begin = buffer_.data() + start_;
-            const std::size_t available = filled_ - start_;
-            if (const void* newline = std::memchr(begin, '\n', available)) {
-                const auto length = static_cast<std::size_t>(static_cast<const char*>(newline) - begin);
-                start_ += length + 1;
-                line = trimmed_cr(std::string_view(begin, length));
-                ++line_number_;
-                return true;
-            }
-            if (at_end_) {
-                if (available == 0) return false;
-                start_ = filled_;
-                line = trimmed_cr(std::string_view(begin, available));
-                ++line_number_;
-                return true;
-            }
-            refill();
-        }
-    }
-
-    /// Number of the line last returned by next() (0 before the first).
-    long line_number() const { return line_number_; }
-
-private:
-    static std::string_view trimmed_cr(std::string_view line) {
-        if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-        return line;
-    }
-
-    void refill() {
-        std::memmove(buffer_.data(), buffer_.data() + start_, filled_ - start_);
-        filled_ -= start_;
-        start_ = 0;
-        if (filled_ == buffer_.size()) {
-            // Memory stays bounded whatever the file holds (e.g. gigabytes without a line break).
-            if (buffer_.size() >= max_line_bytes)
-                throw Error(path_, line_number_ + 1, "expected lines shorter than 64 MiB, found a longer one");
-            buffer_.resize(2 * buffer_.size());
-        }
-        const std::size_t got = std::fread(buffer_.data() + filled_, 1, buffer_.size() - filled_, file_.get());
-        if (std::ferror(file_.get()))
-            throw Error(path_, line_number_, std::string("cannot read file: ") + std::strerror(errno));
-        // A NUL byte means binary or corrupt data; saying so beats a confusing parse error later on.
-        if (const void* nul = std::memchr(buffer_.data() + filled_, '\0', got)) {
-            const auto before = std::count(static_cast<const char*>(buffer_.data()), static_cast<const char*>(nul), '\n');
-            throw Error(path_, line_number_ + 1 + static_cast<long>(before), "expected text, found a NUL byte (binary data?)");
-        }
-        filled_ += got;
-        at_end_ = got == 0;
-    }
-
-    static constexpr std::size_t max_line_bytes = std::size_t{64} << 20;
-
-    std::string path_;
-    std::unique_ptr<std::FILE, decltype(&std::fclose)> file_;
-    std::vector<char> buffer_;
-    std::size_t start_ = 0;   // first unread byte
-    std::size_t filled_ = 0;  // end of the valid bytes
-    bool at_end_ = false;
-    long line_number_ = 0;
-};
-
 // Whitespace-separated tokens of the header, across lines, for a parser that sometimes needs to know
 // what is left on the current line (CHANNELS and OFFSET take the rest of their line).
 class HeaderTokens {
 public:
-    explicit HeaderTokens(LineReader& lines) : lines_(lines) {}
+    explicit HeaderTokens(io::LineReader& lines) : lines_(lines) {}
 
     /// Next token, reading further lines as needed; false at the end of the file.
     bool next(std::string_view& token) {
@@ -136,7 +56,7 @@ public:
             if (!lines_.next(line)) return false;
             // The reader's buffer moves on, so keep the line the tokens point into.
             line_.assign(line.data(), line.size());
-            split_tokens(line_, tokens_);
+            text::split_tokens(line_, tokens_);
             index_ = 0;
         }
         token = tokens_[index_++];
@@ -160,7 +80,7 @@ public:
     long line() const { return lines_.line_number(); }
 
 private:
-    LineReader& lines_;
+    io::LineReader& lines_;
     std::string line_;
     std::vector<std::string_view> tokens_;
     std::size_t index_ = 0;
@@ -176,7 +96,7 @@ struct BvhHeader {
 // Parses HIERARCHY ... MOTION / Frames: / Frame Time:, leaving the line reader at the first motion line.
 class HeaderParser {
 public:
-    HeaderParser(const std::string& path, LineReader& lines) : path_(path), tokens_(lines) {}
+    HeaderParser(const std::string& path, io::LineReader& lines) : path_(path), tokens_(lines) {}
 
     BvhHeader parse() {
         expect_first_keyword();
@@ -346,79 +266,13 @@ private:
     std::vector<OpenBlock> open_;
 };
 
-// The CMU ASF bone names: what a feature joint can be called.
-bool is_feature_joint(const std::string& name) {
-    static const std::array<const char*, 31> bones{
-        "root",      "lhipjoint", "lfemur",    "ltibia",    "lfoot",    "ltoes",    "rhipjoint", "rfemur",
-        "rtibia",    "rfoot",     "rtoes",     "lowerback", "upperback", "thorax",   "lowerneck", "upperneck",
-        "head",      "lclavicle", "lhumerus",  "lradius",   "lwrist",   "lhand",    "lfingers",  "lthumb",
-        "rclavicle", "rhumerus",  "rradius",   "rwrist",    "rhand",    "rfingers", "rthumb"};
-    return std::find(bones.begin(), bones.end(), name) != bones.end();
-}
-
-// Pairs (feature joint, BVH joint) in skeleton order, so that messages list joints in that order.
-using JointPairs = std::vector<std::pair<std::string, std::string>>;
-
-struct BuiltinRig {
-    std::string name;
-    JointPairs joints;
-};
-
-JointPairs identity_pairs(const std::vector<std::string>& joints) {
-    JointPairs pairs;
-    for (const std::string& joint : joints) pairs.emplace_back(joint, joint);
-    return pairs;
-}
-
-const std::vector<BuiltinRig>& builtin_rigs() {
-    static const std::vector<BuiltinRig> rigs{
-        {"the CMU BVH conversion (cgspeed)",
-         {{"lowerback", "LowerBack"},
-          {"upperback", "Spine"},
-          {"thorax", "Spine1"},
-          {"lowerneck", "Neck"},
-          {"upperneck", "Neck1"},
-          {"head", "Head"},
-          {"rhumerus", "RightArm"},
-          {"rradius", "RightForeArm"},
-          {"lhumerus", "LeftArm"},
-          {"lradius", "LeftForeArm"},
-          {"rfemur", "RightUpLeg"},
-          {"rtibia", "RightLeg"},
-          {"lfemur", "LeftUpLeg"},
-          {"ltibia", "LeftLeg"}}},
-        // Conversions such as amc2bvh keep the ASF bone names.
-        {"the ASF bone names", identity_pairs(default_joints())},
-    };
-    return rigs;
-}
-
-std::vector<std::string> missing_joints(const BvhHierarchy& hierarchy, const JointPairs& joints) {
-    std::vector<std::string> missing;
-    for (const auto& entry : joints)
-        if (hierarchy.find(entry.second) < 0) missing.push_back(entry.second);
-    return missing;
-}
-
-std::string joined(const std::vector<std::string>& names) {
-    std::string text;
-    for (const std::string& name : names) text += (text.empty() ? "" : ", ") + name;
-    return text;
-}
-
 }  // namespace
 
-int BvhHierarchy::find(const std::string& name) const {
-    for (std::size_t i = 0; i < joints.size(); ++i)
-        if (joints[i].name == name) return static_cast<int>(i);
-    return -1;
-}
-
 struct BvhReader::Impl {
-    explicit Impl(const std::string& file) : path(file), lines(file), header(HeaderParser(path, lines).parse()) {}
+    explicit Impl(const std::string& file) : path(file), lines(file, "file", io::max_bvh_line), header(HeaderParser(path, lines).parse()) {}
 
     std::string path;
-    LineReader lines;
+    io::LineReader lines;
     BvhHeader header;
     long frames_read = 0;
 
@@ -502,47 +356,6 @@ BvhMotion read_bvh(const std::string& path) {
     using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
     motion.values = Eigen::Map<const RowMajor>(all_values.data(), static_cast<Eigen::Index>(all_values.size()) / columns, columns);
     return motion;
-}
-
-BvhJointMap builtin_bvh_joint_map(const BvhHierarchy& hierarchy, const std::string& source) {
-    const BuiltinRig* closest = nullptr;
-    std::vector<std::string> closest_missing;
-    for (const BuiltinRig& rig : builtin_rigs()) {
-        std::vector<std::string> missing = missing_joints(hierarchy, rig.joints);
-        if (missing.empty()) return BvhJointMap(rig.joints.begin(), rig.joints.end());
-        if (!closest || missing.size() < closest_missing.size()) {
-            closest = &rig;
-            closest_missing = std::move(missing);
-        }
-    }
-    throw Error(source, "no built-in BVH joint map fits this hierarchy: the closest, " + closest->name +
-                            ", needs joints not found: " + joined(closest_missing) +
-                            "; pass a joint map file (--joint-map FILE) with lines 'feature_joint bvh_joint'");
-}
-
-BvhJointMap read_bvh_joint_map(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw Error(path, std::string("cannot open joint map file: ") + std::strerror(errno));
-    BvhJointMap map;
-    std::string line;
-    std::vector<std::string_view> names;
-    for (long line_number = 1; std::getline(in, line); ++line_number) {
-        split_tokens(std::string_view(line).substr(0, line.find('#')), names);
-        if (names.empty()) continue;
-        if (names.size() != 2)
-            throw Error(path, line_number,
-                        "expected 'feature_joint bvh_joint', found " + std::to_string(names.size()) + " names");
-        const std::string feature(names[0]);
-        if (!is_feature_joint(feature))
-            throw Error(path, line_number,
-                        "unknown feature joint " + text::in_quotes(feature) + ", expected an ASF bone name such as lowerback or rhumerus");
-        const auto [entry, inserted] = map.emplace(feature, std::string(names[1]));
-        if (!inserted)
-            throw Error(path, line_number,
-                        "feature joint " + text::in_quotes(feature) + " is mapped twice (already to " + text::in_quotes(entry->second) + ")");
-    }
-    if (map.empty()) throw Error(path, "no 'feature_joint bvh_joint' lines in the joint map");
-    return map;
 }
 
 }  // namespace mocapseg
