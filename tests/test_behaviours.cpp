@@ -238,10 +238,11 @@ TEST_CASE("a held pose is alike only to another held pose") {
 }
 
 TEST_CASE("empty input, one segment, and results that are the same on every run") {
-    CHECK(mocapseg::group_behaviours({}).empty());
-    CHECK(mocapseg::group_behaviours({{}, {}}) == std::vector<std::vector<int>>{{}, {}});
+    using Recordings = std::vector<std::vector<mocapseg::SegmentSummary>>;
+    CHECK(mocapseg::group_behaviours(Recordings{}).empty());
+    CHECK(mocapseg::group_behaviours(Recordings{{}, {}}) == std::vector<std::vector<int>>{{}, {}});
     const auto s = summaries(swing(600, 5, 0, 0.3, 1.0, 0.0), {600});
-    CHECK(mocapseg::group_behaviours({{}, s}) == std::vector<std::vector<int>>{{}, {0}});
+    CHECK(mocapseg::group_behaviours(Recordings{{}, s}) == std::vector<std::vector<int>>{{}, {0}});
     const auto many = summaries(concat({swing(500, 5, 0, 0.3, 1.0, 0.0), swing(500, 5, 2, 0.3, 1.0, 0.0),
                                         swing(500, 5, 0, 0.3, 1.1, 0.05)}),
                                 {500, 500, 500});
@@ -259,10 +260,10 @@ TEST_CASE("errors: frames outside the recording, summaries of different sizes, b
                       Catch::Contains("expected a pose of 4 values in every summary, found 5 (recording 2, segment 1)"));
     mocapseg::BehaviourOptions bad;
     bad.pose_scale = 0.0;
-    CHECK_THROWS_WITH(mocapseg::group_behaviours({four}, bad), Catch::Contains("pose scale must be positive"));
+    CHECK_THROWS_WITH(mocapseg::group_behaviours({four}, bad), Catch::Contains("behaviour pose scale must be above 0"));
     bad = {};
     bad.cross_threshold = 1.5;
-    CHECK_THROWS_WITH(mocapseg::validate(bad), Catch::Contains("cross threshold must be in [0, 1], got 1.5"));
+    CHECK_THROWS_WITH(mocapseg::check_fields(bad), Catch::Contains("behaviour cross threshold must be from 0 to 1, got 1.5"));
     mocapseg::BehaviourSummariser wrong(4, kClip);
     CHECK_THROWS_WITH(wrong.add_clip(Eigen::MatrixXd::Zero(16, 4), {}), Catch::Contains("expected a clip of 1..15 frames"));
 }

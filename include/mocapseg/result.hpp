@@ -26,6 +26,19 @@ struct Segment {
     double start_s = 0.0;  // (start_frame - 1) / fps
     double end_s = 0.0;    // end_frame / fps
     int label = 0;         // cluster label from k-means (0..m-1); equal labels: the same kind of motion
+    int behaviour = -1;    // behaviour id (0-based, by first appearance): equal ids are alike motion, also
+                           // across the recordings of one batch; -1 if the segments were not grouped
+};
+
+/// What grouping segments into behaviours needs of one segment (stages/behaviours.hpp computes and
+/// compares them); its size depends only on the feature dimension d, never on the segment's length.
+struct SegmentSummary {
+    std::vector<float> pose;      // d: mean feature row
+    std::vector<float> motion;    // d: mean |x(t) - x(t-1)| per feature
+    // d(d+1)/2 + 1: the mean projector of the clips' leading PCA axes, its upper triangle row by row
+    // with off-diagonal entries times sqrt(2) (so a dot product is the Frobenius product), scaled to
+    // unit norm; the last entry is 1 (the rest 0) when every clip holds still.
+    std::vector<float> subspace;
 };
 
 /// One segmented recording: `segments` cover frames 1..frames contiguously, and each cut is the
@@ -36,7 +49,23 @@ struct Segmentation {
     long clips = 0;                  // the clips of k frames the recording was cut into
     std::vector<Cut> cuts;
     std::vector<Segment> segments;
+    std::vector<SegmentSummary> summaries;     // one per segment, to group several recordings alike
+    std::vector<std::string> behaviour_names;  // names of behaviour ids (index = id); missing or empty: "B<id>"
 };
+
+/// The name outputs give behaviour `id`: segmentation.behaviour_names[id] if given, else "B<id>".
+std::string behaviour_name(const Segmentation& segmentation, int id);
+
+/// One behaviour's share of a recording.
+struct BehaviourTotal {
+    int id = 0;
+    long segments = 0;
+    long frames = 0;
+    double seconds = 0.0;
+};
+
+/// Every behaviour of `segmentation` in id order (ids without segments left out).
+std::vector<BehaviourTotal> behaviour_totals(const Segmentation& segmentation);
 
 /// One setting that produced a segmentation, as outputs print it: "k" = 15, "sigma" = 50.0.
 struct Parameter {
@@ -45,10 +74,11 @@ struct Parameter {
 };
 
 /// The timed stages of the pipeline, in the order they run.
-enum class Stage { read, features, clip_pca, graph, embedding, kmeans, filters };
-constexpr std::size_t stage_count = 7;
+enum class Stage { read, features, clip_pca, graph, embedding, kmeans, filters, behaviours };
+constexpr std::size_t stage_count = 8;
 
-/// The stage's key in outputs: "read", "features", "clip_pca", "graph", "embedding", "kmeans", "filters".
+/// The stage's key in outputs: "read", "features", "clip_pca", "graph", "embedding", "kmeans", "filters",
+/// "behaviours".
 const char* stage_key(Stage stage);
 
 /// Wall time of each stage, in milliseconds.
@@ -62,6 +92,6 @@ struct StageTimes {
 
 /// Every stage, in order, for loops over StageTimes.
 constexpr std::array<Stage, stage_count> all_stages = {Stage::read,      Stage::features, Stage::clip_pca, Stage::graph,
-                                                       Stage::embedding, Stage::kmeans,   Stage::filters};
+                                                       Stage::embedding, Stage::kmeans,   Stage::filters,  Stage::behaviours};
 
 }  // namespace mocapseg

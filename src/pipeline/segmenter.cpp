@@ -1,5 +1,6 @@
 #include "mocapseg/pipeline/segmenter.hpp"
 
+#include "mocapseg/stages/behaviours.hpp"
 #include "mocapseg/stages/clip_pca.hpp"
 #include "mocapseg/stages/clips.hpp"
 #include "mocapseg/stages/embedding.hpp"
@@ -49,7 +50,8 @@ std::vector<Segment> segments_of(const std::vector<int>& clip_labels, long frame
 
 Segmenter::Segmenter(const Options& options, int dimension, Observer* observer)
     : options_((validate(options), options)), dimension_(dimension), observer_(observer),
-      clip_(options.clips.length, dimension), band_(band_width(options.graph.sigma), /*compact=*/true) {
+      clip_(options.clips.length, dimension), band_(band_width(options.graph.sigma), /*compact=*/true),
+      summariser_(std::max(dimension, 1), options.clips.length) {
     if (dimension < 1) throw Error("segmenter: feature dimension must be at least 1");
 }
 
@@ -73,6 +75,10 @@ void Segmenter::close_clip() {
     {
         StageTimer timer(times_[Stage::clip_pca]);
         basis = clip_pca(clip_.topRows(clip_rows_), options_.pca.variance_kept);
+    }
+    {
+        StageTimer timer(times_[Stage::behaviours]);
+        summariser_.add_clip(clip_.topRows(clip_rows_), basis);
     }
     StageTimer timer(times_[Stage::graph]);
     band_.push(std::move(basis));
@@ -138,6 +144,12 @@ Segmentation Segmenter::finish(double fps) {
         s.segments = segments_of(labels, frames_, clip_length, fps);
         for (std::size_t i = 1; i < s.segments.size(); ++i)
             s.cuts.push_back(Cut{s.segments[i].start_frame, s.segments[i].start_s});
+    }
+    {
+        StageTimer timer(times_[Stage::behaviours]);
+        for (const Segment& segment : s.segments)
+            s.summaries.push_back(summariser_.summarise(segment.start_frame, segment.end_frame, fps, options_.behaviours.trim_s));
+        group_behaviours({&s}, options_.behaviours);
     }
     for (const Stage stage : all_stages) observer.on_stage_time(stage, times_[stage]);
     return s;

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <sstream>
 #include <string>
 
 namespace mocapseg {
@@ -14,12 +13,6 @@ namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 const float kSqrt2 = static_cast<float>(std::sqrt(2.0));   // off-diagonal weight of a packed Frobenius product
-
-std::string shortest(double value) {
-    std::ostringstream text;
-    text << value;
-    return text.str();
-}
 
 // Agglomerative clustering with a nearest-neighbour cache: `score(a, b)` (a < b, both active) is the
 // linkage of two current clusters, normalised so that 1 is the largest that may merge; `merge(a, b)`
@@ -125,18 +118,6 @@ double dot(const std::vector<float>& a, const std::vector<float>& b) {
 }
 
 }  // namespace
-
-void validate(const BehaviourOptions& o) {
-    const auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
-    if (!positive(o.motion_scale))
-        throw Error("invalid options: behaviour motion scale must be positive, got " + shortest(o.motion_scale));
-    if (!positive(o.pose_scale))
-        throw Error("invalid options: behaviour pose scale must be positive, got " + shortest(o.pose_scale));
-    if (!(o.cross_threshold >= 0.0 && o.cross_threshold <= 1.0))
-        throw Error("invalid options: behaviour cross threshold must be in [0, 1], got " + shortest(o.cross_threshold));
-    if (!(o.trim_s >= 0.0 && std::isfinite(o.trim_s)))
-        throw Error("invalid options: behaviour trim must be a non-negative number of seconds, got " + shortest(o.trim_s));
-}
 
 BehaviourSummariser::BehaviourSummariser(int dimension, int clip_length, long max_blocks)
     : dimension_(dimension), clip_length_(clip_length), max_blocks_(max_blocks), last_frame_(dimension) {
@@ -292,7 +273,7 @@ double subspace_distance(const SegmentSummary& a, const SegmentSummary& b) {
 
 std::vector<std::vector<int>> group_behaviours(const std::vector<std::vector<SegmentSummary>>& recordings,
                                                const BehaviourOptions& options) {
-    validate(options);
+    check_fields(options);
     const SegmentSummary* first = nullptr;
     for (const auto& recording : recordings)
         if (!recording.empty()) {
@@ -352,6 +333,24 @@ std::vector<std::vector<int>> group_behaviours(const std::vector<std::vector<Seg
         for (int g : group_of[r])
             ids[r].push_back(number.emplace(slot[static_cast<std::size_t>(g)], static_cast<int>(number.size())).first->second);
     return ids;
+}
+
+}  // namespace mocapseg
+
+namespace mocapseg {
+
+void group_behaviours(const std::vector<Segmentation*>& batch, const BehaviourOptions& options) {
+    std::vector<std::vector<SegmentSummary>> summaries;
+    for (std::size_t r = 0; r < batch.size(); ++r) {
+        if (batch[r]->summaries.size() != batch[r]->segments.size())
+            throw Error("group_behaviours: expected one summary per segment, found " +
+                        std::to_string(batch[r]->summaries.size()) + " summaries for " +
+                        std::to_string(batch[r]->segments.size()) + " segments (recording " + std::to_string(r + 1) + ")");
+        summaries.push_back(batch[r]->summaries);
+    }
+    const std::vector<std::vector<int>> ids = group_behaviours(summaries, options);
+    for (std::size_t r = 0; r < batch.size(); ++r)
+        for (std::size_t i = 0; i < ids[r].size(); ++i) batch[r]->segments[i].behaviour = ids[r][i];
 }
 
 }  // namespace mocapseg

@@ -30,9 +30,10 @@
 //     hit is its distance to the truth cut's most likely frame. P = hits / predicted and R = hits /
 //     truth; an empty side scores 1 only when the other side is empty too (else P, R = 0);
 //     F1 = 2PR / (P + R), 0 when P + R = 0.
-// Frame accuracy (as ACA/HACA report it): every frame 1..N gets its predicted and its true label;
-// predicted labels are matched one-to-one to true labels so that the most frames agree (Hungarian
-// algorithm); accuracy = agreeing frames / N. Frames no segment covers never agree; on overlapping
+// Frame accuracy (as ACA/HACA report it): every frame 1..N gets its predicted and its true label
+// (the predicted label is the segment's behaviour id, or its k-means label when some segment has no
+// behaviour, Segment::behaviour < 0); predicted labels are matched one-to-one to true labels so that
+// the most frames agree (Hungarian algorithm); accuracy = agreeing frames / N. Frames no segment covers never agree; on overlapping
 // predicted segments the later one wins.
 // A metric that cannot be computed (no truth cuts known, no segments, no hits for the offset) is NaN.
 #include "mocapseg/eval/truth.hpp"

@@ -15,6 +15,7 @@
 //       std::cout << "--" << field.flag << " " << value << "  " << field.help << "\n";
 //   });
 #include "mocapseg/result.hpp"
+#include "mocapseg/stages/behaviours.hpp"
 #include "mocapseg/stages/clip_pca.hpp"
 #include "mocapseg/stages/clips.hpp"
 #include "mocapseg/stages/filters.hpp"
@@ -31,6 +32,7 @@ struct Options {
     GraphOptions graph;       // sigma, K
     KMeansOptions kmeans;     // m (also the embedding's eigenvectors), restarts, seed
     FilterOptions filters;    // median, mode, minimum segment
+    BehaviourOptions behaviours;  // how alike segments must be to share a behaviour
 
     template <class Self, class Visit>
     static void fields(Self& self, Visit&& visit) {
@@ -39,6 +41,7 @@ struct Options {
         GraphOptions::fields(self.graph, visit);
         KMeansOptions::fields(self.kmeans, visit);
         FilterOptions::fields(self.filters, visit);
+        BehaviourOptions::fields(self.behaviours, visit);
     }
 };
 

@@ -1,6 +1,7 @@
 #pragma once
 // The whole method in one call: features -> clips -> clip PCA -> similarity band -> graph ->
-// spectral embedding -> k-means++ -> filters -> segments. Configuration (Options) is separate from
+// spectral embedding -> k-means++ -> filters -> segments -> behaviours (segments of alike motion share
+// an id; stages/behaviours.hpp). Configuration (Options) is separate from
 // the data; the same data and options give the same Segmentation on every run.
 //
 //   mocapseg::Options options;                 // the documented defaults
@@ -54,6 +55,7 @@ private:
     int clip_rows_ = 0;
     long frames_ = 0;
     BandBuilder band_;
+    BehaviourSummariser summariser_;
     StageTimes times_;
 };
 

@@ -31,6 +31,8 @@
 //      that mean is at most cross_threshold.
 // So a batch never changes how one recording's segments are grouped; it only names the groups alike.
 // Ids are 0-based and numbered by first appearance: recording by recording, segment by segment.
+#include "mocapseg/detail/option_field.hpp"
+#include "mocapseg/result.hpp"
 #include "mocapseg/stages/clip_pca.hpp"
 
 #include <Eigen/Core>
@@ -45,21 +47,22 @@ struct BehaviourOptions {
     double pose_scale = 0.54;       // mean-pose Euclidean distance worth one unit of dissimilarity
     double cross_threshold = 0.45;  // largest mean subspace distance of one behaviour across recordings
     double trim_s = 0.5;            // seconds left out at each end of a segment
-};
 
-/// Throws mocapseg::Error naming the first option that cannot work.
-void validate(const BehaviourOptions& options);
-
-/// What grouping needs of one segment; its size depends only on the feature dimension d
-/// (2d + d(d+1)/2 + 1 floats: 6.6 kB for the 56 default features), never on the segment's length.
-struct SegmentSummary {
-    std::vector<float> pose;      // d: mean feature row
-    std::vector<float> motion;    // d: mean |x(t) - x(t-1)| per feature
-    // d(d+1)/2 + 1: the mean projector's upper triangle row by row, off-diagonal entries times
-    // sqrt(2) so that a dot product is the Frobenius product, scaled to unit norm; the last entry is
-    // 1 (and the rest 0) for a segment in which every clip holds still, so held poses are alike only
-    // to each other, as in clip_similarity().
-    std::vector<float> subspace;
+    template <class Self, class Visit>
+    static void fields(Self& self, Visit&& visit) {
+        visit(self.motion_scale, OptionField{"behaviour_motion_scale", "behaviour-motion-scale",
+                                             "motion-profile cosine distance worth one unit of behaviour dissimilarity",
+                                             "behaviour motion scale", "above 0, at most 2", 0, 2, true});
+        visit(self.pose_scale, OptionField{"behaviour_pose_scale", "behaviour-pose-scale",
+                                           "mean-pose distance worth one unit of behaviour dissimilarity",
+                                           "behaviour pose scale", "above 0, at most 1e6", 0, 1e6, true});
+        visit(self.cross_threshold, OptionField{"behaviour_cross_threshold", "behaviour-cross-threshold",
+                                                "largest mean clip-subspace distance of one behaviour across recordings",
+                                                "behaviour cross threshold", "from 0 to 1", 0, 1});
+        visit(self.trim_s, OptionField{"behaviour_trim_s", "behaviour-trim",
+                                       "seconds left out at each end of a segment when it is summarised",
+                                       "behaviour trim", "from 0 to 3600 s", 0, 3600});
+    }
 };
 
 /// Collects, while a recording streams, what summarise() needs: per block of clips the sums of the
@@ -78,7 +81,7 @@ public:
     long frames() const { return frames_; }
     long clips() const { return clips_; }
 
-    /// Summary of frames first_frame..last_frame (1-based, inclusive) at `fps`, from the blocks that
+    /// Summary (result.hpp) of frames first_frame..last_frame (1-based, inclusive) at `fps`, from the blocks that
     /// lie inside it once trim_s is left out at each end (else inside it untrimmed, else that overlap
     /// it). Throws mocapseg::Error if the range is empty or outside the frames added.
     SegmentSummary summarise(long first_frame, long last_frame, double fps, double trim_s) const;
@@ -111,5 +114,10 @@ double subspace_distance(const SegmentSummary& a, const SegmentSummary& b);
 /// differ in size.
 std::vector<std::vector<int>> group_behaviours(const std::vector<std::vector<SegmentSummary>>& recordings,
                                                const BehaviourOptions& options = {});
+
+/// The same for segmentations, each with one summary per segment (as segment_file() makes them):
+/// sets every segment's `behaviour` so that equal ids mean alike motion across the whole batch.
+/// Throws mocapseg::Error if a segmentation's summaries do not match its segments.
+void group_behaviours(const std::vector<Segmentation*>& batch, const BehaviourOptions& options = {});
 
 }  // namespace mocapseg
