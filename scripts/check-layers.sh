@@ -39,7 +39,7 @@ allowed() {
         detail) echo "detail error.hpp" ;;
         io) echo "io detail error.hpp" ;;
         features) echo "features io detail error.hpp" ;;
-        stages) echo "stages detail error.hpp" ;;
+        stages) echo "stages result.hpp detail error.hpp" ;;
         pipeline) echo "pipeline stages features io result.hpp detail error.hpp" ;;
         eval) echo "eval result.hpp detail error.hpp" ;;
         outputs) echo "outputs eval pipeline/observer.hpp result.hpp detail error.hpp" ;;

@@ -20,6 +20,10 @@ std::string behaviour_name(const Segmentation& segmentation, int id) {
     return "B" + std::to_string(id);
 }
 
+std::string segment_name(const Segmentation& segmentation, const Segment& segment) {
+    return segment.behaviour >= 0 ? behaviour_name(segmentation, segment.behaviour) : "label " + std::to_string(segment.label);
+}
+
 std::vector<BehaviourTotal> behaviour_totals(const Segmentation& segmentation) {
     std::vector<BehaviourTotal> totals;
     for (const Segment& s : segmentation.segments) {

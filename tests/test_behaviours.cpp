@@ -74,7 +74,7 @@ TEST_CASE("the header's example: walk, jump, walk in one recording is behaviours
     const int d = 8;
     const Eigen::MatrixXd motion = concat({swing(600, d, 0, 0.3, 1.0, 0.1), swing(600, d, 5, 0.3, 2.0, 0.4),
                                            swing(600, d, 0, 0.3, 1.0, 0.1, 0.7)});
-    const auto ids = mocapseg::group_behaviours({summaries(motion, {600, 600, 600})});
+    const auto ids = mocapseg::group_summaries({summaries(motion, {600, 600, 600})});
     REQUIRE(ids.size() == 1);
     CHECK(ids[0] == std::vector<int>{0, 1, 0});
 }
@@ -82,7 +82,7 @@ TEST_CASE("the header's example: walk, jump, walk in one recording is behaviours
 TEST_CASE("identical segments get one behaviour, however many") {
     const Eigen::MatrixXd once = swing(480, 6, 2, 0.2, 1.5, 0.0);
     const Eigen::MatrixXd motion = concat({once, once, once, once});
-    const auto ids = mocapseg::group_behaviours({summaries(motion, {480, 480, 480, 480})});
+    const auto ids = mocapseg::group_summaries({summaries(motion, {480, 480, 480, 480})});
     CHECK(ids[0] == std::vector<int>{0, 0, 0, 0});
 }
 
@@ -92,7 +92,7 @@ TEST_CASE("clearly different motions get different behaviours, numbered by first
     const Eigen::MatrixXd a = swing(480, d, 0, 0.3, 1.0, 0.0), b = swing(480, d, 4, 0.3, 1.0, 0.0),
                           c = swing(480, d, 8, 0.3, 1.0, 0.0), e = swing(480, d, 8, 0.3, 1.0, 0.5);
     const Eigen::MatrixXd motion = concat({c, a, c, b, e, a});
-    const auto ids = mocapseg::group_behaviours({summaries(motion, {480, 480, 480, 480, 480, 480})});
+    const auto ids = mocapseg::group_summaries({summaries(motion, {480, 480, 480, 480, 480, 480})});
     CHECK(ids[0] == std::vector<int>{0, 1, 0, 2, 3, 1});
 }
 
@@ -105,7 +105,7 @@ TEST_CASE("the number of behaviours follows the data, not a fixed count") {
         parts.push_back(swing(360, d, k, 0.3, 1.0, 0.0, 1.0));
         lengths.insert(lengths.end(), {360, 360});
     }
-    const auto ids = mocapseg::group_behaviours({summaries(concat(parts), lengths)});
+    const auto ids = mocapseg::group_summaries({summaries(concat(parts), lengths)});
     CHECK(ids[0] == std::vector<int>{0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 6, 6});
 }
 
@@ -114,7 +114,7 @@ TEST_CASE("speed does not make another behaviour, pose does") {
     // The same swing at twice the amplitude and frequency: the motion profile is a multiple of the first.
     const Eigen::MatrixXd slow = swing(600, d, 3, 0.2, 1.0, 0.0), fast = swing(600, d, 3, 0.4, 2.0, 0.0),
                           shifted = swing(600, d, 3, 0.2, 1.0, 0.6);
-    const auto ids = mocapseg::group_behaviours({summaries(concat({slow, fast, shifted}), {600, 600, 600})});
+    const auto ids = mocapseg::group_summaries({summaries(concat({slow, fast, shifted}), {600, 600, 600})});
     CHECK(ids[0] == std::vector<int>{0, 0, 1});
 }
 
@@ -129,7 +129,7 @@ TEST_CASE("across recordings the same motion is named alike even with a shifted 
     const auto second = summaries(concat({b2, c2, a2}), {480, 480, 480});
     // The pose shift alone is beyond what one recording calls alike.
     CHECK(mocapseg::within_dissimilarity(first[0], second[2], {}) > 1.0);
-    const auto ids = mocapseg::group_behaviours({first, second});
+    const auto ids = mocapseg::group_summaries({first, second});
     REQUIRE(ids.size() == 2);
     CHECK(ids[0] == std::vector<int>{0, 1});
     CHECK(ids[1] == std::vector<int>{1, 2, 0});
@@ -143,9 +143,9 @@ TEST_CASE("a batch only renames: it never changes how one recording is grouped")
         for (int k : {r, r + 3, r, 7 - r, r + 3}) parts.push_back(swing(360, d, k, 0.3, 1.0 + 0.3 * r, 0.1 * r));
         recordings.push_back(summaries(concat(parts), {360, 360, 360, 360, 360}));
     }
-    const auto together = mocapseg::group_behaviours(recordings);
+    const auto together = mocapseg::group_summaries(recordings);
     for (std::size_t r = 0; r < recordings.size(); ++r) {
-        const auto alone = mocapseg::group_behaviours({recordings[r]});
+        const auto alone = mocapseg::group_summaries({recordings[r]});
         // Same partition: two segments share an id alone exactly when they share one in the batch.
         for (std::size_t i = 0; i < alone[0].size(); ++i)
             for (std::size_t j = 0; j < alone[0].size(); ++j)
@@ -222,7 +222,7 @@ TEST_CASE("summaries stay close when the blocks coarsen for long recordings") {
     const auto a = fine.summarise(1, 3000, kFps, 0.5), b = coarse.summarise(1, 3000, kFps, 0.5);
     for (int k = 0; k < d; ++k) CHECK(b.pose[static_cast<std::size_t>(k)] == Approx(a.pose[static_cast<std::size_t>(k)]).margin(0.01));
     CHECK(mocapseg::within_dissimilarity(a, b, {}) < 0.1);
-    const auto ids = mocapseg::group_behaviours(
+    const auto ids = mocapseg::group_summaries(
         {{coarse.summarise(1, 3000, kFps, 0.5), coarse.summarise(3001, 6000, kFps, 0.5)}});
     CHECK(ids[0] == std::vector<int>{0, 1});
 }
@@ -234,19 +234,19 @@ TEST_CASE("a held pose is alike only to another held pose") {
     CHECK(s[0].subspace.back() == 1.0f);
     CHECK(mocapseg::subspace_distance(s[0], s[2]) == 0.0);
     CHECK(mocapseg::subspace_distance(s[0], s[1]) == 1.0);
-    CHECK(mocapseg::group_behaviours({s})[0] == std::vector<int>{0, 1, 0});
+    CHECK(mocapseg::group_summaries({s})[0] == std::vector<int>{0, 1, 0});
 }
 
 TEST_CASE("empty input, one segment, and results that are the same on every run") {
     using Recordings = std::vector<std::vector<mocapseg::SegmentSummary>>;
-    CHECK(mocapseg::group_behaviours(Recordings{}).empty());
-    CHECK(mocapseg::group_behaviours(Recordings{{}, {}}) == std::vector<std::vector<int>>{{}, {}});
+    CHECK(mocapseg::group_summaries(Recordings{}).empty());
+    CHECK(mocapseg::group_summaries(Recordings{{}, {}}) == std::vector<std::vector<int>>{{}, {}});
     const auto s = summaries(swing(600, 5, 0, 0.3, 1.0, 0.0), {600});
-    CHECK(mocapseg::group_behaviours(Recordings{{}, s}) == std::vector<std::vector<int>>{{}, {0}});
+    CHECK(mocapseg::group_summaries(Recordings{{}, s}) == std::vector<std::vector<int>>{{}, {0}});
     const auto many = summaries(concat({swing(500, 5, 0, 0.3, 1.0, 0.0), swing(500, 5, 2, 0.3, 1.0, 0.0),
                                         swing(500, 5, 0, 0.3, 1.1, 0.05)}),
                                 {500, 500, 500});
-    CHECK(mocapseg::group_behaviours({many, s}) == mocapseg::group_behaviours({many, s}));
+    CHECK(mocapseg::group_summaries({many, s}) == mocapseg::group_summaries({many, s}));
 }
 
 TEST_CASE("errors: frames outside the recording, summaries of different sizes, bad options") {
@@ -256,14 +256,33 @@ TEST_CASE("errors: frames outside the recording, summaries of different sizes, b
     CHECK_THROWS_WITH(s.summarise(20, 19, kFps, 0.5), Catch::Contains("found 20..19"));
     const auto four = summaries(swing(300, 4, 0, 0.3, 1.0, 0.0), {300});
     const auto five = summaries(swing(300, 5, 0, 0.3, 1.0, 0.0), {300});
-    CHECK_THROWS_WITH(mocapseg::group_behaviours({four, five}),
+    CHECK_THROWS_WITH(mocapseg::group_summaries({four, five}),
                       Catch::Contains("expected a pose of 4 values in every summary, found 5 (recording 2, segment 1)"));
     mocapseg::BehaviourOptions bad;
     bad.pose_scale = 0.0;
-    CHECK_THROWS_WITH(mocapseg::group_behaviours({four}, bad), Catch::Contains("behaviour pose scale must be above 0"));
+    CHECK_THROWS_WITH(mocapseg::group_summaries({four}, bad), Catch::Contains("behaviour pose scale must be above 0"));
     bad = {};
     bad.cross_threshold = 1.5;
     CHECK_THROWS_WITH(mocapseg::check_fields(bad), Catch::Contains("behaviour cross threshold must be from 0 to 1, got 1.5"));
     mocapseg::BehaviourSummariser wrong(4, kClip);
     CHECK_THROWS_WITH(wrong.add_clip(Eigen::MatrixXd::Zero(16, 4), {}), Catch::Contains("expected a clip of 1..15 frames"));
+}
+
+TEST_CASE("group_behaviours on segmentations sets every segment's behaviour from its summaries") {
+    const int d = 6;
+    const Eigen::MatrixXd a = swing(480, d, 0, 0.3, 1.0, 0.0), b = swing(480, d, 3, 0.3, 1.0, 0.0);
+    mocapseg::Segmentation first, second;
+    first.summaries = summaries(concat({a, b}), {480, 480});
+    second.summaries = summaries(concat({b, b, a}), {480, 480, 480});
+    first.segments.resize(2);
+    second.segments.resize(3);
+    mocapseg::group_behaviours({&first, &second});
+    CHECK(first.segments[0].behaviour == 0);
+    CHECK(first.segments[1].behaviour == 1);
+    CHECK(second.segments[0].behaviour == 1);
+    CHECK(second.segments[1].behaviour == 1);
+    CHECK(second.segments[2].behaviour == 0);
+    second.segments.resize(2);
+    CHECK_THROWS_WITH(mocapseg::group_behaviours({&first, &second}),
+                      Catch::Contains("expected one summary per segment, found 3 summaries for 2 segments (recording 2)"));
 }

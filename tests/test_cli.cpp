@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <map>
 
 namespace {
 
@@ -43,7 +45,7 @@ TEST_CASE("the documented command prints a JSON result") {
 TEST_CASE("csv and text formats") {
     const Run csv = cli("--format csv " + sample());
     REQUIRE(csv.status == 0);
-    CHECK(csv.out.rfind("start_frame,end_frame,start_s,end_s,label\n", 0) == 0);
+    CHECK(csv.out.rfind("start_frame,end_frame,start_s,end_s,label,behaviour\n", 0) == 0);
     const Run text = cli("--format text " + sample());
     REQUIRE(text.status == 0);
     CHECK(text.out.find("3600 frames at 120 fps") != std::string::npos);
@@ -121,4 +123,92 @@ TEST_CASE("eval scores the sample against its truth") {
     const Run bad_truth = cli("eval --truth /nonexistent/truth.tsv " + sample());
     CHECK(bad_truth.status == 1);
     CHECK(bad_truth.err.find("/nonexistent/truth.tsv") != std::string::npos);
+}
+
+namespace {
+
+// The sample's frames from `first` on, renumbered from 1, as an AMC of its own beside sample.asf's copy.
+fs::path sample_from_frame(long first, const std::string& name) {
+    const std::string text = slurp(test_support::sample_data("sample.amc"));
+    std::string out;
+    long frame = 0;
+    std::size_t at = 0;
+    while (at < text.size()) {
+        const std::size_t end = text.find('\n', at);
+        const std::string line = text.substr(at, end - at);
+        at = end == std::string::npos ? text.size() : end + 1;
+        const bool number = !line.empty() && std::all_of(line.begin(), line.end(), [](char c) { return c >= '0' && c <= '9'; });
+        if (number) frame = std::stol(line);
+        if (frame == 0) out += line + "\n";                                    // header
+        else if (number && frame >= first) out += std::to_string(frame - first + 1) + "\n";
+        else if (frame >= first) out += line + "\n";
+    }
+    const fs::path dir = cli_run::scratch("behaviours");
+    std::ofstream(dir / name, std::ios::binary) << out;
+    fs::copy_file(test_support::sample_data("sample.asf"), dir / "sample.asf");
+    return dir / name;
+}
+
+std::vector<int> behaviours_of(const nlohmann::json& result) {
+    std::vector<int> ids;
+    for (const auto& s : result.at("segments")) ids.push_back(s.at("behaviour"));
+    return ids;
+}
+
+// The behaviour covering most of frames first..last of `result`.
+int behaviour_over(const nlohmann::json& result, long first, long last) {
+    std::map<int, long> frames;
+    for (const auto& s : result.at("segments"))
+        frames[s.at("behaviour").get<int>()] +=
+            std::max(0L, std::min(s.at("end_frame").get<long>(), last) - std::max(s.at("start_frame").get<long>(), first) + 1);
+    return std::max_element(frames.begin(), frames.end(), [](auto a, auto b) { return a.second < b.second; })->first;
+}
+
+}  // namespace
+
+TEST_CASE("behaviours: repeated motion shares an id, and --shared-behaviours names a batch in one space") {
+    // The sample is walk, jump, walk, punch, leg kick, squat; its second half (from frame 1801)
+    // is punch, leg kick, squat alone.
+    const fs::path half = sample_from_frame(1801, "second_half.amc");
+    const Run apart = cli(sample() + " " + cli_run::quoted(half.string()));
+    REQUIRE(apart.status == 0);
+    const auto a = nlohmann::json::parse(apart.out);
+    const std::vector<int> whole = behaviours_of(a.at(0));
+    REQUIRE(whole.size() == 6);
+    CHECK(whole == std::vector<int>{0, 1, 0, 2, 3, 4});
+    CHECK(behaviour_over(a.at(1), 1, 600) == 0);   // alone, the half is numbered from its punch
+    CHECK(a.at(0).at("behaviours").size() == 5);
+    CHECK(a.at(0).at("behaviours").at(0).at("name") == "B0");
+    CHECK(a.at(0).at("behaviours").at(0).at("segments") == 2);
+
+    const Run shared = cli("--shared-behaviours -j 2 " + sample() + " " + cli_run::quoted(half.string()));
+    REQUIRE(shared.status == 0);
+    const auto s = nlohmann::json::parse(shared.out);
+    CHECK(behaviours_of(s.at(0)) == whole);   // a batch never regroups a file, only renames
+    // Punch, leg kick and squat (each 600 frames) get the sample's ids for them, whatever the cuts.
+    for (const long start : {1, 601, 1201})
+        CHECK(behaviour_over(s.at(1), start, start + 599) == behaviour_over(s.at(0), 1800 + start, 2399 + start));
+    CHECK(behaviour_over(s.at(1), 1, 600) == 2);
+}
+
+TEST_CASE("--behaviour-names names behaviours in every format; a bad names file is refused") {
+    const fs::path names = scratch("names.txt");
+    std::ofstream(names) << "# the sample\nB0 walk\nB1 jump\n";
+    const std::string with_names = "--behaviour-names " + cli_run::quoted(names.string()) + " ";
+    const auto j = nlohmann::json::parse(cli(with_names + sample()).out);
+    CHECK(j.at("behaviours").at(0).at("name") == "walk");
+    CHECK(j.at("behaviours").at(1).at("name") == "jump");
+    CHECK(j.at("behaviours").at(2).at("name") == "B2");
+    const Run labels = cli(with_names + "--format labels " + sample());
+    REQUIRE(labels.status == 0);
+    CHECK(labels.out.find("\twalk\n") != std::string::npos);
+    CHECK(labels.out.find("\tB2\n") != std::string::npos);
+    CHECK(cli(with_names + "--format eaf " + sample()).out.find("<ANNOTATION_VALUE>jump</ANNOTATION_VALUE>") != std::string::npos);
+
+    std::ofstream(names) << "B0 walk\nB0 run\n";
+    const Run bad = cli(with_names + sample());
+    CHECK(bad.status == 1);
+    CHECK(bad.out.empty());
+    CHECK(bad.err.find(names.string() + ":2: B0 is named twice ('walk' and 'run')") != std::string::npos);
+    CHECK(lines(bad.err) == 1);
 }

@@ -166,10 +166,38 @@ TEST_CASE("Audacity labels: start, end and label per segment, six decimals") {
     CHECK(lines[2] == "10.000000\t12.508333\tlabel 1");
 }
 
-TEST_CASE("CSV stays start_frame,end_frame,start_s,end_s,label") {
+TEST_CASE("CSV: start_frame,end_frame,start_s,end_s,label,behaviour (-1: not grouped)") {
     CHECK(mocapseg::to_csv(three_segments()) ==
-          "start_frame,end_frame,start_s,end_s,label\n1,600,0.0000,5.0000,0\n601,1200,5.0000,10.0000,2\n"
-          "1201,1501,10.0000,12.5083,1\n");
+          "start_frame,end_frame,start_s,end_s,label,behaviour\n1,600,0.0000,5.0000,0,-1\n601,1200,5.0000,10.0000,2,-1\n"
+          "1201,1501,10.0000,12.5083,1,-1\n");
+    mocapseg::Segmentation r = three_segments();
+    for (const int i : {0, 1, 2}) r.segments[static_cast<std::size_t>(i)].behaviour = i == 1 ? 1 : 0;
+    CHECK(split(mocapseg::to_csv(r), '\n')[3] == "1201,1501,10.0000,12.5083,1,0");
+}
+
+TEST_CASE("behaviours name the segments of every export, B<id> unless a name is given") {
+    mocapseg::Segmentation r = three_segments();
+    r.segments[0].behaviour = 0;
+    r.segments[1].behaviour = 1;
+    r.segments[2].behaviour = 0;
+    r.behaviour_names = {"walk"};
+    const Document d = xml_reader::parse(mocapseg::to_eaf(r, "take.amc", "2024-01-02T03:04:05Z"));
+    std::vector<std::string> values;
+    for (const Element* v : d.named("ANNOTATION_VALUE")) values.push_back(v->text);
+    CHECK(values == std::vector<std::string>{"walk", "B1", "walk"});
+    CHECK(split(mocapseg::to_labels(r), '\n')[1] == "5.000000\t10.000000\tB1");
+    CHECK(mocapseg::to_text(r, "take.amc").find("label 2  behaviour B1") != std::string::npos);
+
+    const auto j = nlohmann::json::parse(mocapseg::to_json(r, {}, "take.amc"));
+    CHECK(j.at("segments").at(2).at("behaviour") == 0);
+    CHECK(j.at("segments").at(2).at("label") == 1);
+    const auto& behaviours = j.at("behaviours");
+    REQUIRE(behaviours.size() == 2);
+    CHECK(behaviours.at(0) == nlohmann::json::parse(R"({"id": 0, "name": "walk", "segments": 2, "frames": 901,
+                                                       "seconds": 7.508333333333333})"));
+    CHECK(behaviours.at(1).at("name") == "B1");
+    CHECK(behaviours.at(1).at("frames") == 600);
+    CHECK(behaviours.at(1).at("seconds") == Approx(5.0));
 }
 
 TEST_CASE("AtomicFile: invisible until committed, gone when abandoned") {

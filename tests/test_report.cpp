@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -63,7 +64,7 @@ invariants::Traced small_result() {
 // The report of `r` as the CLI draws it: the segmentation, the trace of its run, the parameters.
 std::string to_svg(const invariants::Traced& r, const mocapseg::Options& o, const std::string& input,
                    const mocapseg::ReportOptions& report = {}) {
-    mocapseg::Segmentation s{r.frames, r.fps, r.clips, r.cuts, r.segments};
+    mocapseg::Segmentation s{r.frames, r.fps, r.clips, r.cuts, r.segments, {}, {}};
     mocapseg::Trace trace;
     trace.on_band(r.band, o.clips.length);
     trace.on_labels(mocapseg::LabelStage::clustered, r.labels_clustered);
@@ -191,6 +192,45 @@ TEST_CASE("report is well-formed, self-contained SVG with one bar per label run"
 
     CHECK(svg.with_classes("rect", {"truth-interval"}).empty());
     CHECK(visible_title(svg).find("A ") == std::string::npos);
+}
+
+TEST_CASE("report draws the behaviours: one bar per segment in its behaviour's colour, named") {
+    invariants::Traced r = make_result(100, 10.0, 10, from_runs({{0, 10}}), from_runs({{0, 10}}),
+                                       from_runs({{0, 3}, {1, 4}, {2, 3}}));
+    r.band = make_band(10, 3, [](Eigen::Index, int) { return 0.5; });
+    REQUIRE(r.segments.size() == 3);
+    const int behaviours[3] = {0, 1, 0};
+    for (std::size_t i = 0; i < 3; ++i) r.segments[i].behaviour = behaviours[i];
+    mocapseg::Segmentation s{r.frames, r.fps, r.clips, r.cuts, r.segments, {}, {}};
+    s.behaviour_names = {"walk"};
+    mocapseg::Trace trace;
+    trace.on_band(r.band, 10);
+    for (const auto stage : {mocapseg::LabelStage::clustered, mocapseg::LabelStage::median, mocapseg::LabelStage::mode,
+                             mocapseg::LabelStage::final})
+        trace.on_labels(stage, r.labels_final);
+    const Document svg = xml_reader::parse(mocapseg::to_svg(s, trace, mocapseg::parameters(small_options()), "take.amc", {}));
+
+    const std::vector<const Element*> bars = svg.with_classes("rect", {"run", "behaviour"});
+    const std::vector<const Element*> finals = svg.with_classes("rect", {"run", "final"});
+    REQUIRE(bars.size() == 3);
+    REQUIRE(finals.size() == 3);
+    const char* const classes[3] = {"b0", "b1", "b0"};
+    const char* const titles[3] = {"walk: frames 1-30", "B1: frames 31-70", "walk: frames 71-100"};
+    for (std::size_t i = 0; i < 3; ++i) {
+        CHECK(bars[i]->has_class(classes[i]));
+        CHECK(number_attribute(*bars[i], "x") == Approx(number_attribute(*finals[i], "x")));   // same time axis
+        CHECK(number_attribute(*bars[i], "width") == Approx(number_attribute(*finals[i], "width")));
+        REQUIRE(bars[i]->children.size() == 1);
+        CHECK(svg.elements[bars[i]->children[0]].text == titles[i]);
+    }
+    std::vector<std::string> names, legend;
+    for (const Element* t : svg.named("text")) {
+        if (t->has_class("behaviour-name")) names.push_back(t->text);
+        if (t->has_class("legend-name")) legend.push_back(t->text);
+    }
+    CHECK(names == std::vector<std::string>{"walk", "B1", "walk"});
+    CHECK(std::count(legend.begin(), legend.end(), "walk") == 1);
+    CHECK(std::count(legend.begin(), legend.end(), "B1") == 1);
 }
 
 TEST_CASE("report marks every cut where its segment starts") {

@@ -15,6 +15,10 @@ namespace test_support {
 inline std::string test_data(const std::string& name) { return std::string(MOCAPSEG_TEST_DATA) + "/" + name; }
 inline std::string sample_data(const std::string& name) { return std::string(MOCAPSEG_SAMPLE_DATA) + "/" + name; }
 inline std::string cmu_data(const std::string& name) { return std::string(MOCAPSEG_CMU_DATA) + "/" + name; }
+/// The second real data set beside cmu86: CMU subjects 13 and 14 with Fox et al.'s labels.
+inline std::string exercise_data(const std::string& name) {
+    return std::string(MOCAPSEG_CMU_DATA) + "/../cmu-exercise/" + name;
+}
 /// The bytes of the file at `path`.
 inline std::string read_text(const std::string& path) {
     std::ifstream in(path, std::ios::binary);

@@ -42,6 +42,8 @@ private:
     std::string split_folder_;              // --split: one motion file per segment
     bool force_ = false;                    // --force: --split may replace existing files
     std::string media_;                     // --media: the file an EAF links to (default: the input)
+    bool shared_behaviours_ = false;        // --shared-behaviours: one behaviour space for all inputs
+    std::string behaviour_names_;           // --behaviour-names: FILE naming behaviour ids
 };
 
 /// `mocapseg-cli eval`: accuracy of predicted cuts against human ground truth.

@@ -2,6 +2,7 @@
 
 #include <mocapseg/error.hpp>
 #include <mocapseg/eval/truth.hpp>
+#include <mocapseg/io/behaviour_names.hpp>
 #include <mocapseg/outputs/atomic_file.hpp>
 #include <mocapseg/outputs/formats.hpp>
 #include <mocapseg/outputs/report.hpp>
@@ -110,6 +111,10 @@ void SegmentCommand::add_to(CLI::App& app) {
     CLI::Option* split = app.add_option("--split", split_folder_, "also write each segment as its own motion file in DIR")
         ->type_name("DIR");
     app.add_flag("--force", force_, "with --split: replace existing files")->needs(split);
+    app.add_flag("--shared-behaviours", shared_behaviours_,
+                 "name the behaviours of all input files in one space (B3 is the same motion in every file)");
+    app.add_option("--behaviour-names", behaviour_names_, "name behaviours from FILE (lines 'B<id> name') instead of B0, B1 ...")
+        ->type_name("FILE");
     app.add_option("-o,--output", output_, "write the output to FILE (atomically) instead of stdout");
     app.add_flag("--timing", timing_, "add per-stage wall times (ms) to the JSON output");
     app.add_option("-j,--jobs", jobs_, "files processed in parallel (default: all cores)")->check(CLI::Range(1, 1024));
@@ -124,8 +129,10 @@ int SegmentCommand::run() {
         throw UsageError("--report draws one recording, got " + std::to_string(files_.size()) + " input files");
     if (!media_.empty() && format_ != "eaf") throw UsageError("--media only applies to --format eaf");
     mocapseg::validate(options_);
+    std::vector<std::string> names;
     try {
         if (!truth_files_.empty()) report_options_.truth = truth_of(files_.front(), truth_files_);
+        if (!behaviour_names_.empty()) names = mocapseg::read_behaviour_names(behaviour_names_);
     } catch (const mocapseg::Error& e) {
         std::cerr << "mocapseg-cli: " << e.what() << "\n";
         return exit_failed;
@@ -134,8 +141,9 @@ int SegmentCommand::run() {
     const std::vector<mocapseg::Parameter> parameters = mocapseg::parameters(options_);
     // Writes that can be refused (--split targets, --report) are all checked before any output is
     // written, so then the outputs wait for the end; otherwise each file's output goes to stdout as
-    // soon as it and every file before it are done, and its memory is released.
-    const bool stream = output_.empty() && split_folder_.empty() && report_.empty();
+    // soon as it and every file before it are done, and its memory is released. Shared behaviours are
+    // named once every file is done; until then only each file's segments and their summaries wait.
+    const bool stream = output_.empty() && split_folder_.empty() && report_.empty() && !shared_behaviours_;
     struct Done {
         bool ready = false;
         std::optional<mocapseg::Segmentation> segmentation;
@@ -161,6 +169,7 @@ int SegmentCommand::run() {
             failed = true;
             return;
         }
+        d.segmentation->behaviour_names = names;
         const mocapseg::Segmentation& s = *d.segmentation;
         if (format_ == "json") {
             if (several) out += written_any ? ",\n" : "[\n";
@@ -195,6 +204,7 @@ int SegmentCommand::run() {
         const std::lock_guard<std::mutex> lock(mutex);
         done[i] = std::move(d);
         done[i].ready = true;
+        if (shared_behaviours_) return;
         while (next_out < files_.size() && done[next_out].ready) emit(next_out++);
         if (stream && !out.empty() && !stdout_failed) {
             std::cout << out << std::flush;
@@ -203,6 +213,13 @@ int SegmentCommand::run() {
         }
     });
 
+    if (shared_behaviours_) {
+        std::vector<mocapseg::Segmentation*> batch;
+        for (Done& d : done)
+            if (d.segmentation) batch.push_back(&*d.segmentation);
+        mocapseg::group_behaviours(batch, options_.behaviours);
+        while (next_out < files_.size()) emit(next_out++);
+    }
     if (!written_any) return exit_failed;   // nothing succeeded: write no output at all
     if (format_ == "json" && several) out += "]\n";
     try {

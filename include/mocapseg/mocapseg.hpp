@@ -6,6 +6,7 @@
 
 #include "mocapseg/io/amc.hpp"
 #include "mocapseg/io/asf.hpp"
+#include "mocapseg/io/behaviour_names.hpp"
 #include "mocapseg/io/bvh.hpp"
 #include "mocapseg/io/motion_format.hpp"
 #include "mocapseg/io/skeleton.hpp"
@@ -15,6 +16,7 @@
 #include "mocapseg/features/joint_map.hpp"
 #include "mocapseg/features/motion_source.hpp"
 
+#include "mocapseg/stages/behaviours.hpp"
 #include "mocapseg/stages/clip_pca.hpp"
 #include "mocapseg/stages/clips.hpp"
 #include "mocapseg/stages/embedding.hpp"

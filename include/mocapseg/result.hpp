@@ -56,6 +56,9 @@ struct Segmentation {
 /// The name outputs give behaviour `id`: segmentation.behaviour_names[id] if given, else "B<id>".
 std::string behaviour_name(const Segmentation& segmentation, int id);
 
+/// What outputs call a segment: its behaviour's name, or "label N" if the segments were not grouped.
+std::string segment_name(const Segmentation& segmentation, const Segment& segment);
+
 /// One behaviour's share of a recording.
 struct BehaviourTotal {
     int id = 0;

@@ -84,8 +84,8 @@ std::string to_eaf(const Segmentation& r, const std::string& media, const std::s
         const Segment& s = r.segments[i];
         out += "        <ANNOTATION>\n            <ALIGNABLE_ANNOTATION ANNOTATION_ID=\"a" + std::to_string(i + 1) +
                "\" TIME_SLOT_REF1=\"ts" + std::to_string(slots.at(milliseconds(s.start_s))) + "\" TIME_SLOT_REF2=\"ts" +
-               std::to_string(slots.at(milliseconds(s.end_s))) + "\">\n                <ANNOTATION_VALUE>label " +
-               std::to_string(s.label) + "</ANNOTATION_VALUE>\n            </ALIGNABLE_ANNOTATION>\n        </ANNOTATION>\n";
+               std::to_string(slots.at(milliseconds(s.end_s))) + "\">\n                <ANNOTATION_VALUE>" +
+               xml::escape(segment_name(r, s)) + "</ANNOTATION_VALUE>\n            </ALIGNABLE_ANNOTATION>\n        </ANNOTATION>\n";
     }
     out += "    </TIER>\n";
     out += "    <LINGUISTIC_TYPE GRAPHIC_REFERENCES=\"false\" LINGUISTIC_TYPE_ID=\"default\" TIME_ALIGNABLE=\"true\"/>\n";

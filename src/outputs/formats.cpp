@@ -29,7 +29,15 @@ std::string to_json(const Segmentation& r, const std::vector<Parameter>& paramet
                                  {"end_frame", s.end_frame},
                                  {"start_s", s.start_s},
                                  {"end_s", s.end_s},
-                                 {"label", s.label}});
+                                 {"label", s.label},
+                                 {"behaviour", s.behaviour}});
+    j["behaviours"] = nlohmann::ordered_json::array();
+    for (const BehaviourTotal& b : behaviour_totals(r))
+        j["behaviours"].push_back({{"id", b.id},
+                                   {"name", behaviour_name(r, b.id)},
+                                   {"segments", b.segments},
+                                   {"frames", b.frames},
+                                   {"seconds", b.seconds}});
     if (timing) {
         for (const Stage stage : all_stages) j["timing_ms"][stage_key(stage)] = (*timing)[stage];
         j["timing_ms"]["total"] = timing->total();
@@ -39,10 +47,10 @@ std::string to_json(const Segmentation& r, const std::vector<Parameter>& paramet
 }
 
 std::string to_csv(const Segmentation& r) {
-    std::string out = "start_frame,end_frame,start_s,end_s,label\n";
+    std::string out = "start_frame,end_frame,start_s,end_s,label,behaviour\n";
     for (const Segment& s : r.segments)
         out += std::to_string(s.start_frame) + "," + std::to_string(s.end_frame) + "," + fixed(s.start_s, 4) + "," +
-               fixed(s.end_s, 4) + "," + std::to_string(s.label) + "\n";
+               fixed(s.end_s, 4) + "," + std::to_string(s.label) + "," + std::to_string(s.behaviour) + "\n";
     return out;
 }
 
@@ -53,7 +61,8 @@ std::string to_text(const Segmentation& r, const std::string& input) {
     for (std::size_t i = 0; i < r.segments.size(); ++i) {
         const Segment& s = r.segments[i];
         out << "  segment " << i + 1 << "  frames " << s.start_frame << "-" << s.end_frame << "  " << fixed(s.start_s, 2)
-            << "-" << fixed(s.end_s, 2) << " s  label " << s.label << "\n";
+            << "-" << fixed(s.end_s, 2) << " s  label " << s.label
+            << (s.behaviour >= 0 ? "  behaviour " + behaviour_name(r, s.behaviour) : "") << "\n";
     }
     return out.str();
 }
@@ -61,7 +70,7 @@ std::string to_text(const Segmentation& r, const std::string& input) {
 std::string to_labels(const Segmentation& r) {
     std::string out;
     for (const Segment& s : r.segments)
-        out += fixed(s.start_s, 6) + "\t" + fixed(s.end_s, 6) + "\tlabel " + std::to_string(s.label) + "\n";
+        out += fixed(s.start_s, 6) + "\t" + fixed(s.end_s, 6) + "\t" + segment_name(r, s) + "\n";
     return out;
 }
 

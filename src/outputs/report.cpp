@@ -118,7 +118,7 @@ public:
     }
 };
 
-std::string style(int labels) {
+std::string style(int labels, int behaviours) {
     std::string css =
         "text{font-family:sans-serif;font-size:11px;fill:#222}\n"
         ".title{font-size:14px;font-weight:bold}\n"
@@ -130,6 +130,8 @@ std::string style(int labels) {
         ".truth-segment.odd{fill:#bbb}\n";
     for (int level = 0; level < heat_levels; ++level) css += ".h" + std::to_string(level) + "{fill:" + heat_colour(level) + "}\n";
     for (int label = 0; label < labels; ++label) css += ".l" + std::to_string(label) + "{fill:" + label_colour(label) + "}\n";
+    for (int id = 0; id < behaviours; ++id) css += ".b" + std::to_string(id) + "{fill:" + label_colour(id) + "}\n";
+    css += ".behaviour-name{font-size:10px;fill:#fff}\n";
     return css;
 }
 
@@ -179,6 +181,19 @@ void draw_label_row(Svg& svg, const std::vector<int>& labels, const std::string&
     }
 }
 
+// One bar per segment in its behaviour's colour, named where the name fits.
+void draw_behaviour_row(Svg& svg, const Segmentation& r, double y, const Timeline& timeline) {
+    svg.label("row-name", margin_left - 8, y + row_height - 5, "behaviours", "end");
+    for (const Segment& s : r.segments) {
+        const double x0 = timeline.x(s.start_s), x1 = timeline.x(s.end_s);
+        const std::string name = segment_name(r, s);
+        svg.rect("run behaviour b" + std::to_string(std::max(s.behaviour, 0)), x0, y, x1 - x0, row_height,
+                 name + ": frames " + std::to_string(s.start_frame) + "-" + std::to_string(s.end_frame));
+        if (x1 - x0 > 6.5 * static_cast<double>(name.size()) + 4)
+            svg.label("behaviour-name", (x0 + x1) / 2, y + row_height - 5, name, "middle");
+    }
+}
+
 void draw_truth_row(Svg& svg, const TrialTruth& truth, double y, const Timeline& timeline) {
     svg.label("row-name", margin_left - 8, y + row_height - 5, "truth", "end");
     // A truth boundary "after frame f" lies at f / fps, where a predicted cut at frame f + 1 lies.
@@ -217,17 +232,27 @@ void draw_time_axis(Svg& svg, const Timeline& timeline, double y, bool with_heat
 }
 
 // Returns the height used.
-double draw_legend(Svg& svg, int labels, double y, bool with_heat_map) {
+double draw_legend(Svg& svg, int labels, const Segmentation& r, double y, bool with_heat_map) {
     double x = margin_left;
     double row_y = y;
-    for (int label = 0; label < labels; ++label) {
-        if (x + legend_step > margin_left + plot_width) {
+    const auto entry = [&](const std::string& cls, const std::string& name, double step) {
+        if (x + step > margin_left + plot_width) {
             x = margin_left;
             row_y += 18;
         }
-        svg.rect("legend l" + std::to_string(label), x, row_y, 12, 12);
-        svg.label("legend-name", x + 16, row_y + 10, "label " + std::to_string(label));
-        x += legend_step;
+        svg.rect("legend " + cls, x, row_y, 12, 12);
+        svg.label("legend-name", x + 16, row_y + 10, name);
+        x += step;
+    };
+    for (int label = 0; label < labels; ++label) entry("l" + std::to_string(label), "label " + std::to_string(label), legend_step);
+    const std::vector<BehaviourTotal> behaviours = behaviour_totals(r);
+    if (!behaviours.empty()) {
+        x = margin_left;
+        row_y += 18;
+        for (const BehaviourTotal& b : behaviours) {
+            const std::string name = behaviour_name(r, b.id);
+            entry("b" + std::to_string(b.id), name, std::max(legend_step, 6.5 * static_cast<double>(name.size()) + 30));
+        }
     }
     if (with_heat_map) {
         row_y += 24;
@@ -332,9 +357,10 @@ std::string to_svg(const Segmentation& r, const Trace& trace, const std::vector<
     draw_label_row(body, trace.labels(LabelStage::clustered), "clustered", "k-means", rows_top, timeline);
     draw_label_row(body, trace.labels(LabelStage::median), "median", "median filter", rows_top + row_pitch, timeline);
     draw_label_row(body, trace.labels(LabelStage::final), "final", "mode + merge", rows_top + 2 * row_pitch, timeline);
-    double rows_bottom = rows_top + 2 * row_pitch + row_height;
+    draw_behaviour_row(body, r, rows_top + 3 * row_pitch, timeline);
+    double rows_bottom = rows_top + 3 * row_pitch + row_height;
     if (report.truth) {
-        draw_truth_row(body, *report.truth, rows_top + 3 * row_pitch, timeline);
+        draw_truth_row(body, *report.truth, rows_top + 4 * row_pitch, timeline);
         rows_bottom += row_pitch;
     }
     for (const Cut& cut : r.cuts) {
@@ -345,13 +371,14 @@ std::string to_svg(const Segmentation& r, const Trace& trace, const std::vector<
     const double axis_y = rows_bottom + 8;
     draw_time_axis(body, timeline, axis_y, with_heat_map);
     const double legend_y = axis_y + 48;
-    const double height = legend_y + draw_legend(body, labels, legend_y, with_heat_map) + 16;
+    const double height = legend_y + draw_legend(body, labels, r, legend_y, with_heat_map) + 16;
 
     std::string svg = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
     svg += "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" + number(page_width, 0) + "\" height=\"" +
            number(height, 0) + "\" viewBox=\"0 0 " + number(page_width, 0) + " " + number(height, 0) + "\">\n";
     svg += "<title>" + xml::escape(input + " | " + counts + scores) + "</title>\n";
-    svg += "<style>\n" + style(labels) + "</style>\n";
+    const std::vector<BehaviourTotal> behaviours = behaviour_totals(r);
+    svg += "<style>\n" + style(labels, behaviours.empty() ? 0 : behaviours.back().id + 1) + "</style>\n";
     svg += "<rect x=\"0\" y=\"0\" width=\"100%\" height=\"100%\" fill=\"#fff\"/>\n";
     svg += body.text;
     svg += "</svg>\n";

@@ -106,7 +106,7 @@ std::vector<int> group_recording(const std::vector<SegmentSummary>& segments, co
 void require_size(const std::vector<float>& values, std::size_t expected, const char* what, std::size_t recording,
                   std::size_t segment) {
     if (values.size() != expected)
-        throw Error("group_behaviours: expected a " + std::string(what) + " of " + std::to_string(expected) +
+        throw Error("group_summaries: expected a " + std::string(what) + " of " + std::to_string(expected) +
                     " values in every summary, found " + std::to_string(values.size()) + " (recording " +
                     std::to_string(recording + 1) + ", segment " + std::to_string(segment + 1) + ")");
 }
@@ -271,7 +271,7 @@ double subspace_distance(const SegmentSummary& a, const SegmentSummary& b) {
     return std::clamp(1.0 - dot(a.subspace, b.subspace), 0.0, 1.0);
 }
 
-std::vector<std::vector<int>> group_behaviours(const std::vector<std::vector<SegmentSummary>>& recordings,
+std::vector<std::vector<int>> group_summaries(const std::vector<std::vector<SegmentSummary>>& recordings,
                                                const BehaviourOptions& options) {
     check_fields(options);
     const SegmentSummary* first = nullptr;
@@ -348,7 +348,7 @@ void group_behaviours(const std::vector<Segmentation*>& batch, const BehaviourOp
                         std::to_string(batch[r]->segments.size()) + " segments (recording " + std::to_string(r + 1) + ")");
         summaries.push_back(batch[r]->summaries);
     }
-    const std::vector<std::vector<int>> ids = group_behaviours(summaries, options);
+    const std::vector<std::vector<int>> ids = group_summaries(summaries, options);
     for (std::size_t r = 0; r < batch.size(); ++r)
         for (std::size_t i = 0; i < ids[r].size(); ++i) batch[r]->segments[i].behaviour = ids[r][i];
 }

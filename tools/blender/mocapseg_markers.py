@@ -2,8 +2,10 @@
 
 Install: Edit > Preferences > Add-ons > Install... and pick this file, then enable
 "mocapseg markers". Use: File > Import > mocapseg markers (.json), pick the file written by
-``mocapseg-cli -o take.json take.amc``. Each segment start becomes a marker named "label N" on the
-active scene's timeline; a JSON array (several inputs) gives markers named "trial: label N".
+``mocapseg-cli -o take.json take.amc``. Each segment start becomes a marker named after the segment's
+behaviour ("B0", or the name ``--behaviour-names`` gave it, as in the result's "behaviours" list) on
+the active scene's timeline; a JSON array (several inputs) gives markers named "trial: B0". Results
+without behaviours (older mocapseg versions) give "label N".
 
 Motion frame f (1-based, recorded at the result's fps) lands on scene frame
 ``round_half_up((f - 1) * scene_fps / result_fps) + scene.frame_start``, where scene_fps is
@@ -29,8 +31,9 @@ bl_info = {
     "category": "Import-Export",
 }
 
-# Names of the markers this add-on makes, so that a re-import can replace them and nothing else.
-MARKER_NAME = re.compile(r"^(?:.+: )?label \d+$")
+# Names of the markers this add-on makes unless a result names its behaviours, so that a re-import
+# can replace them and nothing else; named ones are remembered in the scene (see import_markers).
+MARKER_NAME = re.compile(r"^(?:.+: )?(?:label \d+|B\d+)$")
 
 
 @dataclass(frozen=True)
@@ -38,6 +41,7 @@ class Segment:
     start_frame: int  # 1-based, inclusive
     end_frame: int
     label: int
+    name: str  # the behaviour's name ("B0", or from the result's "behaviours"), else "label N"
 
 
 @dataclass(frozen=True)
@@ -53,14 +57,34 @@ class Marker:
     frame: int
 
 
-def _segment(raw, where):
+def _whole(value):
+    return isinstance(value, int) and not isinstance(value, bool)
+
+
+def _segment(raw, where, names):
     try:
         start, end, label = raw["start_frame"], raw["end_frame"], raw["label"]
     except (KeyError, TypeError) as e:
         raise ValueError(f"{where}: expected start_frame, end_frame and label, missing {e}") from None
-    if not all(isinstance(v, int) and not isinstance(v, bool) for v in (start, end, label)) or start < 1 or end < start:
+    if not all(_whole(v) for v in (start, end, label)) or start < 1 or end < start:
         raise ValueError(f"{where}: expected whole frames 1 <= start_frame <= end_frame and a whole label")
-    return Segment(start, end, label)
+    behaviour = raw.get("behaviour", -1)
+    if not _whole(behaviour) or behaviour < -1:
+        raise ValueError(f"{where}: expected a whole behaviour id >= 0, found {behaviour!r}")
+    name = f"label {label}" if behaviour < 0 else names.get(behaviour, f"B{behaviour}")
+    return Segment(start, end, label, name)
+
+
+def _behaviour_names(raw, where):
+    behaviours = raw.get("behaviours", [])
+    if not isinstance(behaviours, list):
+        raise ValueError(f"{where}: expected a list of behaviours")
+    names = {}
+    for i, b in enumerate(behaviours):
+        if not isinstance(b, dict) or not _whole(b.get("id")) or not isinstance(b.get("name", ""), str):
+            raise ValueError(f"{where} behaviour {i + 1}: expected a whole id and a name")
+        names[b["id"]] = b.get("name") or f"B{b['id']}"
+    return names
 
 
 def _result(raw, where):
@@ -72,10 +96,11 @@ def _result(raw, where):
     segments = raw.get("segments")
     if not isinstance(segments, list) or not segments:
         raise ValueError(f"{where}: expected a non-empty list of segments")
+    names = _behaviour_names(raw, where)
     return Result(
         input=str(raw.get("input", "")),
         fps=float(fps),
-        segments=tuple(_segment(s, f"{where} segment {i + 1}") for i, s in enumerate(segments)),
+        segments=tuple(_segment(s, f"{where} segment {i + 1}", names) for i, s in enumerate(segments)),
     )
 
 
@@ -121,24 +146,26 @@ def markers_for(results, scene_fps, frame_start):
     markers = []
     for result in results:
         for s in result.segments:
-            name = f"label {s.label}"
+            name = s.name
             if prefix:
                 name = f"{trial_name(result.input)}: {name}"
             markers.append(Marker(name, scene_frame(s.start_frame, result.fps, scene_fps, frame_start)))
     return markers
 
 
-def import_markers(timeline_markers, results, scene_fps, frame_start, replace=True):
+def import_markers(timeline_markers, results, scene_fps, frame_start, replace=True, earlier=()):
     """Adds the markers of `results` to `timeline_markers` (a scene's, or anything with new(),
-    remove() and iteration); with `replace`, markers an earlier import made are removed first.
-    Returns the number of markers added."""
+    remove() and iteration); with `replace`, markers an earlier import made are removed first: those
+    named like MARKER_NAME, and those in `earlier` (the Markers an earlier call returned, for
+    behaviours a result names: same name and frame). Returns the markers added."""
     if replace:
-        for old in [m for m in timeline_markers if MARKER_NAME.match(m.name)]:
+        earlier = {(m.name, m.frame) for m in earlier}
+        for old in [m for m in timeline_markers if MARKER_NAME.match(m.name) or (m.name, m.frame) in earlier]:
             timeline_markers.remove(old)
     markers = markers_for(results, scene_fps, frame_start)
     for m in markers:
         timeline_markers.new(m.name, frame=m.frame)
-    return len(markers)
+    return markers
 
 
 # Blender's side: only built when Blender loads the add-on.
@@ -162,7 +189,7 @@ def _blender_classes():
         filter_glob: StringProperty(default="*.json", options={"HIDDEN"})
         replace: BoolProperty(
             name="Replace earlier markers",
-            description="Remove markers named 'label N' from an earlier import first",
+            description="Remove the markers an earlier import made first",
             default=True,
         )
 
@@ -171,11 +198,16 @@ def _blender_classes():
             try:
                 results = read_results(self.filepath)
                 scene_fps = scene.render.fps / scene.render.fps_base
-                count = import_markers(scene.timeline_markers, results, scene_fps, scene.frame_start, self.replace)
+                # Named markers of earlier imports, kept in the scene as lines "frame name".
+                lines = [line.split(" ", 1) for line in scene.get("mocapseg_markers", "").splitlines()]
+                earlier = [Marker(name, int(frame)) for frame, name in lines]
+                added = import_markers(scene.timeline_markers, results, scene_fps, scene.frame_start, self.replace, earlier)
             except (OSError, ValueError) as e:
                 self.report({"ERROR"}, str(e))
                 return {"CANCELLED"}
-            self.report({"INFO"}, f"Imported {count} mocapseg markers")
+            kept = [] if self.replace else earlier
+            scene["mocapseg_markers"] = "\n".join(f"{m.frame} {m.name}" for m in kept + added)
+            self.report({"INFO"}, f"Imported {len(added)} mocapseg markers")
             return {"FINISHED"}
 
     def menu_entry(self, context):

@@ -98,10 +98,45 @@ def test_import_replaces_only_earlier_mocapseg_markers():
     markers.new("label 5", frame=3)
     markers.new("86_02: label 1", frame=9)
     results = mm.parse_results(HAND_WRITTEN)
-    assert mm.import_markers(markers, results, 120.0, 1) == 3
+    assert len(mm.import_markers(markers, results, 120.0, 1)) == 3
     assert [(m.name, m.frame) for m in markers] == [("keyframe note", 7), ("label 0", 1), ("label 2", 551), ("label 1", 1156)]
-    assert mm.import_markers(markers, results, 120.0, 1, replace=False) == 3
+    assert len(mm.import_markers(markers, results, 120.0, 1, replace=False)) == 3
     assert len(markers) == 7
+
+
+NAMED = json.dumps(
+    {
+        "input": "86_01.amc",
+        "fps": 120.0,
+        "segments": [
+            {"start_frame": 1, "end_frame": 550, "label": 0, "behaviour": 0},
+            {"start_frame": 551, "end_frame": 1155, "label": 2, "behaviour": 1},
+            {"start_frame": 1156, "end_frame": 4579, "label": 1, "behaviour": 0},
+        ],
+        "behaviours": [{"id": 0, "name": "walk", "segments": 2}, {"id": 1, "name": "B1", "segments": 1}],
+    }
+)
+
+
+def test_markers_are_named_after_behaviours():
+    (result,) = mm.parse_results(NAMED)
+    assert [m.name for m in mm.markers_for([result], 120.0, 1)] == ["walk", "B1", "walk"]
+    # A behaviour the list does not name is B<id>.
+    unnamed = json.loads(NAMED)
+    del unnamed["behaviours"]
+    (result,) = mm.parse_results(json.dumps(unnamed))
+    assert [m.name for m in mm.markers_for([result], 120.0, 1)] == ["B0", "B1", "B0"]
+
+
+def test_reimport_replaces_named_behaviour_markers_it_made():
+    markers = FakeTimelineMarkers()
+    markers.new("walk", frame=2)  # the user's own marker of that name, before any import
+    results = mm.parse_results(NAMED)
+    added = mm.import_markers(markers, results, 120.0, 1)
+    assert [m.name for m in markers] == ["walk", "walk", "B1", "walk"]
+    mm.import_markers(markers, results, 120.0, 1, earlier=added)
+    # The earlier import's markers are replaced; the user's "walk" at frame 2 stays.
+    assert [(m.name, m.frame) for m in markers] == [("walk", 2), ("walk", 1), ("B1", 551), ("walk", 1156)]
 
 
 @pytest.mark.parametrize(
@@ -115,6 +150,8 @@ def test_import_replaces_only_earlier_mocapseg_markers():
         ('{"fps": 120, "segments": [{"start_frame": 1, "label": 0}]}', "take.json segment 1: expected start_frame, end_frame and label, missing 'end_frame'"),
         ('{"fps": 120, "segments": [{"start_frame": 0, "end_frame": 2, "label": 0}]}', "take.json segment 1: expected whole frames"),
         ('[{"fps": 120, "segments": [{"start_frame": 1, "end_frame": 2.5, "label": 0}]}]', "take.json result 1 segment 1: expected whole frames"),
+        ('{"fps": 120, "segments": [{"start_frame": 1, "end_frame": 2, "label": 0, "behaviour": "B0"}]}', "take.json segment 1: expected a whole behaviour id"),
+        ('{"fps": 120, "segments": [{"start_frame": 1, "end_frame": 2, "label": 0}], "behaviours": [{"name": "walk"}]}', "take.json behaviour 1: expected a whole id"),
     ],
 )
 def test_bad_results_are_refused_with_the_reason(text, message):
@@ -140,10 +177,11 @@ def test_result_made_by_the_cli(tmp_path):
     (result,) = mm.read_results(str(out))
     assert len(result.segments) == len(raw["segments"]) == len(raw["cuts"]) + 1
     markers = FakeTimelineMarkers()
-    assert mm.import_markers(markers, [result], raw["fps"], 1) == len(raw["segments"])
+    assert len(mm.import_markers(markers, [result], raw["fps"], 1)) == len(raw["segments"])
     # At the recording's own rate from frame 1, a marker sits on its segment's first frame.
     assert [m.frame for m in markers] == [s["start_frame"] for s in raw["segments"]]
-    assert [m.name for m in markers] == [f"label {s['label']}" for s in raw["segments"]]
+    assert [m.name for m in markers] == [f"B{s['behaviour']}" for s in raw["segments"]]
+    assert raw["segments"][0]["behaviour"] == 0  # numbered by first appearance
     assert markers[0].frame == 1
     # At half the rate a cut at frame c lands on (c - 1) / 2 rounded half up, which is c // 2, + 1.
     half = mm.markers_for([result], raw["fps"] / 2, 1)

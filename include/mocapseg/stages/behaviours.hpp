@@ -2,11 +2,13 @@
 // Behaviours: the segments of one or several recordings grouped so that alike motion gets one id,
 // however far apart in time (walk ... jump ... walk) or in which file it happens.
 //
-//   mocapseg::BehaviourSummariser summariser(56, 15);      // fed clip by clip while streaming
-//   summariser.add_clip(clip_frames, clip_pca(clip_frames)); // ... for every clip, in time order
-//   mocapseg::SegmentSummary s = summariser.summarise(1, 550, 120.0, 0.5);   // frames 1..550
-//   auto ids = mocapseg::group_behaviours({{s, t, u}, {v, w}});   // two recordings
-//   // ids[1][0] == ids[0][2]: segment 0 of the second recording is the behaviour of segment 2 of the first
+//   mocapseg::Segmentation a = mocapseg::segment_file("13_29.amc", options);   // grouped on its own
+//   mocapseg::Segmentation b = mocapseg::segment_file("14_14.amc", options);
+//   mocapseg::group_behaviours({&a, &b});   // now a and b share one behaviour space
+//   // a.segments[0].behaviour == b.segments[0].behaviour: both start with jumping jacks
+//
+// The pipeline does the summarising while it streams (BehaviourSummariser, fed clip by clip) and
+// groups each recording on its own; group_behaviours() regroups several from their summaries.
 //
 // A segment is summarised by three things, computed from its frames with `trim_s` left out at each
 // end (transitions belong to neither behaviour):
@@ -112,7 +114,7 @@ double subspace_distance(const SegmentSummary& a, const SegmentSummary& b);
 /// Groups the segments of several recordings: recordings[r][i] summarises segment i of recording r,
 /// and the result has the same shape, holding behaviour ids. Throws mocapseg::Error if summaries
 /// differ in size.
-std::vector<std::vector<int>> group_behaviours(const std::vector<std::vector<SegmentSummary>>& recordings,
+std::vector<std::vector<int>> group_summaries(const std::vector<std::vector<SegmentSummary>>& recordings,
                                                const BehaviourOptions& options = {});
 
 /// The same for segmentations, each with one summary per segment (as segment_file() makes them):
