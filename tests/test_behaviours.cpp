@@ -187,7 +187,7 @@ TEST_CASE("within dissimilarity: motion cosine over its scale plus pose distance
     CHECK(mocapseg::within_dissimilarity(still, a, o) == Approx(1 / 0.2));
 }
 
-TEST_CASE("summaries: mean pose and mean step are exact; the size does not grow with the segment") {
+TEST_CASE("summaries: mean pose and mean step are exact, and the size does not grow with the segment") {
     const int d = 4;
     Eigen::MatrixXd x(90, d);
     // Steps of 1, 2, 0 per frame; feature 3 is 100 during the first clip only.

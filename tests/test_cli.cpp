@@ -191,7 +191,7 @@ TEST_CASE("behaviours: repeated motion shares an id, and --shared-behaviours nam
     CHECK(behaviour_over(s.at(1), 1, 600) == 2);
 }
 
-TEST_CASE("--behaviour-names names behaviours in every format; a bad names file is refused") {
+TEST_CASE("a behaviour names file names behaviours in every format, and a bad one is refused") {
     const fs::path names = scratch("names.txt");
     std::ofstream(names) << "# the sample\nB0 walk\nB1 jump\n";
     const std::string with_names = "--behaviour-names " + cli_run::quoted(names.string()) + " ";

@@ -55,7 +55,11 @@ Segmenter::Segmenter(const Options& options, int dimension, Observer* observer)
     if (dimension < 1) throw Error("segmenter: feature dimension must be at least 1");
 }
 
-void Segmenter::reserve(long frames) { band_.reserve(clip_count(std::max(frames, 0L), options_.clips.length)); }
+void Segmenter::reserve(long frames) {
+    const Eigen::Index clips = clip_count(std::max(frames, 0L), options_.clips.length);
+    band_.reserve(clips);
+    summariser_.reserve(static_cast<long>(clips));
+}
 
 void Segmenter::push(const double* frame) {
     const Eigen::Map<const Eigen::RowVectorXd> row(frame, dimension_);

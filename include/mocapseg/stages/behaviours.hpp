@@ -39,6 +39,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -75,6 +76,9 @@ struct BehaviourOptions {
 class BehaviourSummariser {
 public:
     BehaviourSummariser(int dimension, int clip_length, long max_blocks = 4096);
+
+    /// Room for `clips` clips' axes, so that they do not grow by copying; an upper bound will do.
+    void reserve(long clips) { axes_.reserve(static_cast<std::size_t>(std::max(clips, 0L) * dimension_)); }
 
     /// The next clip: its frames (rows, at most clip_length, only the last clip shorter) and its
     /// PCA basis.
