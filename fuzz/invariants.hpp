@@ -23,6 +23,7 @@ struct Traced {
     long clips = 0;
     std::vector<mocapseg::Cut> cuts;
     std::vector<mocapseg::Segment> segments;
+    std::vector<mocapseg::SegmentSummary> summaries;
     std::vector<int> labels_clustered, labels_median, labels_mode, labels_final;
     mocapseg::SimilarityBand band;
     mocapseg::StageTimes times;
@@ -36,6 +37,7 @@ inline Traced traced(mocapseg::Segmentation s, mocapseg::Trace trace) {
     t.clips = s.clips;
     t.cuts = std::move(s.cuts);
     t.segments = std::move(s.segments);
+    t.summaries = std::move(s.summaries);
     t.labels_clustered = trace.labels(LabelStage::clustered);
     t.labels_median = trace.labels(LabelStage::median);
     t.labels_mode = trace.labels(LabelStage::mode);
@@ -141,6 +143,31 @@ inline std::string band_violation(const mocapseg::SimilarityBand& band, Eigen::I
     return "";
 }
 
+// Every segment has a behaviour, numbered by first appearance, and a summary of the fixed size with
+// finite values and a unit subspace.
+inline std::string behaviours_violation(const Traced& r) {
+    if (r.summaries.size() != r.segments.size()) return "not one behaviour summary per segment";
+    int next_new = 0;
+    for (const mocapseg::Segment& g : r.segments) {
+        if (g.behaviour < 0 || g.behaviour > next_new) return "behaviours not numbered 0, 1, ... in order of first appearance";
+        if (g.behaviour == next_new) ++next_new;
+    }
+    for (const mocapseg::SegmentSummary& s : r.summaries) {
+        const std::size_t d = r.summaries.front().pose.size();
+        if (s.pose.size() != d || s.motion.size() != d || s.subspace.size() != d * (d + 1) / 2 + 1)
+            return "behaviour summaries of different sizes";
+        double norm2 = 0.0;
+        for (const auto* values : {&s.pose, &s.motion, &s.subspace})
+            for (const float v : *values)
+                if (!std::isfinite(v)) return "behaviour summary value not finite";
+        for (const float v : s.subspace) norm2 += static_cast<double>(v) * v;
+        if (std::abs(norm2 - 1.0) > 1e-3) return "behaviour subspace not of unit norm";
+        for (const float v : s.motion)
+            if (v < 0) return "behaviour motion profile negative";
+    }
+    return "";
+}
+
 inline std::string result_violation(const Traced& r, const mocapseg::Options& o) {
     if (r.frames < 1) return "no frames";
     if (!(r.fps > 0.0) || !std::isfinite(r.fps)) return "fps is not a positive number";
@@ -157,7 +184,8 @@ inline std::string result_violation(const Traced& r, const mocapseg::Options& o)
         if (label > next_new) return "labels_clustered not numbered in order of first appearance";
         if (label == next_new) ++next_new;
     }
-    for (const std::string& problem : {segments_violation(r, o), cuts_violation(r), band_violation(r.band, r.clips)})
+    for (const std::string& problem :
+         {segments_violation(r, o), cuts_violation(r), band_violation(r.band, r.clips), behaviours_violation(r)})
         if (!problem.empty()) return problem;
     return "";
 }
