@@ -20,51 +20,45 @@ const float kSqrt2 = static_cast<float>(std::sqrt(2.0));   // off-diagonal weigh
 // two, so n items take about n^2 score calls in practice. Returns, per item, the slot of its final
 // cluster. Ties go to the lowest indices, so the result is deterministic.
 template <class Score, class Merge>
-std::vector<int> agglomerate(int n, Score score, Merge merge) {
-    std::vector<int> slot(static_cast<std::size_t>(n));
-    for (int i = 0; i < n; ++i) slot[static_cast<std::size_t>(i)] = i;
-    std::vector<char> active(static_cast<std::size_t>(n), 1);
-    std::vector<int> nearest(static_cast<std::size_t>(n), -1);
-    std::vector<double> nearest_score(static_cast<std::size_t>(n), kInfinity);
-    const auto pair_score = [&](int a, int b) { return a < b ? score(a, b) : score(b, a); };
-    const auto rescan = [&](int i) {
-        nearest[static_cast<std::size_t>(i)] = -1;
-        nearest_score[static_cast<std::size_t>(i)] = kInfinity;
-        for (int j = 0; j < n; ++j) {
-            if (j == i || !active[static_cast<std::size_t>(j)]) continue;
+std::vector<std::size_t> agglomerate(std::size_t n, Score score, Merge merge) {
+    constexpr std::size_t none = std::numeric_limits<std::size_t>::max();
+    std::vector<std::size_t> slot(n), nearest(n, none);
+    for (std::size_t i = 0; i < n; ++i) slot[i] = i;
+    std::vector<char> active(n, 1);
+    std::vector<double> nearest_score(n, kInfinity);
+    const auto pair_score = [&](std::size_t a, std::size_t b) { return a < b ? score(a, b) : score(b, a); };
+    const auto rescan = [&](std::size_t i) {
+        nearest[i] = none;
+        nearest_score[i] = kInfinity;
+        for (std::size_t j = 0; j < n; ++j) {
+            if (j == i || !active[j]) continue;
             const double s = pair_score(i, j);
-            if (s < nearest_score[static_cast<std::size_t>(i)]) {
-                nearest_score[static_cast<std::size_t>(i)] = s;
-                nearest[static_cast<std::size_t>(i)] = j;
+            if (s < nearest_score[i]) {
+                nearest_score[i] = s;
+                nearest[i] = j;
             }
         }
     };
-    for (int i = 0; i < n; ++i) rescan(i);
+    for (std::size_t i = 0; i < n; ++i) rescan(i);
     for (;;) {
-        int best = -1;
-        for (int i = 0; i < n; ++i)
-            if (active[static_cast<std::size_t>(i)] && nearest[static_cast<std::size_t>(i)] >= 0 &&
-                (best < 0 || nearest_score[static_cast<std::size_t>(i)] < nearest_score[static_cast<std::size_t>(best)]))
-                best = i;
-        if (best < 0 || !(nearest_score[static_cast<std::size_t>(best)] <= 1.0)) break;
-        const int a = std::min(best, nearest[static_cast<std::size_t>(best)]);
-        const int b = std::max(best, nearest[static_cast<std::size_t>(best)]);
+        std::size_t best = none;
+        for (std::size_t i = 0; i < n; ++i)
+            if (active[i] && nearest[i] != none && (best == none || nearest_score[i] < nearest_score[best])) best = i;
+        if (best == none || !(nearest_score[best] <= 1.0)) break;
+        const std::size_t a = std::min(best, nearest[best]), b = std::max(best, nearest[best]);
         merge(a, b);
-        active[static_cast<std::size_t>(b)] = 0;
-        for (int i = 0; i < n; ++i)
-            if (slot[static_cast<std::size_t>(i)] == b) slot[static_cast<std::size_t>(i)] = a;
-        for (int z = 0; z < n; ++z) {
-            if (z == a || !active[static_cast<std::size_t>(z)]) continue;
-            const int old = nearest[static_cast<std::size_t>(z)];
-            if (old == a || old == b) {
+        active[b] = 0;
+        std::replace(slot.begin(), slot.end(), b, a);
+        for (std::size_t z = 0; z < n; ++z) {
+            if (z == a || !active[z]) continue;
+            if (nearest[z] == a || nearest[z] == b) {
                 rescan(z);
                 continue;
             }
             const double s = pair_score(z, a);
-            if (s < nearest_score[static_cast<std::size_t>(z)] ||
-                (s == nearest_score[static_cast<std::size_t>(z)] && a < old)) {
-                nearest_score[static_cast<std::size_t>(z)] = s;
-                nearest[static_cast<std::size_t>(z)] = a;
+            if (s < nearest_score[z] || (s == nearest_score[z] && a < nearest[z])) {
+                nearest_score[z] = s;
+                nearest[z] = a;
             }
         }
         rescan(a);
@@ -73,34 +67,33 @@ std::vector<int> agglomerate(int n, Score score, Merge merge) {
 }
 
 // Index of pair (i, j), i < j, in a packed strict upper triangle of n x n.
-std::size_t pair_index(int n, int i, int j) {
-    const auto ni = static_cast<std::size_t>(n), ii = static_cast<std::size_t>(i);
-    return ii * (2 * ni - ii - 1) / 2 + static_cast<std::size_t>(j - i - 1);
+std::size_t pair_index(std::size_t n, std::size_t i, std::size_t j) { return i * (2 * n - i - 1) / 2 + (j - i - 1); }
+
+// Labels from 0 in order of first appearance, for the slots agglomerate() returns.
+std::vector<int> numbered(const std::vector<std::size_t>& slots) {
+    std::map<std::size_t, int> number;
+    std::vector<int> labels;
+    for (const std::size_t s : slots) labels.push_back(number.emplace(s, static_cast<int>(number.size())).first->second);
+    return labels;
 }
 
-// Step 1: one recording's segments, average linkage on within_dissimilarity. Labels from 0 in order of
-// first appearance.
+// Step 1: one recording's segments, average linkage on within_dissimilarity.
 std::vector<int> group_recording(const std::vector<SegmentSummary>& segments, const BehaviourOptions& options) {
-    const int n = static_cast<int>(segments.size());
+    const std::size_t n = segments.size();
     // Sums of pair dissimilarities between clusters; the averages divide by the product of the sizes.
-    std::vector<float> sums(n < 2 ? 0 : pair_index(n, n - 2, n - 1) + 1);
-    for (int i = 0; i < n; ++i)
-        for (int j = i + 1; j < n; ++j)
-            sums[pair_index(n, i, j)] = static_cast<float>(within_dissimilarity(
-                segments[static_cast<std::size_t>(i)], segments[static_cast<std::size_t>(j)], options));
-    std::vector<double> size(static_cast<std::size_t>(n), 1.0);
-    const auto sum = [&](int a, int b) -> float& { return sums[a < b ? pair_index(n, a, b) : pair_index(n, b, a)]; };
-    const std::vector<int> slot = agglomerate(
-        n, [&](int a, int b) { return sum(a, b) / (size[static_cast<std::size_t>(a)] * size[static_cast<std::size_t>(b)]); },
-        [&](int a, int b) {
-            for (int z = 0; z < n; ++z)
+    std::vector<float> sums(n < 2 ? 0 : n * (n - 1) / 2);
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j = i + 1; j < n; ++j)
+            sums[pair_index(n, i, j)] = static_cast<float>(within_dissimilarity(segments[i], segments[j], options));
+    std::vector<double> size(n, 1.0);
+    const auto sum = [&](std::size_t a, std::size_t b) -> float& { return sums[a < b ? pair_index(n, a, b) : pair_index(n, b, a)]; };
+    return numbered(agglomerate(
+        n, [&](std::size_t a, std::size_t b) { return sum(a, b) / (size[a] * size[b]); },
+        [&](std::size_t a, std::size_t b) {
+            for (std::size_t z = 0; z < n; ++z)
                 if (z != a && z != b) sum(a, z) += sum(b, z);
-            size[static_cast<std::size_t>(a)] += size[static_cast<std::size_t>(b)];
-        });
-    std::map<int, int> number;
-    std::vector<int> labels;
-    for (int s : slot) labels.push_back(number.emplace(s, static_cast<int>(number.size())).first->second);
-    return labels;
+            size[a] += size[b];
+        }));
 }
 
 void require_size(const std::vector<float>& values, std::size_t expected, const char* what, std::size_t recording,
@@ -297,41 +290,40 @@ std::vector<std::vector<int>> group_summaries(const std::vector<std::vector<Segm
         std::vector<double> subspace_sum;
     };
     std::vector<Group> groups;
-    std::vector<std::vector<int>> group_of(recordings.size());
+    std::vector<std::vector<std::size_t>> group_of(recordings.size());
     for (std::size_t r = 0; r < recordings.size(); ++r) {
         const std::vector<int> local = group_recording(recordings[r], options);
-        const int offset = static_cast<int>(groups.size());
+        const std::size_t offset = groups.size();
         for (std::size_t i = 0; i < local.size(); ++i) {
-            const auto g = static_cast<std::size_t>(offset + local[i]);
+            const std::size_t g = offset + static_cast<std::size_t>(local[i]);
             if (g == groups.size()) groups.push_back(Group{{r}, 0.0, std::vector<double>(first->subspace.size(), 0.0)});
             groups[g].segments += 1.0;
             for (std::size_t k = 0; k < first->subspace.size(); ++k) groups[g].subspace_sum[k] += recordings[r][i].subspace[k];
-            group_of[r].push_back(offset + local[i]);
+            group_of[r].push_back(g);
         }
     }
     const double threshold = std::max(options.cross_threshold, std::numeric_limits<double>::min());
-    const std::vector<int> slot = agglomerate(
-        static_cast<int>(groups.size()),
-        [&](int a, int b) {
-            const Group& x = groups[static_cast<std::size_t>(a)];
-            const Group& y = groups[static_cast<std::size_t>(b)];
+    const std::vector<int> group_ids = numbered(agglomerate(
+        groups.size(),
+        [&](std::size_t a, std::size_t b) {
+            const Group& x = groups[a];
+            const Group& y = groups[b];
             for (std::size_t r : x.recordings)
                 if (std::find(y.recordings.begin(), y.recordings.end(), r) != y.recordings.end()) return kInfinity;
             double product = 0.0;
             for (std::size_t k = 0; k < x.subspace_sum.size(); ++k) product += x.subspace_sum[k] * y.subspace_sum[k];
             return std::clamp(1.0 - product / (x.segments * y.segments), 0.0, 1.0) / threshold;
         },
-        [&](int a, int b) {
-            Group& x = groups[static_cast<std::size_t>(a)];
-            Group& y = groups[static_cast<std::size_t>(b)];
+        [&](std::size_t a, std::size_t b) {
+            Group& x = groups[a];
+            Group& y = groups[b];
             x.recordings.insert(x.recordings.end(), y.recordings.begin(), y.recordings.end());
             x.segments += y.segments;
             for (std::size_t k = 0; k < x.subspace_sum.size(); ++k) x.subspace_sum[k] += y.subspace_sum[k];
-        });
-    std::map<int, int> number;
+        }));
+    // Groups are in order of first appearance, so their numbering is the segments' one.
     for (std::size_t r = 0; r < recordings.size(); ++r)
-        for (int g : group_of[r])
-            ids[r].push_back(number.emplace(slot[static_cast<std::size_t>(g)], static_cast<int>(number.size())).first->second);
+        for (const std::size_t g : group_of[r]) ids[r].push_back(group_ids[g]);
     return ids;
 }
 
