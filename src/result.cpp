@@ -6,8 +6,8 @@
 namespace mocapseg {
 
 const char* stage_key(Stage stage) {
-    static constexpr const char* keys[stage_count] = {"read",      "features", "clip_pca", "graph",
-                                                      "embedding", "kmeans",   "filters",  "behaviours"};
+    static constexpr const char* keys[stage_count] = {"read",   "features",      "clip_pca",  "graph",
+                                                      "embedding", "kmeans", "filters", "change_points", "behaviours"};
     return keys[static_cast<std::size_t>(stage)];
 }
 

@@ -17,8 +17,12 @@
 #include "mocapseg/features/motion_source.hpp"
 
 #include "mocapseg/stages/behaviours.hpp"
+#include "mocapseg/stages/change_points.hpp"
+#include "mocapseg/stages/clip_kernel.hpp"
 #include "mocapseg/stages/clip_pca.hpp"
 #include "mocapseg/stages/clips.hpp"
+#include "mocapseg/stages/cut_placement.hpp"
+#include "mocapseg/stages/cut_score.hpp"
 #include "mocapseg/stages/embedding.hpp"
 #include "mocapseg/stages/filters.hpp"
 #include "mocapseg/stages/graph.hpp"
