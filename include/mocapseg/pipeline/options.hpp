@@ -65,11 +65,11 @@ struct Options {
         GraphOptions::fields(self.graph, visit);
         KMeansOptions::fields(self.kmeans, visit);
         FilterOptions::fields(self.filters, visit);
+        BehaviourOptions::fields(self.behaviours, visit);   // both methods
         KernelOptions::fields(self.kernel, visit);
         ChangePointOptions::fields(self.change_points, visit);
         PlacementOptions::fields(self.placement, visit);
         CutScoreOptions::fields(self.score, visit);
-        BehaviourOptions::fields(self.behaviours, visit);
     }
 
     /// The fields `self.method` uses (what a result's "parameters" lists).
