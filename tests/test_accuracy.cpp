@@ -1,8 +1,8 @@
 // Guards the README's accuracy tables: both methods on the four development recordings (CMU 86_01,
 // 86_09: Barbič et al.'s cuts; 13_29, 14_14: Fox et al.'s exercise labels) and on the synthetic
 // sample, against the human-marked cuts. Bounds are the measured values minus 0.01, so accuracy
-// cannot silently regress. Also: the kernel method's cuts at 120, 60 and 30 fps, and a one-hour
-// recording chained from the four.
+// cannot silently regress. Also: the kernel method's cuts at 120, 60 and 30 fps, a one-hour
+// recording chained from the four, and the behaviours of both methods against the human labels.
 #include "test_support.hpp"
 
 #include <mocapseg/eval/metrics.hpp>
@@ -10,7 +10,10 @@
 #include <mocapseg/features/motion_source.hpp>
 #include <mocapseg/pipeline/segmenter.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
+#include <set>
 
 namespace {
 
@@ -160,4 +163,54 @@ TEST_CASE("kernel method: a one-hour recording chained from the four scores with
     CHECK(frames >= 432000);
     CHECK(m.tolerant.f1 >= separate.mean.tolerant.f1 - 0.05);
     CHECK(m.accuracy >= separate.mean.accuracy - 0.05);
+}
+
+namespace {
+
+// Frame accuracy of each development recording's behaviours (at least measured - 0.01, mean at least
+// 0.90), then 13_29 and 14_14 as one batch: every exercise both subjects do gets one behaviour id, and
+// the five get five ids. An exercise's id in a file is the id covering most of its true frames there.
+void check_behaviours(const mocapseg::Options& options, const std::vector<double>& measured) {
+    const mocapseg::TruthSet truth = development_truth();
+    const std::vector<std::string> files = development_files();
+    std::vector<mocapseg::Segmentation> results;
+    double mean = 0;
+    for (std::size_t i = 0; i < files.size(); ++i) {
+        results.push_back(mocapseg::segment_file(files[i], options));
+        const mocapseg::Segmentation& s = results.back();
+        const double a = mocapseg::frame_accuracy(s.segments, truth.at(mocapseg::trial_name(files[i])).segments, s.frames);
+        INFO(files[i] << ": frame accuracy from behaviours " << a);
+        CHECK(a >= measured[i] - 0.01);
+        mean += a / static_cast<double>(files.size());
+    }
+    CHECK(mean >= 0.90);
+    mocapseg::group_behaviours({&results[2], &results[3]});
+    const auto id_of = [&](const mocapseg::Segmentation& s, const std::string& trial, const std::string& exercise) {
+        std::map<int, long> frames;
+        for (const mocapseg::TruthSegment& t : truth.at(trial).segments)
+            if (t.label == exercise)
+                for (const mocapseg::Segment& p : s.segments)
+                    frames[p.behaviour] += std::max(0L, std::min(p.end_frame, t.end_frame) - std::max(p.start_frame, t.start_frame) + 1);
+        return std::max_element(frames.begin(), frames.end(), [](auto a, auto b) { return a.second < b.second; })->first;
+    };
+    std::set<int> ids;
+    for (const std::string exercise : {"JumpJack", "Twist", "ArmCircle", "KneeRaise", "Squat"}) {
+        const int a = id_of(results[2], "13_29", exercise), b = id_of(results[3], "14_14", exercise);
+        INFO(exercise << ": B" << a << " in 13_29, B" << b << " in 14_14");
+        CHECK(a == b);   // measured: all five, with either method's cuts
+        ids.insert(a);
+    }
+    CHECK(ids.size() == 5);
+}
+
+}  // namespace
+
+TEST_CASE("behaviours of the kernel method's segments: frame accuracy, and one name per exercise across two subjects") {
+    MOCAPSEG_REQUIRE_DEVELOPMENT_DATA();
+    check_behaviours(mocapseg::Options{}, {0.954, 0.903, 0.961, 0.975});   // README, "Behaviours"
+}
+
+TEST_CASE("behaviours of the paper method's segments: frame accuracy, and one name per exercise across two subjects") {
+    MOCAPSEG_REQUIRE_DEVELOPMENT_DATA();
+    check_behaviours(paper(), {0.961, 0.875, 0.927, 0.975});   // README, "Behaviours"
 }

@@ -66,7 +66,7 @@ def test_result_shapes_and_conversions():
     doc = json.loads(result.to_json())
     assert [c["frame"] for c in doc["cuts"]] == result.cuts.tolist()
     assert result.breakpoints() == [c - 1 for c in result.cuts.tolist()] + [3600]
-    assert result.to_csv().splitlines()[0] == "start_frame,end_frame,start_s,end_s,label"
+    assert result.to_csv().splitlines()[0].startswith("start_frame,end_frame,start_s,end_s,label")
 
 
 def test_to_dataframe_when_pandas_is_installed():

@@ -3,14 +3,15 @@
 #include "detail/paths.hpp"
 #include "detail/xml_text.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
 #include <map>
-#include <set>
 #include <string>
+#include <vector>
 
 namespace mocapseg {
 namespace {
@@ -85,21 +86,23 @@ std::string to_eaf(const Segmentation& r, const std::string& media, const std::s
         const Segment& s = r.segments[i];
         out += "        <ANNOTATION>\n            <ALIGNABLE_ANNOTATION ANNOTATION_ID=\"a" + std::to_string(i + 1) +
                "\" TIME_SLOT_REF1=\"ts" + std::to_string(slots.at(milliseconds(s.start_s))) + "\" TIME_SLOT_REF2=\"ts" +
-               std::to_string(slots.at(milliseconds(s.end_s))) + "\">\n                <ANNOTATION_VALUE>label " +
-               std::to_string(s.label) + "</ANNOTATION_VALUE>\n            </ALIGNABLE_ANNOTATION>\n        </ANNOTATION>\n";
+               std::to_string(slots.at(milliseconds(s.end_s))) + "\">\n                <ANNOTATION_VALUE>" +
+               xml::escape(segment_name(r, s)) + "</ANNOTATION_VALUE>\n            </ALIGNABLE_ANNOTATION>\n        </ANNOTATION>\n";
     }
     out += "    </TIER>\n";
-    // The label names as a controlled vocabulary, so ELAN offers them when an annotation is edited.
-    out += "    <LINGUISTIC_TYPE CONTROLLED_VOCABULARY_REF=\"mocapseg-labels\" GRAPHIC_REFERENCES=\"false\" "
+    // The annotations' names (the behaviours) as a controlled vocabulary, so ELAN offers them when
+    // an annotation is edited; each once, in order of first appearance.
+    out += "    <LINGUISTIC_TYPE CONTROLLED_VOCABULARY_REF=\"mocapseg-behaviours\" GRAPHIC_REFERENCES=\"false\" "
            "LINGUISTIC_TYPE_ID=\"default\" TIME_ALIGNABLE=\"true\"/>\n";
     out += "    <LANGUAGE LANG_DEF=\"http://cdb.iso.org/lg/CDB-00130975-001\" LANG_ID=\"und\" LANG_LABEL=\"undetermined (und)\"/>\n";
-    out += "    <CONTROLLED_VOCABULARY CV_ID=\"mocapseg-labels\">\n"
-           "        <DESCRIPTION LANG_REF=\"und\">mocapseg cluster labels: equal labels, the same kind of motion</DESCRIPTION>\n";
-    std::set<int> labels;
-    for (const Segment& s : r.segments) labels.insert(s.label);
-    for (const int label : labels)
-        out += "        <CV_ENTRY_ML CVE_ID=\"label" + std::to_string(label) + "\">\n            <CVE_VALUE LANG_REF=\"und\">label " +
-               std::to_string(label) + "</CVE_VALUE>\n        </CV_ENTRY_ML>\n";
+    out += "    <CONTROLLED_VOCABULARY CV_ID=\"mocapseg-behaviours\">\n"
+           "        <DESCRIPTION LANG_REF=\"und\">mocapseg behaviours: equal names, the same kind of motion</DESCRIPTION>\n";
+    std::vector<std::string> names;
+    for (const Segment& s : r.segments)
+        if (std::find(names.begin(), names.end(), segment_name(r, s)) == names.end()) names.push_back(segment_name(r, s));
+    for (std::size_t n = 0; n < names.size(); ++n)
+        out += "        <CV_ENTRY_ML CVE_ID=\"cve" + std::to_string(n + 1) + "\">\n            <CVE_VALUE LANG_REF=\"und\">" +
+               xml::escape(names[n]) + "</CVE_VALUE>\n        </CV_ENTRY_ML>\n";
     out += "    </CONTROLLED_VOCABULARY>\n";
     out += "</ANNOTATION_DOCUMENT>\n";
     return out;

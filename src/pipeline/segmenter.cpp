@@ -8,6 +8,7 @@
 #include "mocapseg/error.hpp"
 #include "mocapseg/stages/filters.hpp"
 #include "mocapseg/stages/kmeans.hpp"
+#include "mocapseg/stages/behaviours.hpp"
 #include "mocapseg/stages/change_points.hpp"   // the kernel method's stages
 #include "mocapseg/stages/clip_kernel.hpp"
 #include "mocapseg/stages/cut_placement.hpp"
@@ -68,7 +69,8 @@ Segmenter::Segmenter(const Options& options, int dimension, double fps, Observer
       kernel_(kernel_clips(options, fps)),
       clip_length_(options.method == Method::paper ? options.clips.length : kernel_.clip_length), observer_(observer),
       means_(options.method == Method::kernel ? dimension : 0), clip_(clip_length_, std::max(dimension, 1)),
-      band_(options.method == Method::paper ? band_width(options.graph.sigma) : kernel_.band_width, /*compact=*/true) {
+      band_(options.method == Method::paper ? band_width(options.graph.sigma) : kernel_.band_width, /*compact=*/true),
+      summariser_(std::max(dimension, 1), clip_length_) {
     if (dimension < 1) throw Error("segmenter: feature dimension must be at least 1");
 }
 
@@ -76,6 +78,7 @@ void Segmenter::reserve(long frames) {
     const Eigen::Index clips = clip_count(std::max(frames, 0L), clip_length_);
     band_.reserve(clips);
     if (options_.method == Method::kernel) means_.reserve(clips);
+    summariser_.reserve(static_cast<long>(clips));
 }
 
 void Segmenter::push(const double* frame) {
@@ -97,6 +100,10 @@ void Segmenter::close_clip() {
         StageTimer timer(times_[Stage::clip_pca]);
         basis = clip_pca(clip_.topRows(clip_rows_), options_.pca.variance_kept);
         if (options_.method == Method::kernel) means_.push(clip_.topRows(clip_rows_));
+    }
+    {
+        StageTimer timer(times_[Stage::behaviours]);
+        summariser_.add_clip(clip_.topRows(clip_rows_), basis);
     }
     StageTimer timer(times_[Stage::graph]);
     band_.push(std::move(basis));
@@ -130,6 +137,7 @@ Fit Segmenter::fit() {
     if (options_.method == Method::paper) fit_paper(observer, fit);
     else fit_kernel(observer, fit);
     fit.times_ = times_;
+    fit.summariser_ = std::move(summariser_);
     return fit;
 }
 
@@ -225,6 +233,12 @@ Segmentation Fit::segment(const long* cuts, Observer* observer_or_null) const {
     s.fps = fps_;
     s.clips = clips();
     s.segments = segments_of(runs, frames_, clip_length_, fps_);
+    {
+        StageTimer timer(times[Stage::behaviours]);
+        for (const Segment& segment : s.segments)
+            s.summaries.push_back(summariser_->summarise(segment.start_frame, segment.end_frame, fps_, options_.behaviours.trim_s));
+        group_behaviours({&s}, options_.behaviours);
+    }
     // A cut the method made keeps its score; a placed one, and every cut of the paper's method, has none.
     std::vector<Eigen::Index> own;   // the kernel method's cuts, in clips
     for (const LabelRun& run : label_runs(labels_))

@@ -17,6 +17,7 @@
 //       std::cout << "--" << field.flag << " " << value << "  " << field.help << "\n";
 //   });
 #include "mocapseg/result.hpp"
+#include "mocapseg/stages/behaviours.hpp"
 #include "mocapseg/stages/change_points.hpp"
 #include "mocapseg/stages/clip_kernel.hpp"
 #include "mocapseg/stages/clip_pca.hpp"
@@ -53,6 +54,8 @@ struct Options {
     ChangePointOptions change_points; // penalty, shortest and longest segment
     PlacementOptions placement;       // how far a cut may move, guard
     CutScoreOptions score;            // score window, floor
+    // Both methods: how alike segments must be to share a behaviour.
+    BehaviourOptions behaviours;      // motion and pose scales, cross-recording threshold, trim
 
     /// Every field of both methods (the command line offers them all).
     template <class Self, class Visit>
@@ -62,6 +65,7 @@ struct Options {
         GraphOptions::fields(self.graph, visit);
         KMeansOptions::fields(self.kmeans, visit);
         FilterOptions::fields(self.filters, visit);
+        BehaviourOptions::fields(self.behaviours, visit);   // both methods
         KernelOptions::fields(self.kernel, visit);
         ChangePointOptions::fields(self.change_points, visit);
         PlacementOptions::fields(self.placement, visit);
@@ -84,6 +88,7 @@ struct Options {
             PlacementOptions::fields(self.placement, visit);
             CutScoreOptions::fields(self.score, visit);
         }
+        BehaviourOptions::fields(self.behaviours, visit);
     }
 };
 

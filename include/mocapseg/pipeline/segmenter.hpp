@@ -4,7 +4,8 @@
 //   kernel method (default): features -> clips of 0.125 s -> clip PCA -> similarity band -> clip
 //     kernel -> change points -> cut placement -> cut scores and floor -> segments;
 //   paper method: features -> clips of k frames -> clip PCA -> similarity band -> graph -> spectral
-//     embedding -> k-means++ -> filters -> segments.
+//     embedding -> k-means++ -> filters -> segments;
+//   then, for both, behaviours: segments of alike motion share an id (stages/behaviours.hpp).
 //
 //   mocapseg::Options options;                 // the documented defaults
 //   mocapseg::Segmentation s = mocapseg::segment_file("86_01.amc", options);
@@ -32,6 +33,7 @@
 
 #include <Eigen/Core>
 
+#include <optional>
 #include <string>
 
 namespace mocapseg {
@@ -68,6 +70,7 @@ private:
     std::vector<int> labels_;     // kernel method: each clip's segment
     std::vector<double> scores_;  // kernel method: each cut's score
     StageTimes times_;            // of the stages run so far
+    std::optional<BehaviourSummariser> summariser_;   // the segments' summaries, for behaviours
 };
 
 /// Streaming segmenter: push feature rows one frame at a time; only the current clip and a window
@@ -109,6 +112,7 @@ private:
     int clip_rows_ = 0;
     long frames_ = 0;
     BandBuilder band_;
+    BehaviourSummariser summariser_;
     StageTimes times_;
 };
 
