@@ -116,7 +116,7 @@ def _path(p: Optional[PathLike]) -> Optional[str]:
 
 
 SEGMENT_DTYPE = np.dtype([("start_frame", np.int64), ("end_frame", np.int64), ("start_s", np.float64),
-                          ("end_s", np.float64), ("label", np.int32)])
+                          ("end_s", np.float64), ("label", np.int32), ("behaviour", np.int32)])
 
 
 class Result:
@@ -126,9 +126,9 @@ class Result:
       ``cuts[].frame``); ``X[cut - 1]`` is the first row of the new segment. ``cut_times``: seconds,
       ``(frame - 1) / fps``.
     - ``segments``: structured array (start_frame, end_frame: 1-based inclusive; start_s, end_s;
-      label), covering every frame once.
+      label; behaviour id, -1 if none), covering every frame once.
     - ``labels``: int32 array, one label per frame (0-based frame index).
-    - ``behaviours``: named behaviours where the library provides them, else None.
+    - ``behaviours``: each segment's behaviour name ("B0", ...), else None.
     - ``frames``, ``fps``, ``clips``, ``options`` (the options used), ``input`` (path or None).
     - ``to_json()`` (the CLI's JSON), ``to_csv()``, ``to_dataframe()`` (pandas), ``breakpoints()``
       (ruptures' convention).
@@ -143,13 +143,15 @@ class Result:
         self.clips: int = segmentation.clips
         self.cuts: np.ndarray = segmentation.cuts
         self.cut_times: np.ndarray = (self.cuts - 1) / self.fps
-        bounds, times, labels = segmentation.segment_table
+        bounds, times, labels, behaviours, names = segmentation.segment_table
         segments = np.empty(len(labels), dtype=SEGMENT_DTYPE)
         segments["start_frame"], segments["end_frame"] = bounds[:, 0], bounds[:, 1]
         segments["start_s"], segments["end_s"] = times[:, 0], times[:, 1]
         segments["label"] = labels
+        segments["behaviour"] = behaviours
         self.segments: np.ndarray = segments
-        self.behaviours = getattr(segmentation, "behaviours", None)
+        #: Each segment's behaviour name ("B0", ...: equal names, alike motion), None if not grouped.
+        self.behaviours: Optional[List[str]] = names if (behaviours >= 0).any() else None
 
     @property
     def labels(self) -> np.ndarray:

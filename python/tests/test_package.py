@@ -54,7 +54,8 @@ def test_86_01_gives_the_cli_cuts_inside_the_human_intervals(cmu):
 def test_result_shapes_and_conversions():
     result = mocapseg.segment(SAMPLE)
     seg = result.segments
-    assert seg.dtype.names == ("start_frame", "end_frame", "start_s", "end_s", "label")
+    assert seg.dtype.names == ("start_frame", "end_frame", "start_s", "end_s", "label", "behaviour")
+    assert result.behaviours == [f"B{b}" for b in seg["behaviour"]]   # one name per segment, by id
     assert seg["start_frame"][0] == 1 and seg["end_frame"][-1] == result.frames == 3600
     assert (seg["start_frame"][1:] == seg["end_frame"][:-1] + 1).all()
     assert result.cuts.tolist() == seg["start_frame"][1:].tolist()
@@ -72,7 +73,7 @@ def test_result_shapes_and_conversions():
 def test_to_dataframe_when_pandas_is_installed():
     pandas = pytest.importorskip("pandas", reason="pandas is not installed")
     frame = mocapseg.segment(SAMPLE).to_dataframe()
-    assert list(frame.columns) == ["start_frame", "end_frame", "start_s", "end_s", "label"]
+    assert list(frame.columns) == ["start_frame", "end_frame", "start_s", "end_s", "label", "behaviour"]
     assert isinstance(frame, pandas.DataFrame)
 
 

@@ -13,7 +13,7 @@ Install: Edit > Preferences > Add-ons > Install... and pick this file, then enab
 Each segment start becomes a marker named after the segment's behaviour ("B0", or the name
 ``--behaviour-names`` gave it, as in the result's "behaviours" list) on the active scene's timeline; a
 JSON array (several inputs) gives markers named "trial: B0". Results without behaviours (older
-mocapseg versions, and the package's for now) give "label N".
+mocapseg versions) give "label N".
 
 Motion frame f (1-based, recorded at the result's fps) lands on scene frame
 ``round_half_up((f - 1) * scene_fps / result_fps) + scene.frame_start``, where scene_fps is
@@ -189,8 +189,9 @@ def segment_rotations(rotations, fps, name="action", mocapseg=None, **options):
     if mocapseg is None:
         raise ImportError("the mocapseg package is not importable in this Python")
     r = mocapseg.segment(rotation_features(rotations), fps, **options)
-    segments = tuple(Segment(int(s["start_frame"]), int(s["end_frame"]), int(s["label"]), f"label {int(s['label'])}")
-                     for s in r.segments)
+    names = r.behaviours or [f"label {int(s['label'])}" for s in r.segments]
+    segments = tuple(Segment(int(s["start_frame"]), int(s["end_frame"]), int(s["label"]), name)
+                     for s, name in zip(r.segments, names))
     return Result(input=name, fps=float(fps), segments=segments)
 
 

@@ -213,4 +213,5 @@ def test_an_action_segmented_with_the_package_marks_its_segments():
     markers = FakeTimelineMarkers()
     mm.import_markers(markers, [result], motion.fps, 1)
     assert [m.frame for m in markers][1:] == expected.cuts.tolist()
+    assert [m.name for m in markers] == expected.behaviours   # markers named after the behaviours
     assert np.all(expected.cuts > 1)
