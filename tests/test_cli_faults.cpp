@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -24,6 +25,7 @@
 
 #include <fcntl.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -82,8 +84,9 @@ struct Child {
     Clock::time_point start;
 };
 
-/// Starts mocapseg-cli with `args`, its stdout and stderr going to files in the scratch folder.
-Child start_cli(const std::vector<std::string>& args) {
+/// Starts mocapseg-cli with `args`, its stdout and stderr going to files in the scratch folder;
+/// `in_child` runs in the child just before exec (e.g. to set a resource limit).
+Child start_cli(const std::vector<std::string>& args, const std::function<void()>& in_child = {}) {
     static int runs = 0;
     Child child;
     child.out = scratch_root() / ("stdout-" + std::to_string(++runs));
@@ -104,6 +107,7 @@ Child start_cli(const std::vector<std::string>& args) {
         sigset_t none;
         sigemptyset(&none);
         ::sigprocmask(SIG_SETMASK, &none, nullptr);
+        if (in_child) in_child();
         ::execv(argv[0], argv.data());
         ::_exit(127);
     }
@@ -124,7 +128,9 @@ Run wait_for(const Child& child) {
     return r;
 }
 
-Run cli(const std::vector<std::string>& args) { return wait_for(start_cli(args)); }
+Run cli(const std::vector<std::string>& args, const std::function<void()>& in_child = {}) {
+    return wait_for(start_cli(args, in_child));
+}
 
 // Whether the child has ended, without reaping it (wait_for still can).
 bool ended(const Child& child) {
@@ -212,7 +218,8 @@ TEST_CASE("output (-o) into a missing, read-only or non-file target fails withou
     const Run r = cli({"-o", missing.string(), sample_amc()});
     CHECK(r.status == 1);
     CHECK(lines(r.err) == 1);
-    CHECK(r.err.find(missing.string() + ": cannot create output file: No such file or directory") != std::string::npos);
+    CHECK(r.err.find(missing.string() + ": cannot write output: folder " + missing.parent_path().string() +
+                     ": No such file or directory") != std::string::npos);
     CHECK_FALSE(fs::exists(missing.parent_path()));
 
     const Run folder = cli({"-o", dir.string(), sample_amc()});
@@ -235,7 +242,8 @@ TEST_CASE("output (-o) into a missing, read-only or non-file target fails withou
     } else {
         const Run denied = cli({"-o", (read_only / "result.json").string(), sample_amc()});
         CHECK(denied.status == 1);
-        CHECK(denied.err.find("result.json: cannot create output file: Permission denied") != std::string::npos);
+        CHECK(denied.err.find("result.json: cannot write output: folder " + read_only.string() + ": Permission denied") !=
+              std::string::npos);
         CHECK(fs::is_empty(read_only));
     }
     fs::permissions(read_only, fs::perms::owner_all);
@@ -395,4 +403,187 @@ TEST_CASE("a 2 GB sparse file of zeros is rejected at once, in bounded memory") 
         CHECK(r.max_rss_kb < 256 * 1024);
         fs::remove(zeros);
     }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Issue 13: nothing lost, nothing partial.
+
+namespace {
+
+// Every file in `folder`, hidden ones included.
+std::vector<std::string> all_files(const fs::path& folder) {
+    std::vector<std::string> names;
+    std::error_code ignored;
+    for (const auto& entry : fs::directory_iterator(folder, ignored)) names.push_back(entry.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+// A copy of the sample recording and its skeleton in `dir`.
+fs::path copy_sample(const fs::path& dir) {
+    fs::copy_file(sample_asf(), dir / "sample.asf");
+    fs::copy_file(sample_amc(), dir / "sample.amc");
+    return dir / "sample.amc";
+}
+
+}  // namespace
+
+TEST_CASE("issue 13.1: an output that resolves to an input or to another output is refused before reading") {
+    const fs::path dir = scratch("overwrite-input");
+    const fs::path input = copy_sample(dir);
+    const std::string original = slurp(input);
+    fs::create_symlink(input, dir / "link.json");
+    fs::create_hard_link(input, dir / "hard.json");
+    const fs::path not_yet = dir / "new.json";
+    struct Case {
+        std::vector<std::string> args;
+        std::string message;
+    };
+    const std::vector<Case> cases{
+        {{"-o", input.string(), input.string()}, input.string() + ": is also an input (" + input.string() + ")"},
+        {{"--report", (dir / "sample.asf").string(), input.string()}, (dir / "sample.asf").string() + ": is also an input"},
+        {{"-o", (dir / "link.json").string(), input.string()}, (dir / "link.json").string() + ": is also an input"},
+        {{"-o", (dir / "hard.json").string(), input.string()}, (dir / "hard.json").string() + ": is also an input"},
+        {{"-o", (dir / "." / "sample.amc").string(), input.string()}, "is also an input"},
+        // Two outputs that are one file, the file not existing yet (realpath), or named two ways.
+        {{"--report", not_yet.string(), "-o", not_yet.string(), input.string()}, not_yet.string() + ": would be written twice"},
+        {{"--report", not_yet.string(), "-o", (dir / ".." / dir.filename() / "new.json").string(), input.string()},
+         "would be written twice"},
+        // eval -o onto its truth file.
+        {{"eval", "--truth", test_support::sample_data("sample_truth.tsv"), "-o",
+          test_support::sample_data("sample_truth.tsv"), input.string()},
+         "sample_truth.tsv: is also an input"},
+    };
+    for (const Case& c : cases) {
+        INFO(c.args[1]);
+        const Run r = cli(c.args);
+        CHECK(r.status == 1);
+        CHECK(lines(r.err) == 1);
+        CHECK(r.err.find(c.message) != std::string::npos);
+        CHECK(r.seconds < 0.5);   // before reading: the sample takes longer to segment
+        CHECK(r.out.empty());
+    }
+    CHECK(slurp(input) == original);
+    CHECK(fs::is_symlink(dir / "link.json"));
+    CHECK_FALSE(fs::exists(not_yet));
+    CHECK(all_files(dir) == std::vector<std::string>{"hard.json", "link.json", "sample.amc", "sample.asf"});
+}
+
+TEST_CASE("issue 13.2: a failing run leaves no output behind, whatever fails") {
+    const fs::path dir = scratch("all-or-nothing");
+    const fs::path input = copy_sample(dir);
+    const fs::path pieces = dir / "pieces";
+    // A missing folder for one output: refused before the work, no piece, no other output.
+    for (const std::vector<std::string>& args :
+         {std::vector<std::string>{"--split", pieces.string(), "--report", "/nonexistent/r.svg", input.string()},
+          std::vector<std::string>{"--split", pieces.string(), "-o", "/nonexistent/o.json", input.string()},
+          std::vector<std::string>{"--report", (dir / "r.svg").string(), "-o", "/nonexistent/o.json", input.string()}}) {
+        const Run r = cli(args);
+        CHECK(r.status == 1);
+        CHECK(lines(r.err) == 1);
+        CHECK(r.err.find("/nonexistent/") != std::string::npos);
+        CHECK(r.err.find("cannot write output: folder /nonexistent: No such file or directory") != std::string::npos);
+        CHECK(r.seconds < 0.5);
+        CHECK(all_files(dir) == std::vector<std::string>{"sample.amc", "sample.asf"});
+    }
+    // --force with a folder where the last piece goes: refused before any piece is committed.
+    const Run first = cli({"--split", pieces.string(), input.string()});
+    REQUIRE(first.status == 0);
+    const std::vector<std::string> names = all_files(pieces);
+    REQUIRE(names.size() >= 3);
+    for (const std::string& name : names) fs::remove(pieces / name);
+    fs::create_directory(pieces / names.back());
+    const Run forced = cli({"--split", pieces.string(), "--force", "-o", (dir / "o.json").string(), input.string()});
+    CHECK(forced.status == 1);
+    CHECK(forced.err.find((pieces / names.back()).string() + ": is a directory") != std::string::npos);
+    CHECK(all_files(pieces) == std::vector<std::string>{names.back()});
+    CHECK_FALSE(fs::exists(dir / "o.json"));
+    // A split folder that cannot be created is refused before the work too.
+    const Run blocked = cli({"--split", (dir / "sample.asf" / "pieces").string(), "-o", (dir / "o.json").string(), input.string()});
+    CHECK(blocked.status == 1);
+    CHECK(blocked.err.find("cannot create output directory") != std::string::npos);
+    CHECK(blocked.seconds < 0.5);
+    CHECK_FALSE(fs::exists(dir / "o.json"));
+}
+
+TEST_CASE("issue 13.3: -o over an existing file keeps its permissions; a new file gets the umask's") {
+    const fs::path dir = scratch("modes");
+    const fs::path target = dir / "private.json";
+    spit(target, "old\n");
+    fs::permissions(target, fs::perms::owner_read | fs::perms::owner_write);
+    const Run r = cli({"-o", target.string(), sample_amc()});
+    REQUIRE(r.status == 0);
+    CHECK(slurp(target).find("\"cuts\"") != std::string::npos);
+    CHECK(fs::status(target).permissions() == (fs::perms::owner_read | fs::perms::owner_write));
+    fs::permissions(target, fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read | fs::perms::others_read |
+                                fs::perms::owner_exec);
+    REQUIRE(cli({"-o", target.string(), sample_amc()}).status == 0);
+    CHECK(fs::status(target).permissions() == (fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read |
+                                               fs::perms::others_read | fs::perms::owner_exec));
+    const fs::path fresh = dir / "fresh.json";
+    REQUIRE(cli({"-o", fresh.string(), sample_amc()}, [] { ::umask(027); }).status == 0);
+    CHECK(fs::status(fresh).permissions() == (fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read));
+}
+
+TEST_CASE("issue 13.4: every terminating signal removes the temporary files; a file size limit fails cleanly") {
+    const fs::path dir = scratch("more-signals");
+    const fs::path target = dir / "result.json";
+    std::vector<std::string> inputs;  // distinct trial names, so that their pieces do not collide
+    for (int i = 1; i <= 12; ++i) {
+        const fs::path link = dir / ("take" + std::to_string(i) + ".amc");
+        fs::create_symlink(sample_amc(), link);
+        inputs.push_back(link.string());
+    }
+    int interrupted = 0;
+    for (const int signal : {SIGQUIT, SIGPIPE, SIGUSR1, SIGUSR2, SIGALRM, SIGXFSZ, SIGXCPU, SIGVTALRM}) {
+        INFO("signal " << signal);
+        spit(target, "previous result\n");
+        const fs::path pieces = dir / ("pieces-" + std::to_string(signal));
+        std::vector<std::string> args{"-j", "1", "--asf", sample_asf(), "--split", pieces.string(), "-o", target.string()};
+        args.insert(args.end(), inputs.begin(), inputs.end());
+        // No core file for the signals whose default action dumps one.
+        const Child child = start_cli(args, [] {
+            const rlimit no_core{0, 0};
+            ::setrlimit(RLIMIT_CORE, &no_core);
+        });
+        // Signal while temporary pieces exist, i.e. in the middle of writing the outputs.
+        bool writing = false;
+        while (!writing && !ended(child)) {
+            writing = fs::is_directory(pieces) && !hidden_files(pieces).empty();
+            if (!writing) std::this_thread::sleep_for(std::chrono::microseconds(200));
+        }
+        if (writing) ::kill(child.pid, signal);
+        const Run r = wait_for(child);
+        if (!writing) continue;
+        ++interrupted;
+        CHECK(r.signal == signal);
+        CHECK(hidden_files(pieces).empty());
+        CHECK(all_files(pieces).empty());   // pieces are committed together with the result, after it is staged
+        CHECK(slurp(target) == "previous result\n");
+        CHECK(hidden_files(dir).empty());
+    }
+    CHECK(interrupted >= 6);   // the pieces of 12 inputs take a while: most signals arrive in time
+    // `ulimit -f 100` (51,200 bytes) with --split: pieces larger than that cannot be written.
+    const fs::path pieces = dir / "pieces";
+    const Run limited = cli({"--split", pieces.string(), "-o", target.string(), sample_amc()}, [] {
+        const rlimit small{100 * 512, 100 * 512};
+        ::setrlimit(RLIMIT_FSIZE, &small);
+    });
+    CHECK(limited.status == 1);
+    CHECK(lines(limited.err) == 1);
+    CHECK(limited.err.find("cannot write output file: File too large") != std::string::npos);
+    CHECK(all_files(pieces).empty());
+    CHECK(slurp(target) == "previous result\n");
+}
+
+TEST_CASE("issue 13.5: --split refuses a pipe before reading it, and an input changed since it was segmented") {
+    const fs::path dir = scratch("split-twice");
+    const fs::path fifo = dir / "take.amc";
+    REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+    const Run r = cli({"--asf", sample_asf(), "--split", (dir / "pieces").string(), fifo.string()});
+    CHECK(r.status == 1);
+    CHECK(lines(r.err) == 1);
+    CHECK(r.err.find(fifo.string() + ": cannot split: expected a regular file") != std::string::npos);
+    CHECK(r.seconds < 1.0);   // never opened: opening a FIFO nobody writes would hang
+    CHECK_FALSE(fs::exists(dir / "pieces"));
 }

@@ -304,3 +304,26 @@ TEST_CASE("mocapseg-cli --split writes one file per segment and refuses to overw
 
     CHECK(cli_run::cli("--force " + sample).status == 2);   // --force needs --split
 }
+
+TEST_CASE("issue 13.5: split refuses an input that changed after it was segmented, writing nothing") {
+    const auto dir = cli_run::scratch("split-changed");
+    const fs::path input = dir / "tiny.amc";
+    fs::copy_file(test_support::test_data("tiny.amc"), input);
+    const std::vector<mocapseg::Segment> segments = {segment(1, 1, 0), segment(2, 3, 1)};
+    mocapseg::SplitOptions as_read;
+    as_read.expected = mocapseg::stamp_of(input.string());
+    // The same length, one value changed to one the segmentation never saw: only the stamp tells.
+    std::string text = slurp(input);
+    const std::size_t digit = text.find_last_of("0123456789");
+    REQUIRE(digit != std::string::npos);
+    text[digit] = text[digit] == '9' ? '8' : '9';
+    const fs::path pieces = dir / "pieces";
+    { std::ofstream(input, std::ios::binary | std::ios::trunc) << text; }
+    fs::last_write_time(input, fs::last_write_time(input) + std::chrono::seconds(1));
+    CHECK_THROWS_WITH(mocapseg::split_motion_file(input.string(), segments, pieces.string(), as_read),
+                      input.string() + ": cannot split: the file changed after it was segmented; run again");
+    CHECK_FALSE(fs::exists(pieces));
+    // Unchanged since its stamp, it splits.
+    as_read.expected = mocapseg::stamp_of(input.string());
+    CHECK(mocapseg::split_motion_file(input.string(), segments, pieces.string(), as_read).size() == 2);
+}

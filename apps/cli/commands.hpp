@@ -69,6 +69,11 @@ void add_pipeline_options(CLI::App& app, mocapseg::Options& options, mocapseg::I
 /// Writes `content` atomically to `path`, or to stdout when `path` is empty; throws mocapseg::Error.
 void write_output(const std::string& path, const std::string& content);
 
+/// Every file a run reads (the inputs, their ASF skeletons, the joint map, the truth files), which
+/// no output may replace.
+std::vector<std::string> files_read(const std::vector<std::string>& files, const mocapseg::InputOptions& input,
+                                    const std::vector<std::string>& truth_files);
+
 /// Runs `task(i)` for i in [0, count) on up to `jobs` threads (0: all cores), taking i in order.
 void parallel_for(std::size_t count, int jobs, const std::function<void(std::size_t)>& task);
 

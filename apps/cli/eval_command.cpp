@@ -4,6 +4,7 @@
 #include <mocapseg/error.hpp>
 #include <mocapseg/eval/metrics.hpp>
 #include <mocapseg/io/motion_format.hpp>
+#include <mocapseg/outputs/output_plan.hpp>
 #include <mocapseg/pipeline/segmenter.hpp>
 
 #include <nlohmann/json.hpp>
@@ -142,6 +143,7 @@ int EvalCommand::run() {
     Predictions predictions;
     bool failed = false;
     try {
+        if (!output_.empty()) mocapseg::check_outputs(files_read(predictions_, input_, truth_files_), {output_});
         for (const std::string& file : truth_files_) truth = mocapseg::merge_truth(std::move(truth), mocapseg::read_truth(file));
         std::vector<std::string> motions;
         for (const std::string& file : predictions_) {
@@ -153,8 +155,10 @@ int EvalCommand::run() {
         parallel_for(motions.size(), jobs_, [&](std::size_t i) {
             try {
                 segmented[i] = mocapseg::to_prediction(mocapseg::segment_file(motions[i], options_, input_));
-            } catch (const std::exception& e) {
+            } catch (const mocapseg::Error& e) {
                 errors[i] = e.what();
+            } catch (const std::exception& e) {  // e.g. std::bad_alloc: still name the file
+                errors[i] = motions[i] + ": " + e.what();
             }
         });
         for (std::size_t i = 0; i < motions.size(); ++i) {

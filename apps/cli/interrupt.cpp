@@ -4,6 +4,7 @@
 
 #include <csignal>
 #include <thread>
+#include <vector>
 
 #include <pthread.h>
 #include <unistd.h>
@@ -11,11 +12,25 @@
 namespace cli {
 namespace {
 
-// Those of SIGINT, SIGTERM and SIGHUP that are not ignored (e.g. SIGINT of a background job).
+// Every signal whose default action ends the process and that a thread can wait for, less those
+// inherited as ignored (e.g. SIGINT of a background job). SIGPIPE (a closed output pipe) and SIGXFSZ
+// (`ulimit -f`) are among them: blocked, the write that raises them fails instead (EPIPE, EFBIG) and
+// is reported like any failed write, its temporary file removed; sent by kill, they end the program
+// as the others do. Faults of the program itself (SIGSEGV, SIGBUS, SIGFPE, SIGILL,
+// SIGABRT, SIGTRAP, SIGSYS) are delivered to the faulting thread and cannot be waited for.
 sigset_t stopping_signals() {
+    std::vector<int> stopping{SIGHUP,  SIGINT,  SIGQUIT, SIGPIPE,   SIGALRM, SIGTERM, SIGUSR1, SIGUSR2,
+                              SIGPOLL, SIGPROF, SIGVTALRM, SIGXCPU, SIGXFSZ};
+#ifdef SIGPWR
+    stopping.push_back(SIGPWR);
+#endif
+#ifdef SIGSTKFLT
+    stopping.push_back(SIGSTKFLT);
+#endif
+    for (int signal = SIGRTMIN; signal <= SIGRTMAX; ++signal) stopping.push_back(signal);
     sigset_t signals;
     sigemptyset(&signals);
-    for (const int signal : {SIGINT, SIGTERM, SIGHUP}) {
+    for (const int signal : stopping) {
         struct sigaction current {};
         if (::sigaction(signal, nullptr, &current) == 0 && current.sa_handler != SIG_IGN) sigaddset(&signals, signal);
     }

@@ -2,14 +2,17 @@
 
 #include <mocapseg/error.hpp>
 #include <mocapseg/eval/truth.hpp>
+#include <mocapseg/io/motion_format.hpp>
 #include <mocapseg/outputs/atomic_file.hpp>
 #include <mocapseg/outputs/formats.hpp>
+#include <mocapseg/outputs/output_plan.hpp>
 #include <mocapseg/outputs/report.hpp>
 #include <mocapseg/outputs/split.hpp>
 #include <mocapseg/pipeline/segmenter.hpp>
 
 #include <algorithm>
 #include <atomic>
+#include <filesystem>
 #include <iostream>
 #include <mutex>
 #include <optional>
@@ -50,6 +53,23 @@ void parallel_for(std::size_t count, int jobs, const std::function<void(std::siz
     for (std::thread& t : pool) t.join();
 }
 
+// Every file the run reads: the inputs, their skeletons, the joint map and the truth files.
+std::vector<std::string> files_read(const std::vector<std::string>& files, const mocapseg::InputOptions& input,
+                                    const std::vector<std::string>& truth_files) {
+    std::vector<std::string> read = files;
+    if (!input.skeleton.empty()) read.push_back(input.skeleton);
+    if (!input.joint_map.empty()) read.push_back(input.joint_map);
+    read.insert(read.end(), truth_files.begin(), truth_files.end());
+    if (input.skeleton.empty())
+        for (const std::string& file : files) {
+            try {
+                if (mocapseg::motion_format(file) == mocapseg::MotionFormat::amc) read.push_back(mocapseg::find_skeleton(file));
+            } catch (const mocapseg::Error&) {  // reading the input will say so
+            }
+        }
+    return read;
+}
+
 namespace {
 
 std::string with_input_column(const std::string& csv, const std::string& input, bool header) {
@@ -75,21 +95,32 @@ mocapseg::TrialTruth truth_of(const std::string& input, const std::vector<std::s
     return found->second;
 }
 
-// Checks every target of every input before writing any, so that a refusal writes nothing.
-void split_all(const std::vector<std::string>& files, const Segments& segments, const std::string& folder, bool force) {
-    std::vector<std::string> targets;
+// The pieces of every input, staged in `outputs`. Every target is checked before any is written:
+// against existing files (unless `force`), against each other, the inputs and the other outputs.
+void stage_splits(const std::vector<std::string>& files, const Segments& segments,
+                  const std::vector<std::optional<mocapseg::FileStamp>>& stamps, const std::string& folder, bool force,
+                  const std::vector<std::string>& read, std::vector<std::string> targets, mocapseg::OutputSet& outputs) {
+    std::vector<std::string> pieces;
     for (std::size_t i = 0; i < files.size(); ++i)
         if (segments[i]) {
             const std::vector<std::string> paths = mocapseg::split_paths(files[i], *segments[i], folder);
-            targets.insert(targets.end(), paths.begin(), paths.end());
+            pieces.insert(pieces.end(), paths.begin(), paths.end());
         }
-    if (!force) mocapseg::require_absent(targets);
-    std::sort(targets.begin(), targets.end());
-    const auto twice = std::adjacent_find(targets.begin(), targets.end());
-    if (twice != targets.end())
+    if (!force) mocapseg::require_absent(pieces);
+    std::vector<std::string> sorted = pieces;
+    std::sort(sorted.begin(), sorted.end());
+    const auto twice = std::adjacent_find(sorted.begin(), sorted.end());
+    if (twice != sorted.end())
         throw mocapseg::Error(*twice, "would be written for two inputs; split inputs with the same trial name separately");
+    targets.insert(targets.end(), pieces.begin(), pieces.end());
+    std::error_code ec;
+    std::filesystem::create_directories(folder, ec);   // checked to be creatable before the work
+    if (ec) throw mocapseg::Error(folder, "cannot create output directory: " + ec.message());
+    mocapseg::check_outputs(read, targets);
     for (std::size_t i = 0; i < files.size(); ++i)
-        if (segments[i]) mocapseg::split_motion_file(files[i], *segments[i], folder, {force});
+        if (segments[i])
+            for (mocapseg::AtomicFile& piece : mocapseg::stage_split(files[i], *segments[i], folder, {force, stamps[i]}))
+                outputs.add(std::move(piece));
 }
 
 }  // namespace
@@ -124,7 +155,28 @@ int SegmentCommand::run() {
         throw UsageError("--report draws one recording, got " + std::to_string(files_.size()) + " input files");
     if (!media_.empty() && format_ != "eaf") throw UsageError("--media only applies to --format eaf");
     mocapseg::validate(options_);
+    // No output may replace a file the run reads, or another output, and every output's folder must
+    // take it: all checked before anything is read, so that a refusal costs nothing and writes nothing.
+    const std::vector<std::string> read = files_read(files_, input_, truth_files_);
+    std::vector<std::string> targets;
+    for (const std::string* target : {&output_, &report_})
+        if (!target->empty()) targets.push_back(*target);
+    std::vector<std::optional<mocapseg::FileStamp>> stamps(files_.size());   // for --split: the files as read
     try {
+        mocapseg::check_outputs(read, targets);
+        if (!split_folder_.empty()) {
+            mocapseg::check_output_directory(split_folder_);
+            for (std::size_t i = 0; i < files_.size(); ++i) {
+                try {
+                    stamps[i] = mocapseg::stamp_of(files_[i]);
+                } catch (const mocapseg::Error&) {  // reading it will say why
+                    continue;
+                }
+                if (!stamps[i]->regular)
+                    throw mocapseg::Error(files_[i], "cannot split: expected a regular file (it is read again for the "
+                                                     "pieces), found a pipe or device");
+            }
+        }
         if (!truth_files_.empty()) report_options_.truth = truth_of(files_.front(), truth_files_);
     } catch (const mocapseg::Error& e) {
         std::cerr << "mocapseg-cli: " << e.what() << "\n";
@@ -207,11 +259,15 @@ int SegmentCommand::run() {
     if (format_ == "json" && several) out += "]\n";
     try {
         if (stdout_failed) throw mocapseg::Error("<stdout>", "cannot write output");
-        // Everything that can be refused is checked before the first file is written.
-        const std::string svg = report_.empty() ? "" : mocapseg::to_svg(*first, report_trace, parameters, files_.front(), report_options_);
-        if (!split_folder_.empty()) split_all(files_, segments, split_folder_, force_);
-        if (!report_.empty()) mocapseg::write_file_atomically(report_, svg);
-        write_output(output_, out);
+        // Every output file is staged complete before the first is renamed into place, so that a
+        // failure anywhere leaves them all as they were.
+        mocapseg::OutputSet outputs;
+        if (!split_folder_.empty()) stage_splits(files_, segments, stamps, split_folder_, force_, read, targets, outputs);
+        if (!report_.empty())
+            outputs.add(report_, mocapseg::to_svg(*first, report_trace, parameters, files_.front(), report_options_));
+        if (!output_.empty()) outputs.add(output_, out);
+        outputs.commit();
+        if (output_.empty()) write_output(output_, out);
     } catch (const mocapseg::Error& e) {
         std::cerr << "mocapseg-cli: " << e.what() << "\n";
         return exit_failed;

@@ -157,10 +157,16 @@ void AtomicFile::close() {
 void AtomicFile::commit() {
     if (temp_.empty()) throw Error(path_, "cannot replace output file: it is already committed");
     close();
-    // mkstemp creates the file 0600; an output file gets the permissions the umask allows.
-    const mode_t mask = ::umask(0);
-    ::umask(mask);
-    ::chmod(temp_.c_str(), 0666 & ~mask);
+    // mkstemp creates the file 0600. A file replaced keeps its permissions (a private 0600 result
+    // stays private); a new one gets those the umask allows.
+    struct stat existing {};
+    if (::stat(path_.c_str(), &existing) == 0 && S_ISREG(existing.st_mode)) {
+        ::chmod(temp_.c_str(), existing.st_mode & 07777);
+    } else {
+        const mode_t mask = ::umask(0);
+        ::umask(mask);
+        ::chmod(temp_.c_str(), 0666 & ~mask);
+    }
     if (std::rename(temp_.c_str(), path_.c_str()) != 0) throw Error(path_, system_error("cannot replace output file"));
     forget_temporary_file(temp_);
     temp_.clear();

@@ -98,16 +98,17 @@ public:
     bool started() const { return current_.has_value(); }
     void write(std::string_view text) { current_->write(text); }
 
-    // Renames every piece into place once the input is read to the end (`frames` frames).
-    void commit(long frames) {
+    // Closes the last piece once the input is read to the end (`frames` frames).
+    void finish(long frames) {
         if (frames != segments_.back().end_frame)
             throw Error(input_, "cannot split: the file has " + std::to_string(frames) + " frames, the segments cover " +
                                     std::to_string(segments_.back().end_frame));
         current_->close();
         finished_.push_back(std::move(*current_));
         current_.reset();
-        for (AtomicFile& piece : finished_) piece.commit();
     }
+
+    std::vector<AtomicFile> take() { return std::move(finished_); }
 
 private:
     const std::string& input_;
@@ -137,7 +138,7 @@ void split_amc(const std::string& input, Pieces& pieces) {
         }
     }
     if (frames == 0) throw Error(input, lines.line_number(), "cannot split: no frame number found; expected AMC frames");
-    pieces.commit(frames);
+    pieces.finish(frames);
 }
 
 // BVH: the header runs from HIERARCHY to the `Frame Time:` line, `Frames:` rewritten per piece;
@@ -191,7 +192,7 @@ void split_bvh(const std::string& input, Pieces& pieces) {
     }
     if (part != Part::motion || frames == 0)
         throw Error(input, lines.line_number(), "cannot split: no motion lines found; expected MOTION, Frames:, Frame Time: and frames");
-    pieces.commit(frames);
+    pieces.finish(frames);
 }
 
 std::string zero_padded(long value, int digits) {
@@ -224,9 +225,17 @@ void require_absent(const std::vector<std::string>& paths) {
     }
 }
 
-std::vector<std::string> split_motion_file(const std::string& input, const std::vector<Segment>& segments,
-                                           const std::string& directory, const SplitOptions& options) {
+std::vector<AtomicFile> stage_split(const std::string& input, const std::vector<Segment>& segments,
+                                    const std::string& directory, const SplitOptions& options) {
     const MotionFormat format = format_of(input);
+    const FileStamp before = stamp_of(input);
+    if (!before.regular)
+        throw Error(input, "cannot split: expected a regular file (it is read again for the pieces), found a pipe or device");
+    const auto require_unchanged = [&](const FileStamp& now) {
+        if (options.expected && !(now == *options.expected))
+            throw Error(input, "cannot split: the file changed after it was segmented; run again");
+    };
+    require_unchanged(before);
     check_segments(input, segments);
     const std::vector<std::string> paths = split_paths(input, segments, directory);
     if (!options.overwrite) require_absent(paths);
@@ -238,7 +247,16 @@ std::vector<std::string> split_motion_file(const std::string& input, const std::
         split_amc(input, pieces);
     else
         split_bvh(input, pieces);
-    return paths;
+    require_unchanged(stamp_of(input));
+    return pieces.take();
+}
+
+std::vector<std::string> split_motion_file(const std::string& input, const std::vector<Segment>& segments,
+                                           const std::string& directory, const SplitOptions& options) {
+    OutputSet outputs;
+    for (AtomicFile& piece : stage_split(input, segments, directory, options)) outputs.add(std::move(piece));
+    outputs.commit();
+    return split_paths(input, segments, directory);
 }
 
 }  // namespace mocapseg

@@ -12,9 +12,12 @@
 // number (AMC) and the `Frames:` count (BVH) is copied byte for byte, line endings included, so the
 // pieces put back together are the input's frames exactly. The input is streamed: memory stays
 // bounded whatever the length of the recording or of a segment.
+#include "mocapseg/outputs/atomic_file.hpp"
+#include "mocapseg/outputs/output_plan.hpp"
 #include "mocapseg/result.hpp"
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,6 +37,10 @@ void require_absent(const std::vector<std::string>& paths);
 
 struct SplitOptions {
     bool overwrite = false;  // replace existing files instead of refusing
+    /// The input as it was when the segments were found (stamp_of before reading it): if it is not
+    /// the same file, unchanged, before and after it is read again for the pieces, the split is
+    /// refused, so that no piece holds data the segmentation did not validate.
+    std::optional<FileStamp> expected;
 };
 
 /// Writes each of `segments` of `input` (.amc or .bvh) to `directory` (created if missing) and
@@ -42,6 +49,12 @@ struct SplitOptions {
 /// piece goes to a temporary file first and all are renamed into place only when the whole input
 /// has been read, so a failure (malformed input, disk full) leaves no piece behind. Throws
 /// mocapseg::Error naming the file (and line) at fault.
+/// split_motion_file without the renames: the pieces, complete and synced, as uncommitted files
+/// (in segment order) for the caller to commit together with its other outputs (OutputSet).
+/// Refuses inputs that are not regular files: a pipe cannot be read a second time.
+std::vector<AtomicFile> stage_split(const std::string& input, const std::vector<Segment>& segments,
+                                    const std::string& directory, const SplitOptions& options = {});
+
 std::vector<std::string> split_motion_file(const std::string& input, const std::vector<Segment>& segments,
                                            const std::string& directory, const SplitOptions& options = {});
 
