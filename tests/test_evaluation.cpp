@@ -6,7 +6,9 @@
 #include "eval/assignment.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <random>
@@ -39,7 +41,7 @@ Prediction prediction_with_cuts(const std::vector<long>& cuts, long frames, doub
     Prediction prediction;
     prediction.frames = frames;
     prediction.fps = fps;
-    prediction.cuts = cuts;
+    prediction.cuts.assign(cuts.begin(), cuts.end());
     return prediction;
 }
 
@@ -577,4 +579,139 @@ TEST_CASE("the ACA labelling, offered as a prediction, scores perfectly", "[eval
     CHECK(e.mean.strict.mean_offset_frames == 0.0);
     CHECK(e.mean.frame_accuracy == 1.0);
     CHECK(e.mean.truth_cuts == 108);  // the data rows of barbic2004.tsv
+}
+
+// ---------------------------------------------------------------------------------------------
+// Issue 13: bounded time and no overflow
+
+namespace {
+
+double seconds_to_evaluate(const Prediction& prediction, const TrialTruth& truth, const mocapseg::EvalOptions& options,
+                           TrialMetrics& metrics) {
+    const auto start = std::chrono::steady_clock::now();
+    metrics = mocapseg::evaluate_trial(prediction, truth, options);
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+TEST_CASE("issue 13.7: thousands of truth cuts evaluate in well under a second", "[evaluation]") {
+    for (const long n : {2000L, 5000L}) {
+        INFO(n << " cuts");
+        // Truth cut i: [100 i - 5, 100 i + 5], most likely 100 i; predicted cut at boundary 100 i + 2.
+        std::vector<TruthCut> cuts;
+        std::vector<long> predicted;
+        for (long i = 1; i <= n; ++i) {
+            cuts.push_back({100 * i - 5, 100 * i, 100 * i + 5, "x"});
+            predicted.push_back(100 * i + 3);
+        }
+        const long frames = 100 * (n + 1);
+        TrialMetrics m;
+        mocapseg::EvalOptions wide;
+        wide.tolerance_s = 1000.0;   // 120,000 frames: every cut competes with every other, one group
+        CHECK(seconds_to_evaluate(prediction_with_cuts(predicted, frames), truth_with_cuts(cuts, frames), {}, m) < 1.0);
+        CHECK(m.strict.hits == n);
+        CHECK(m.strict.mean_offset_frames == Approx(2.0));
+        CHECK(m.accuracy == Approx(1.0));
+        CHECK(seconds_to_evaluate(prediction_with_cuts(predicted, frames), truth_with_cuts(cuts, frames), wide, m) < 2.0);
+        CHECK(m.tolerant.hits == n);   // a maximum matching even when greedy
+        CHECK(m.tolerant.recall == Approx(1.0));
+        // Twice as many predictions as truth cuts, every other one far off: half are hits.
+        std::vector<long> doubled = predicted;
+        for (long i = 1; i <= n; ++i) doubled.push_back(100 * i + 51);
+        CHECK(seconds_to_evaluate(prediction_with_cuts(doubled, frames), truth_with_cuts(cuts, frames), {}, m) < 1.0);
+        CHECK(m.strict.hits == n);
+        CHECK(m.strict.precision == Approx(0.5));
+        CHECK(m.false_alarm == Approx(static_cast<double>(n * 45) / static_cast<double>(frames)));
+    }
+}
+
+TEST_CASE("issue 13.7: grouped matching gives the hits and offsets of one global assignment", "[evaluation]") {
+    // Reference: the min-cost assignment over all pairs (inadmissible ones costing more than any sum).
+    std::mt19937 random(13);
+    for (int trial = 0; trial < 300; ++trial) {
+        const long frames = 2000;
+        std::uniform_int_distribution<long> frame(1, frames), width(0, 60), count(0, 12);
+        std::vector<TruthCut> cuts;
+        for (long c = count(random); c > 0; --c) {
+            const long a = frame(random), b = a + width(random), most = std::uniform_int_distribution<long>(a, b)(random);
+            cuts.push_back({a, most, b, "x"});
+        }
+        std::vector<long> predicted;
+        for (long c = count(random); c > 0; --c) predicted.push_back(frame(random));
+        mocapseg::EvalOptions options;
+        options.tolerance_s = static_cast<double>(width(random)) / 120.0;
+        const TrialMetrics m = mocapseg::evaluate_trial(prediction_with_cuts(predicted, frames), truth_with_cuts(cuts, frames), options);
+        std::vector<long> boundaries;
+        for (const long cut : predicted) boundaries.push_back(cut - 1);
+        std::sort(boundaries.begin(), boundaries.end());
+        boundaries.erase(std::unique(boundaries.begin(), boundaries.end()), boundaries.end());
+        const long tolerance = std::lround(options.tolerance_s * 120.0);
+        const auto rows = static_cast<Eigen::Index>(boundaries.size()), cols = static_cast<Eigen::Index>(cuts.size());
+        const long inadmissible = 10000L * (std::min(rows, cols) + 1);
+        CountMatrix cost(rows, cols);
+        for (Eigen::Index i = 0; i < rows; ++i)
+            for (Eigen::Index j = 0; j < cols; ++j) {
+                const long b = boundaries[static_cast<std::size_t>(i)];
+                const TruthCut& c = cuts[static_cast<std::size_t>(j)];
+                cost(i, j) = b >= c.first() - tolerance && b <= c.last() + tolerance ? std::abs(b - c.most_likely) : inadmissible;
+            }
+        long hits = 0, offsets = 0;
+        const auto assignment = mocapseg::min_cost_assignment(cost);
+        for (Eigen::Index i = 0; i < rows; ++i) {
+            const Eigen::Index j = assignment[static_cast<std::size_t>(i)];
+            if (j >= 0 && cost(i, j) < inadmissible) {
+                ++hits;
+                offsets += cost(i, j);
+            }
+        }
+        INFO("trial " << trial);
+        REQUIRE(m.tolerant.hits == hits);
+        if (hits > 0) CHECK(m.tolerant.mean_offset_frames == Approx(static_cast<double>(offsets) / static_cast<double>(hits)));
+        // The nearest interval of each boundary, ties to the first listed, by brute force.
+        if (cuts.empty() || boundaries.empty()) continue;
+        double false_alarm = 0;
+        std::vector<bool> found(cuts.size(), false);
+        for (const long b : boundaries) {
+            std::size_t best = 0;
+            const auto d = [&](std::size_t t) { return std::max({0L, cuts[t].first() - b, b - cuts[t].last()}); };
+            for (std::size_t t = 1; t < cuts.size(); ++t)
+                if (d(t) < d(best)) best = t;
+            false_alarm += static_cast<double>(d(best));
+            found[best] = true;
+        }
+        double missed = 0;
+        for (std::size_t t = 0; t < cuts.size(); ++t) {
+            if (found[t]) continue;
+            long best = std::numeric_limits<long>::max();
+            for (const long b : boundaries) best = std::min(best, std::max({0L, cuts[t].first() - b, b - cuts[t].last()}));
+            missed += static_cast<double>(best);
+        }
+        CHECK(m.false_alarm == Approx(false_alarm / frames));
+        CHECK(m.missed == Approx(missed / frames));
+    }
+}
+
+TEST_CASE("issue 13.12: truth frames up to LONG_MAX and huge tolerances do not overflow", "[evaluation]") {
+    const long huge = std::numeric_limits<long>::max();
+    // [500, huge] holds boundary 899 (cut 900): a hit, offset |899 - 500| = 399; nothing is missed.
+    const TrialTruth open_ended = truth_with_cuts({{500, 500, huge, "x"}}, 1000);
+    mocapseg::EvalOptions endless;
+    endless.tolerance_s = std::numeric_limits<double>::infinity();
+    for (const auto& options : {mocapseg::EvalOptions{}, endless}) {
+        const TrialMetrics m = mocapseg::evaluate_trial(prediction_with_cuts({900}, 1000), open_ended, options);
+        CHECK(m.strict.hits == 1);
+        CHECK(m.tolerant.hits == 1);
+        CHECK(m.strict.mean_offset_frames == Approx(399.0));
+        CHECK(m.accuracy == Approx(1.0));
+    }
+    // A cut far past the end: no hit within any tolerance below 2^62 frames, and a finite miss.
+    const TrialTruth beyond = truth_with_cuts({{huge, huge, huge, "x"}, {huge - 1, huge, huge, "y"}}, 1000);
+    const TrialMetrics m = mocapseg::evaluate_trial(prediction_with_cuts({900}, 1000), beyond, endless);
+    CHECK(m.strict.hits == 0);
+    CHECK(m.tolerant.hits == 0);
+    CHECK(m.strict.recall == 0.0);
+    CHECK(m.false_alarm == Approx(static_cast<double>(huge - 1 - 899) / 1000.0));
+    CHECK(m.missed == Approx(static_cast<double>(huge - 899) / 1000.0));
+    CHECK(std::isfinite(m.accuracy));
 }

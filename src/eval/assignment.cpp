@@ -6,35 +6,36 @@
 namespace mocapseg {
 
 // ---------------------------------------------------------------------------------------------
-// Hungarian algorithm (shortest augmenting paths with row and column potentials) on the matrix
-// padded to square with zeros. Indices are 1-based inside; column 0 is the virtual start of each
-// augmenting path.
+// Hungarian algorithm (shortest augmenting paths with row and column potentials) for rows <= cols,
+// every row assigned: O(rows^2 cols), so a few predicted labels against thousands of true ones stay
+// cheap. Indices are 1-based inside; column 0 is the virtual start of each augmenting path.
 
-std::vector<Eigen::Index> min_cost_assignment(const CountMatrix& cost) {
+namespace {
+
+std::vector<Eigen::Index> assign_every_row(const CountMatrix& cost) {
     const Eigen::Index rows = cost.rows();
     const Eigen::Index cols = cost.cols();
-    const Eigen::Index n = std::max(rows, cols);
-    const auto padded = [&](Eigen::Index i, Eigen::Index j) {
-        return i <= rows && j <= cols ? cost(i - 1, j - 1) : 0L;
-    };
     const long infinity = std::numeric_limits<long>::max() / 4;
-    const auto size = static_cast<std::size_t>(n + 1);
-    std::vector<long> row_potential(size, 0), col_potential(size, 0);
-    std::vector<Eigen::Index> row_of_col(size, 0), previous_col(size, 0);
-    for (Eigen::Index i = 1; i <= n; ++i) {
+    const auto row_size = static_cast<std::size_t>(rows + 1);
+    const auto col_size = static_cast<std::size_t>(cols + 1);
+    std::vector<long> row_potential(row_size, 0), col_potential(col_size, 0);
+    std::vector<Eigen::Index> row_of_col(col_size, 0), previous_col(col_size, 0);
+    std::vector<long> slack(col_size);
+    std::vector<bool> visited(col_size);
+    for (Eigen::Index i = 1; i <= rows; ++i) {
         row_of_col[0] = i;
         Eigen::Index col = 0;
-        std::vector<long> slack(size, infinity);
-        std::vector<bool> visited(size, false);
+        std::fill(slack.begin(), slack.end(), infinity);
+        std::fill(visited.begin(), visited.end(), false);
         do {  // grow the tree of tight edges until it reaches a free column
             visited[static_cast<std::size_t>(col)] = true;
             const Eigen::Index row = row_of_col[static_cast<std::size_t>(col)];
             long delta = infinity;
             Eigen::Index next_col = 0;
-            for (Eigen::Index j = 1; j <= n; ++j) {
+            for (Eigen::Index j = 1; j <= cols; ++j) {
                 const auto js = static_cast<std::size_t>(j);
                 if (visited[js]) continue;
-                const long reduced = padded(row, j) - row_potential[static_cast<std::size_t>(row)] - col_potential[js];
+                const long reduced = cost(row - 1, j - 1) - row_potential[static_cast<std::size_t>(row)] - col_potential[js];
                 if (reduced < slack[js]) {
                     slack[js] = reduced;
                     previous_col[js] = col;
@@ -44,7 +45,7 @@ std::vector<Eigen::Index> min_cost_assignment(const CountMatrix& cost) {
                     next_col = j;
                 }
             }
-            for (Eigen::Index j = 0; j <= n; ++j) {
+            for (Eigen::Index j = 0; j <= cols; ++j) {
                 const auto js = static_cast<std::size_t>(j);
                 if (visited[js]) {
                     row_potential[static_cast<std::size_t>(row_of_col[js])] += delta;
@@ -62,10 +63,20 @@ std::vector<Eigen::Index> min_cost_assignment(const CountMatrix& cost) {
         } while (col != 0);
     }
     std::vector<Eigen::Index> assignment(static_cast<std::size_t>(rows), -1);
-    for (Eigen::Index j = 1; j <= cols; ++j) {
-        const Eigen::Index row = row_of_col[static_cast<std::size_t>(j)];
-        if (row <= rows) assignment[static_cast<std::size_t>(row - 1)] = j - 1;
-    }
+    for (Eigen::Index j = 1; j <= cols; ++j)
+        if (const Eigen::Index row = row_of_col[static_cast<std::size_t>(j)]; row > 0)
+            assignment[static_cast<std::size_t>(row - 1)] = j - 1;
+    return assignment;
+}
+
+}  // namespace
+
+std::vector<Eigen::Index> min_cost_assignment(const CountMatrix& cost) {
+    if (cost.rows() <= cost.cols()) return assign_every_row(cost);
+    // More rows than columns: assign every column to a row instead.
+    const std::vector<Eigen::Index> row_of_col = assign_every_row(cost.transpose());
+    std::vector<Eigen::Index> assignment(static_cast<std::size_t>(cost.rows()), -1);
+    for (std::size_t j = 0; j < row_of_col.size(); ++j) assignment[static_cast<std::size_t>(row_of_col[j])] = static_cast<Eigen::Index>(j);
     return assignment;
 }
 
