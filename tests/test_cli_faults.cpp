@@ -587,3 +587,69 @@ TEST_CASE("issue 13.5: --split refuses a pipe before reading it, and an input ch
     CHECK(r.seconds < 1.0);   // never opened: opening a FIFO nobody writes would hang
     CHECK_FALSE(fs::exists(dir / "pieces"));
 }
+
+namespace {
+
+// The sample recording `copies` times over as one AMC file (frames renumbered): 3,600 frames a copy.
+fs::path long_recording(const fs::path& dir, int copies) {
+    std::istringstream in(slurp(sample_amc()));
+    std::string header, frames, line;
+    bool in_frames = false;
+    while (std::getline(in, line)) {
+        const bool number = !line.empty() && std::all_of(line.begin(), line.end(), [](char c) { return c >= '0' && c <= '9'; });
+        in_frames = in_frames || number;
+        if (!in_frames) header += line + "\n";
+        else if (!number) frames += line + "\n";
+        else frames += "#\n";   // a frame number, written below
+    }
+    const fs::path path = dir / "long.amc";
+    std::ofstream out(path, std::ios::binary);
+    out << header;
+    long number = 0;
+    for (int c = 0; c < copies; ++c)
+        for (std::size_t at = 0; at < frames.size();) {
+            const std::size_t end = frames.find('\n', at) + 1;
+            if (frames.compare(at, 2, "#\n") == 0) out << ++number << "\n";
+            else out.write(frames.data() + at, static_cast<std::streamsize>(end - at));
+            at = end;
+        }
+    return path;
+}
+
+}  // namespace
+
+TEST_CASE("issue 13.8: option values do not drive memory or time without bound") {
+    const fs::path dir = scratch("option-bounds");
+    const fs::path recording = long_recording(dir, 13);   // 46,800 frames, 3,120 clips
+    const std::string asf = sample_asf();
+    struct Case {
+        std::vector<std::string> options;
+        std::string input;
+        int status;
+        std::string message;
+    };
+    // Before: --sigma 1e6 took 3.6 GB on 4,579 frames (a band 3 sigma wide whatever the clips),
+    // --neighbours 100000 1.2 GB on 45,790, --k 4579 over 60 s before "too few frames".
+    const std::string sample = sample_amc();   // 3,600 frames, 240 clips
+    const std::vector<Case> cases{
+        {{"--sigma", "1e6"}, sample, 0, ""},
+        {{"--sigma", "1e6", "--neighbours", "100000"}, sample, 0, ""},
+        {{"--k", "3600"}, sample, 1, "too few frames to segment: 3600 frames make 1 clip(s) of 3600"},
+        {{"--k", "100000"}, sample, 1, "too few frames to segment: 3600 frames make 1 clip(s) of 100000"},
+        {{"--neighbours", "100000"}, recording.string(), 0, ""},
+        {{"--k", "46800"}, recording.string(), 1, "too few frames to segment: 46800 frames make 1 clip(s) of 46800"},
+        {{"--k", "20000", "--m", "2"}, recording.string(), 0, ""},   // 3 clips of up to 20,000 frames: PCA O(k d^2)
+    };
+    for (const Case& c : cases) {
+        std::vector<std::string> args{"--asf", asf};
+        args.insert(args.end(), c.options.begin(), c.options.end());
+        args.push_back(c.input);
+        const Run r = cli(args);
+        INFO(args[2] << " " << args[3] << " " << c.input << ": " << r.err << " in " << r.seconds << " s, " << r.max_rss_kb << " kB");
+        CHECK(r.status == c.status);
+        if (c.status == 0) CHECK(nlohmann::json::parse(r.out).at("frames") == (c.input == sample ? 3600 : 46800));
+        else CHECK(r.err.find(c.input + ": " + c.message) != std::string::npos);
+        CHECK(r.max_rss_kb < 100 * 1024);
+        CHECK(r.seconds < 10.0);
+    }
+}

@@ -90,8 +90,8 @@ Segmentation Segmenter::finish(double fps) {
     if (!std::isfinite(static_cast<double>(frames_) / fps))
         throw Error("frame rate " + shortest(fps) + " is too small: the times of " + std::to_string(frames_) +
                     " frames overflow");
-    if (clip_rows_ > 0) close_clip();
-    const Eigen::Index clips = band_.clips();
+    // Known from the frame count alone, so checked before the last clip's PCA (a long one with a large k).
+    const Eigen::Index clips = band_.clips() + (clip_rows_ > 0 ? 1 : 0);
     const int clip_length = options_.clips.length;
     const int clusters = options_.kmeans.clusters;
     if (clips < 2)
@@ -100,6 +100,7 @@ Segmentation Segmenter::finish(double fps) {
     if (clusters > clips)
         throw Error("clusters m = " + std::to_string(clusters) + " is larger than the number of clips (" +
                     std::to_string(clips) + "); use a smaller --m or a shorter --k");
+    if (clip_rows_ > 0) close_clip();
 
     Observer quiet;
     Observer& observer = observer_ ? *observer_ : quiet;

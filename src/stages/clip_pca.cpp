@@ -169,7 +169,8 @@ ClipBasis clip_pca(const Eigen::Ref<const Eigen::MatrixXd>& frames, double varia
     if (total <= kNoVarianceTotal) return empty_basis(dimensions);
 
     // Both matrices share their nonzero eigenvalues.
-    if (method == PcaMethod::covariance) return covariance_basis(centred_columns, total, variance_kept);
+    if (method == PcaMethod::covariance || (method == PcaMethod::automatic && frames.rows() > dimensions))
+        return covariance_basis(centred_columns, total, variance_kept);
     if (frames.rows() == 15) return gram_basis<15>(centred_columns, total, variance_kept);
     return frames.rows() <= kStackFrames ? gram_basis<Eigen::Dynamic, kStackFrames>(centred_columns, total, variance_kept)
                                          : gram_basis<Eigen::Dynamic>(centred_columns, total, variance_kept);

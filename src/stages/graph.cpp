@@ -205,12 +205,16 @@ int band_width(double sigma) {
     return std::max(1, static_cast<int>(std::ceil(3.0 * sigma)));
 }
 
-BandBuilder::BandBuilder(int width, bool compact) : compact_(compact) {
+BandBuilder::BandBuilder(int width, bool compact) : compact_(compact), limit_(width) {
     if (width < 1) throw Error("similarity band width must be >= 1, found " + std::to_string(width));
-    band_.width = width;
+    band_.width = std::min(width, kFirstWidth);
 }
 
 void BandBuilder::reserve(Eigen::Index clips) {
+    // Clips further apart than the recording is long have no similarity to hold: the width is set
+    // to what `clips` can use, so memory follows the recording, not sigma.
+    const auto usable = static_cast<int>(std::min<Eigen::Index>(limit_, std::max<Eigen::Index>(clips - 1, 1)));
+    if (usable > band_.width) relayout(usable);
     const auto values = static_cast<std::size_t>(std::max<Eigen::Index>(clips, 0)) * static_cast<std::size_t>(band_.width);
     // Only a hint, and often a generous upper bound: if it cannot be had, the band grows as clips come.
     try {
@@ -223,8 +227,29 @@ void BandBuilder::reserve(Eigen::Index clips) {
     }
 }
 
+// Lays the band out again `width` wide, keeping every stored similarity that fits.
+void BandBuilder::relayout(int width) {
+    const auto move = [&](auto& values) {
+        using Value = typename std::decay_t<decltype(values)>::value_type;
+        std::decay_t<decltype(values)> wider(static_cast<std::size_t>(band_.clips) * static_cast<std::size_t>(width), Value{0});
+        const int kept = std::min(width, band_.width);
+        for (Eigen::Index i = 0; i < band_.clips; ++i)
+            std::copy_n(values.begin() + i * band_.width, kept, wider.begin() + i * width);
+        values.swap(wider);
+    };
+    if (compact_)
+        move(band_.compact_values);
+    else
+        move(band_.values);
+    band_.width = width;
+}
+
 void BandBuilder::push(ClipBasis basis) {
     const Eigen::Index j = band_.clips;
+    // Clip j has min(limit, j) neighbours before it in the band; the width doubles to make room, so
+    // that a band wider than the recording is never allocated.
+    const int needed = static_cast<int>(std::min<Eigen::Index>(limit_, j));
+    if (needed > band_.width) relayout(std::min(limit_, std::max(needed, 2 * band_.width)));
     // Row j is added (its entries come with later clips); window_ holds the bases of clips
     // j - window_.size() .. j - 1, whose entries for clip j are set now.
     const auto fill = [&](auto& values) {
@@ -241,15 +266,17 @@ void BandBuilder::push(ClipBasis basis) {
     else
         fill(band_.values);
     window_.push_back(std::move(basis));
-    if (window_.size() > static_cast<std::size_t>(band_.width)) window_.pop_front();
+    if (window_.size() > static_cast<std::size_t>(limit_)) window_.pop_front();
     ++band_.clips;
 }
 
-// Leaves the builder empty (same width), ready for another sequence.
+// Leaves the builder empty (same width limit), ready for another sequence.
 SimilarityBand BandBuilder::finish() {
+    const auto usable = static_cast<int>(std::min<Eigen::Index>(limit_, std::max<Eigen::Index>(band_.clips - 1, 1)));
+    if (usable != band_.width) relayout(usable);
     SimilarityBand band = std::move(band_);
     band_ = SimilarityBand{};
-    band_.width = band.width;
+    band_.width = std::min(limit_, kFirstWidth);
     window_.clear();
     return band;
 }
@@ -257,7 +284,9 @@ SimilarityBand BandBuilder::finish() {
 Graph build_graph(const SimilarityBand& band, const GraphOptions& options) {
     const double largest = validate(band, options);
     const std::vector<double> kernel = temporal_kernel(band.width, options.sigma);
-    const KeptNeighbours kept = kept_neighbours(band, kernel, largest, options.neighbours);
+    // A clip has at most 2 x width candidates: a larger K keeps no more edges, only more memory.
+    const int neighbours = std::min(options.neighbours, 2 * band.width);
+    const KeptNeighbours kept = kept_neighbours(band, kernel, largest, neighbours);
     // Eigen 3.4's SparseMatrix has no move assignment, so the matrices are swapped into place.
     Graph graph{weight_matrix(band, kernel, kept), SparseMatrix()};
     SparseMatrix laplacian = laplacian_of(graph.weights);

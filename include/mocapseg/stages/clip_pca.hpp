@@ -33,10 +33,11 @@ struct ClipBasis {
 /// How the eigen-decomposition is done; both give the same axes and weights.
 enum class PcaMethod {
     gram,        // eigenvectors of the k x k Gram matrix of the centred frames (cheap: k << dimensions)
-    covariance   // eigenvectors of the dimensions x dimensions covariance matrix
+    covariance,  // eigenvectors of the dimensions x dimensions covariance matrix
+    automatic    // the smaller of the two: O(k d min(k, d) + min(k, d)^3), never cubic in a long clip
 };
 
 ClipBasis clip_pca(const Eigen::Ref<const Eigen::MatrixXd>& frames, double variance_kept = PcaOptions{}.variance_kept,
-                   PcaMethod method = PcaMethod::gram);
+                   PcaMethod method = PcaMethod::automatic);
 
 }  // namespace mocapseg

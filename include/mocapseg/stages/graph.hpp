@@ -42,19 +42,25 @@ struct SimilarityBand {
 };
 
 /// Builds a SimilarityBand from clip bases pushed in time order, keeping only the last `width` bases.
+/// The band it returns is min(width, clips - 1) wide (at least 1): offsets beyond the recording
+/// hold nothing, so a huge sigma costs no memory. While clips come it grows as needed.
 class BandBuilder {
 public:
     /// `compact`: store the similarities rounded to float (SimilarityBand::compact_values).
     explicit BandBuilder(int width, bool compact = false);
-    /// Room for `clips` clips in the band.
+    /// Room for `clips` clips in the band (an upper bound).
     void reserve(Eigen::Index clips);
     void push(ClipBasis basis);
     Eigen::Index clips() const { return band_.clips; }
     SimilarityBand finish();
 
 private:
+    static constexpr int kFirstWidth = 16;   // grown by doubling up to the limit
+    void relayout(int width);
+
     SimilarityBand band_;
     bool compact_ = false;
+    int limit_ = 1;   // the width asked for
     std::deque<ClipBasis> window_;
 };
 
