@@ -4,6 +4,7 @@
 #include "mocapseg/error.hpp"
 #include "test_support.hpp"
 
+#include <chrono>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -282,4 +283,52 @@ TEST_CASE("CMU 86.asf") {
     CHECK(s.bones[static_cast<std::size_t>(thorax)].children ==
           std::vector<int>{s.find("lowerneck"), s.find("lclavicle"), s.find("rclavicle")});
     CHECK(s.bones[0].children == std::vector<int>{s.find("lhipjoint"), s.find("rhipjoint"), s.find("lowerback")});
+}
+
+namespace {
+
+// An ASF of `bones` bones b1..bN in one chain below root (each bone's own hierarchy line), with
+// the last bone's parent replaced by `last_parent` when given.
+std::string chain_asf(int bones, const std::string& last_parent = "") {
+    std::string text = ":bonedata\n";
+    for (int b = 1; b <= bones; ++b) text += "begin\nid " + std::to_string(b) + "\nname b" + std::to_string(b) + "\nend\n";
+    text += ":hierarchy\nbegin\n";
+    for (int b = 1; b <= bones; ++b) {
+        const std::string parent = b == 1 ? "root" : b == bones && !last_parent.empty() ? last_parent : "b" + std::to_string(b - 1);
+        text += parent + " b" + std::to_string(b) + "\n";
+    }
+    return text + "end\n";
+}
+
+double seconds_to_parse(const std::string& text, Skeleton& skeleton) {
+    const auto start = std::chrono::steady_clock::now();
+    std::istringstream in(text);
+    skeleton = mocapseg::parse_asf(in, "chain.asf");
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+TEST_CASE("issue 13.9: ASF parsing is linear in the bones: a 100,000-bone chain in well under a second") {
+    // Before: 13.8 s for 30,000 bones (a linear search per name, an ancestor walk per bone).
+    for (const int bones : {30000, 100000}) {
+        INFO(bones << " bones");
+        Skeleton skeleton;
+        CHECK(seconds_to_parse(chain_asf(bones), skeleton) < 1.0);
+        REQUIRE(skeleton.bones.size() == static_cast<std::size_t>(bones) + 1);
+        CHECK(skeleton.bones.back().name == "b" + std::to_string(bones));
+        CHECK(skeleton.bones.back().parent == bones - 1);
+        CHECK(skeleton.bones[1].parent == 0);
+        CHECK(skeleton.bones[static_cast<std::size_t>(bones) - 1].children == std::vector<int>{bones});
+    }
+    // The one-pass check still finds a cycle at the end of a long chain, and an orphan.
+    std::string cycle = chain_asf(30000);
+    cycle.replace(cycle.find("\nroot b1\n"), 9, "\nb3 b1\n");   // b1 -> b2 -> b3 -> b1, all below hang from it
+    std::istringstream in(cycle);
+    CHECK_THROWS_WITH(mocapseg::parse_asf(in, "chain.asf"), Catch::Contains("chain.asf:") &&
+                                                                 Catch::Contains("expected a tree below root, found a cycle through 'b1'"));
+    std::string orphan = chain_asf(30000);
+    orphan.replace(orphan.find("\nb29999 b30000\n"), 15, "\n");
+    std::istringstream orphan_in(orphan);
+    CHECK_THROWS_WITH(mocapseg::parse_asf(orphan_in, "chain.asf"), Catch::Contains("found no parent for 'b30000'"));
 }

@@ -11,6 +11,7 @@
 #include <cstring>
 #include <fstream>
 #include <optional>
+#include <unordered_map>
 
 namespace mocapseg {
 namespace {
@@ -49,6 +50,7 @@ public:
         Bone root;
         root.name = "root";
         skeleton_.bones.push_back(root);
+        bone_index_.emplace(root.name, 0);
     }
 
     Skeleton parse() {
@@ -221,7 +223,7 @@ private:
         } else if (keyword == "name") {
             const std::string_view name = next_token(rest);
             if (name.empty()) fail("expected a bone name, found nothing");
-            if (skeleton_.find(name) >= 0) fail("duplicate bone name " + in_quotes(name));
+            if (bone_index_.count(std::string(name)) > 0) fail("duplicate bone name " + in_quotes(name));
             bone.name = name;
         } else if (keyword == "direction") {
             bone.direction = vector3(rest, "direction");
@@ -274,14 +276,15 @@ private:
             throw Error(source_, limits_line_,
                         "expected one limit per dof of bone " + in_quotes(bone.name) + " (" +
                             std::to_string(bone.dofs.size()) + "), found " + std::to_string(bone.limits.size()));
+        bone_index_.emplace(bone.name, static_cast<int>(skeleton_.bones.size()));
         skeleton_.bones.push_back(std::move(bone));
         bone_.reset();
     }
 
     int known_bone(std::string_view name) {
-        const int index = skeleton_.find(name);
-        if (index < 0) fail("expected a bone of :bonedata in the hierarchy, found " + in_quotes(name));
-        return index;
+        const auto found = bone_index_.find(std::string(name));
+        if (found == bone_index_.end()) fail("expected a bone of :bonedata in the hierarchy, found " + in_quotes(name));
+        return found->second;
     }
 
     void hierarchy_line(std::string_view line) {
@@ -315,19 +318,29 @@ private:
     }
 
     /// Every bone must hang below the root: no orphans (left out of :hierarchy) and no cycles.
+    /// One pass from the root over the children lists, so that a deep chain stays linear: a bone
+    /// with a parent that the root does not reach hangs in a cycle (or below one).
     void check_hierarchy() const {
         const long line = hierarchy_line_ > 0 ? hierarchy_line_ : line_;
         const std::vector<Bone>& bones = skeleton_.bones;
-        for (const Bone& bone : bones) {
-            if (&bone == &bones.front()) continue;
-            if (bone.parent < 0)
+        std::vector<bool> reached(bones.size(), false);
+        std::vector<int> pending{0};
+        reached[0] = true;
+        while (!pending.empty()) {
+            const int bone = pending.back();
+            pending.pop_back();
+            for (const int child : bones[static_cast<std::size_t>(bone)].children)
+                if (!reached[static_cast<std::size_t>(child)]) {
+                    reached[static_cast<std::size_t>(child)] = true;
+                    pending.push_back(child);
+                }
+        }
+        for (std::size_t b = 1; b < bones.size(); ++b) {
+            if (bones[b].parent < 0)
                 throw Error(source_, line,
-                            "expected every bone in :hierarchy, found no parent for " + in_quotes(bone.name));
-            int ancestor = bone.parent;
-            for (std::size_t steps = 0; ancestor > 0 && steps < bones.size(); ++steps)
-                ancestor = bones[static_cast<std::size_t>(ancestor)].parent;
-            if (ancestor != 0)
-                throw Error(source_, line, "expected a tree below root, found a cycle through " + in_quotes(bone.name));
+                            "expected every bone in :hierarchy, found no parent for " + in_quotes(bones[b].name));
+            if (!reached[b])
+                throw Error(source_, line, "expected a tree below root, found a cycle through " + in_quotes(bones[b].name));
         }
     }
 
@@ -336,6 +349,7 @@ private:
     long line_ = 0;
     Section section_ = Section::none;
     Skeleton skeleton_;
+    std::unordered_map<std::string, int> bone_index_;   // name -> index in skeleton_.bones
     std::optional<Bone> bone_;    // the bone between 'begin' and 'end'
     bool in_limits_ = false;      // the previous line of the bone was (part of) its limits
     long limits_line_ = 0;        // where the open bone's limits start, for the count check
