@@ -39,6 +39,8 @@ void expect_only_mocapseg_errors(Body body) {
         check(!message.empty(), "an Error with an empty message");
         check(message.find('\n') == std::string::npos, "an Error message of several lines: " + message);
         check(invariants::clean_text(message), "an Error message with control or non-UTF-8 bytes: " + message);
+        // Quotes of the input are cut at ~80 characters, so no input makes a long message.
+        check(message.size() < 2048, "an Error message of " + std::to_string(message.size()) + " bytes: " + message.substr(0, 300));
     } catch (const std::exception& e) {
         bug(std::string("an exception other than mocapseg::Error: ") + e.what());
     } catch (...) {

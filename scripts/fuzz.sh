@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
-# Fuzzes the ASF, AMC and BVH readers and the whole pipeline with libFuzzer under ASan + UBSan:
+# Fuzzes the ASF, AMC, BVH, truth and joint-map readers, the whole pipeline and the CLI's output
+# and option planning with libFuzzer under ASan + UBSan:
 # builds fuzz/ with clang into build-fuzz/ (outside the CMake test build), then runs each harness
 # for SECONDS (default 60). Fails on any crash, leak, timeout (one input > 10 s), memory use
 # > 2048 MB or sanitizer report; the input at fault is saved as build-fuzz/artifacts/<harness>-*.
 # Installs nothing (scripts/install-deps.sh provides clang and libclang-rt-14-dev).
 #
-#   scripts/fuzz.sh              # 60 s for each of asf amc bvh segment
+#   scripts/fuzz.sh              # 60 s for each of asf amc bvh segment truth joint_map plan
 #   scripts/fuzz.sh 300 amc bvh  # 5 min each, two harnesses
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -13,7 +14,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-60}
 [ $# -gt 0 ] && shift
 harnesses=("$@")
-[ ${#harnesses[@]} -gt 0 ] || harnesses=(asf amc bvh segment)
+[ ${#harnesses[@]} -gt 0 ] || harnesses=(asf amc bvh segment truth joint_map plan)
 build=${FUZZ_BUILD:-build-fuzz}
 
 if ! command -v clang++ >/dev/null; then

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -402,4 +403,28 @@ TEST_CASE("convert_only still reads every frame and the chosen bones exactly; ma
         ++frames;
     }
     CHECK(frames == 3600);
+}
+
+TEST_CASE("issue 13.14: numbers too small for a double read as zero, too large ones stay errors") {
+    const AmcMotion m = read_text_as_amc("underflow.amc", "1\nroot 1e-400 -1e-400 0.000001e-320 4.9e-324 1e-330 2.5e-310\n");
+    REQUIRE(m.values.cols() == 12);
+    CHECK(m.values(0, 0) == 0.0);
+    CHECK_FALSE(std::signbit(m.values(0, 0)));
+    CHECK(m.values(0, 1) == 0.0);
+    CHECK(std::signbit(m.values(0, 1)));
+    CHECK(m.values(0, 2) == 0.0);
+    CHECK(m.values(0, 3) == 4.9e-324);   // the smallest subnormal is in range
+    CHECK(m.values(0, 4) == 0.0);
+    CHECK(m.values(0, 5) == 2.5e-310);
+    for (const std::string token : {"1e400", "-1e400", "123456789e302", "0.1e310"})
+        CHECK_THROWS_WITH(read_text_as_amc("overflow.amc", "1\nroot " + token + " 0 0 0 0 0\n"),
+                          Catch::Contains("overflow.amc:2:") && Catch::Contains("'" + token + "'"));
+}
+
+TEST_CASE("issue 13.14: a leading UTF-8 byte order mark is skipped") {
+    const std::string text = base_with(0, "");
+    require_same(read_text_as_amc("bom.amc", "\xEF\xBB\xBF" + text), read_text_as_amc("plain.amc", text));
+    // Only at the start of the file: elsewhere it is an error naming its line.
+    CHECK_THROWS_WITH(read_text_as_amc("late_bom.amc", base_with(5, "\xEF\xBB\xBF" "femur 1 2 3")),
+                      Catch::Contains("late_bom.amc:5:"));
 }

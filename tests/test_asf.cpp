@@ -332,3 +332,13 @@ TEST_CASE("issue 13.9: ASF parsing is linear in the bones: a 100,000-bone chain 
     std::istringstream orphan_in(orphan);
     CHECK_THROWS_WITH(mocapseg::parse_asf(orphan_in, "chain.asf"), Catch::Contains("found no parent for 'b30000'"));
 }
+
+TEST_CASE("issue 13.14: an ASF file may start with a UTF-8 byte order mark") {
+    const std::string text = test_support::read_text(test_support::test_data("tiny.asf"));
+    std::istringstream plain(text), with_bom("\xEF\xBB\xBF" + text);
+    const Skeleton a = mocapseg::parse_asf(plain, "plain.asf");
+    const Skeleton b = mocapseg::parse_asf(with_bom, "bom.asf");
+    REQUIRE(a.bones.size() == b.bones.size());
+    CHECK(a.name == b.name);
+    for (std::size_t i = 0; i < a.bones.size(); ++i) CHECK(a.bones[i].name == b.bones[i].name);
+}

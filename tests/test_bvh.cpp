@@ -321,3 +321,17 @@ TEST_CASE("streaming stops with the error at the bad line, after the good frames
     CHECK(values == std::vector<double>{1, 2, 3});
     REQUIRE_THROWS_WITH(reader.next(values), Catch::Contains("bad_few_values.bvh:15:"));
 }
+
+TEST_CASE("issue 13.14: BVH and joint map files may start with a UTF-8 byte order mark") {
+    const std::string bvh = temp_path("bom.bvh");
+    std::ofstream(bvh, std::ios::binary) << "\xEF\xBB\xBF" << test_support::read_text(test_data("tiny.bvh"));
+    const mocapseg::BvhMotion with_bom = mocapseg::read_bvh(bvh);
+    const mocapseg::BvhMotion plain = mocapseg::read_bvh(test_data("tiny.bvh"));
+    CHECK(with_bom.values == plain.values);
+    CHECK(with_bom.hierarchy.joints.size() == plain.hierarchy.joints.size());
+    const std::string map = temp_path("bom.map");
+    std::ofstream(map, std::ios::binary) << "\xEF\xBB\xBF" << test_support::read_text(test_data("user.map"));
+    CHECK(mocapseg::read_bvh_joint_map(map) == mocapseg::read_bvh_joint_map(test_data("user.map")));
+    std::remove(bvh.c_str());
+    std::remove(map.c_str());
+}

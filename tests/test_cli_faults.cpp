@@ -12,12 +12,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -652,4 +654,128 @@ TEST_CASE("issue 13.8: option values do not drive memory or time without bound")
         CHECK(r.max_rss_kb < 100 * 1024);
         CHECK(r.seconds < 10.0);
     }
+}
+
+TEST_CASE("issue 13.6: truth and joint-map readers: binary data is an error on its line, in bounded memory") {
+    const std::string bvh = test_support::test_data("cgspeed.bvh");
+    for (const std::string device : {"/dev/zero", "/dev/urandom"}) {
+        for (const std::vector<std::string>& args :
+             {std::vector<std::string>{"eval", "--truth", device, sample_amc()},
+              std::vector<std::string>{"--report", (scratch("truth-devices") / "r.svg").string(), "--truth", device, sample_amc()},
+              std::vector<std::string>{"--joint-map", device, bvh}}) {
+            const Run r = cli(args);
+            INFO(args[0] << " " << device << ": " << r.err << " in " << r.seconds << " s, " << r.max_rss_kb << " kB");
+            CHECK(r.status == 1);
+            CHECK(lines(r.err) == 1);
+            // /dev/urandom has a NUL within a few hundred bytes, almost surely on line 1 or 2.
+            CHECK(r.err.find(device + ":") != std::string::npos);
+            CHECK(r.err.find(": expected text, found a NUL byte (binary data?)") != std::string::npos);
+            CHECK(r.seconds < 2.0);
+            CHECK(r.max_rss_kb < 100 * 1024);
+            CHECK(r.out.empty());
+        }
+    }
+}
+
+#if !defined(__SANITIZE_ADDRESS__)   // AddressSanitizer reserves terabytes of address space: no RLIMIT_AS
+TEST_CASE("issue 13.6: running out of memory reading a truth file names the file") {
+    const fs::path dir = scratch("truth-memory");
+    const fs::path truth = dir / "many-lines.tsv";
+    {
+        std::ofstream out(truth, std::ios::binary);
+        const std::string block(1 << 20, '\n');
+        for (int mb = 0; mb < 24; ++mb) out << block;   // 25 million lines, each held as a string
+        out << "x\n";
+    }
+    const Run r = cli({"eval", "--truth", truth.string(), sample_amc()}, [] {
+        const rlimit space{512u << 20, 512u << 20};
+        ::setrlimit(RLIMIT_AS, &space);
+    });
+    INFO(r.err);
+    CHECK(r.status == 1);
+    CHECK(lines(r.err) == 1);
+    CHECK(r.err == "mocapseg-cli: " + truth.string() + ": out of memory reading the ground-truth file\n");
+}
+#endif
+
+TEST_CASE("issue 13.10: error messages quote at most ~80 characters of a huge line") {
+    const fs::path dir = scratch("long-lines");
+    const std::string header = test_support::read_text(test_support::test_data("cgspeed.bvh"));
+    const std::string hierarchy = header.substr(0, header.find("MOTION"));
+    const fs::path long_value = dir / "long-value.bvh";
+    spit(long_value, hierarchy + "MOTION\nFrames: 1\nFrame Time: 0.0083\n" + std::string(60 << 20, 'x') + "\n");
+    const fs::path long_truth = dir / "long-line.tsv";
+    spit(long_truth, std::string(50 << 20, 't') + "\n");
+    for (const std::vector<std::string>& args : {std::vector<std::string>{long_value.string()},
+                                                 std::vector<std::string>{"eval", "--truth", long_truth.string(), sample_amc()}}) {
+        const Run r = cli(args);
+        INFO(r.err.substr(0, 300) << " in " << r.seconds << " s, " << r.max_rss_kb << " kB");
+        CHECK(r.status == 1);
+        CHECK(lines(r.err) == 1);
+        CHECK(r.err.size() < 400);   // was 240 MB after 21 s and 1.4 GB
+        CHECK(r.seconds < 10.0);
+        CHECK(r.max_rss_kb < 300 * 1024);
+    }
+    const Run value = cli({long_value.string()});
+    CHECK(value.err.find(long_value.string() + ":") != std::string::npos);
+    CHECK(value.err.find("'" + std::string(80, 'x') + "\xE2\x80\xA6'") != std::string::npos);
+}
+
+namespace {
+
+// The rows of RFC 4180 CSV text, each a list of fields.
+std::vector<std::vector<std::string>> parse_csv(const std::string& text) {
+    std::vector<std::vector<std::string>> rows(1, std::vector<std::string>(1));
+    bool quoted = false;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+        const char c = text[i];
+        if (quoted) {
+            if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') rows.back().back() += '"', ++i;
+            else if (c == '"') quoted = false;
+            else rows.back().back() += c;
+        } else if (c == '"') {
+            quoted = true;
+        } else if (c == ',') {
+            rows.back().emplace_back();
+        } else if (c == '\n') {
+            rows.emplace_back(1);
+        } else {
+            rows.back().back() += c;
+        }
+    }
+    if (rows.back() == std::vector<std::string>(1)) rows.pop_back();
+    return rows;
+}
+
+}  // namespace
+
+TEST_CASE("issue 13.13: batch CSV quotes the input column (RFC 4180); text output escapes control characters") {
+    const fs::path dir = scratch("names");
+    const std::vector<std::string> names{"x,\"q\".amc", "new\nline.amc", "plain.amc"};
+    std::vector<std::string> args{"--format", "csv", "--asf", sample_asf()};
+    for (const std::string& name : names) {
+        fs::create_symlink(sample_amc(), dir / name);
+        args.push_back((dir / name).string());
+    }
+    const Run csv = cli(args);
+    REQUIRE(csv.status == 0);
+    const auto rows = parse_csv(csv.out);
+    REQUIRE(rows.size() > 3);
+    CHECK(rows[0] == std::vector<std::string>{"input", "start_frame", "end_frame", "start_s", "end_s", "label"});
+    std::set<std::string> inputs;
+    for (std::size_t r = 1; r < rows.size(); ++r) {
+        CHECK(rows[r].size() == 6);
+        inputs.insert(rows[r][0]);
+    }
+    CHECK(inputs == std::set<std::string>{(dir / names[0]).string(), (dir / names[1]).string(), (dir / names[2]).string()});
+    CHECK(csv.out.find("\"" + dir.string() + "/x,\"\"q\"\".amc\",1,") != std::string::npos);
+    CHECK(csv.out.find((dir / "plain.amc").string() + ",1,") != std::string::npos);   // unquoted when it needs none
+
+    const fs::path escape = dir / "red\x1B[31m.amc";
+    fs::create_symlink(sample_amc(), escape);
+    const Run text = cli({"--format", "text", "--asf", sample_asf(), escape.string(), (dir / names[1]).string()});
+    REQUIRE(text.status == 0);
+    CHECK(text.out.find('\x1B') == std::string::npos);
+    CHECK(text.out.find(dir.string() + "/red\\x1B[31m.amc: 3600 frames") != std::string::npos);
+    CHECK(text.out.find(dir.string() + "/new\\x0Aline.amc: 3600 frames") != std::string::npos);
 }

@@ -715,3 +715,34 @@ TEST_CASE("issue 13.12: truth frames up to LONG_MAX and huge tolerances do not o
     CHECK(m.missed == Approx(static_cast<double>(huge - 899) / 1000.0));
     CHECK(std::isfinite(m.accuracy));
 }
+
+TEST_CASE("issue 13.14: truth files: a byte order mark is skipped, a NUL in a label is an error", "[evaluation][read]") {
+    const std::string table = "trial\tcut_index\tearliest\tmost_likely\tlatest\tlabel_before_cut\n86_01\t1\t10\t20\t30\twalk\n";
+    std::istringstream plain(table), with_bom("\xEF\xBB\xBF" + table);
+    const auto bom = mocapseg::read_truth(with_bom, "bom.tsv");
+    const auto expected = mocapseg::read_truth(plain, "plain.tsv");
+    REQUIRE(bom.size() == 1);
+    CHECK(bom.begin()->first == "86_01");
+    CHECK(bom.at("86_01").cuts == expected.at("86_01").cuts);
+    std::istringstream nul("trial\tcut_index\tearliest\tmost_likely\tlatest\tlabel_before_cut\n86_01\t1\t10\t20\t30\twa" +
+                           std::string(1, '\0') + "lk\n");
+    CHECK_THROWS_WITH(mocapseg::read_truth(nul, "nul.tsv"), "nul.tsv:2: expected text, found a NUL byte (binary data?)");
+    std::istringstream blocks("\xEF\xBB\xBF" "86 01\nwalk 10 20 30\nrun 50 50 50\n");
+    CHECK(mocapseg::read_truth(blocks, "bom.txt").at("86_01").cuts.size() == 1);
+}
+
+TEST_CASE("issue 13.10: a long offending line is quoted by its first 80 characters", "[evaluation][read]") {
+    std::istringstream header(std::string(500000, 'h') + "\n");
+    try {
+        mocapseg::read_truth(header, "long.tsv");
+        FAIL("no error");
+    } catch (const mocapseg::Error& e) {
+        const std::string message = e.what();
+        CHECK(message.size() < 300);
+        CHECK(message.find("long.tsv:1: expected a header") == 0);
+        CHECK(message.find("'" + std::string(80, 'h') + "\xE2\x80\xA6'") != std::string::npos);
+    }
+    // A line longer than the readers take is refused before it is held.
+    std::istringstream huge(std::string(3 << 20, 'x'));
+    CHECK_THROWS_WITH(mocapseg::read_truth(huge, "huge.tsv"), "huge.tsv:1: expected lines shorter than 1 MiB, found a longer one");
+}

@@ -72,13 +72,23 @@ std::vector<std::string> files_read(const std::vector<std::string>& files, const
 
 namespace {
 
+// `field` as one CSV field (RFC 4180): quoted, with its quotes doubled, when it holds a comma, a
+// quote or a line break; as it is otherwise.
+std::string csv_field(const std::string& field) {
+    if (field.find_first_of(",\"\r\n") == std::string::npos) return field;
+    std::string quoted = "\"";
+    for (const char c : field) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return quoted + "\"";
+}
+
 std::string with_input_column(const std::string& csv, const std::string& input, bool header) {
     std::stringstream in(csv);
     std::string out;
     std::string line;
     std::getline(in, line);
     if (header) out += "input," + line + "\n";
-    while (std::getline(in, line)) out += input + "," + line + "\n";
+    const std::string field = csv_field(input);
+    while (std::getline(in, line)) out += field + "," + line + "\n";
     return out;
 }
 

@@ -52,6 +52,33 @@ inline bool equals_ignoring_case(std::string_view a, std::string_view b) {
 
 inline bool is_digit(char c) { return c >= '0' && c <= '9'; }
 
+/// Whether the decimal number `token` (which from_chars found out of range) is too small rather
+/// than too large: its leading digit's power of ten is negative.
+inline bool is_underflow(std::string_view token) {
+    std::size_t i = token.empty() || (token[0] != '-' && token[0] != '+') ? 0 : 1;
+    long whole_digits = 0;     // significant digits before the decimal point
+    long fraction_zeros = 0;   // zeros after it before the first non-zero digit, when there are none
+    bool non_zero = false;
+    for (; i < token.size() && is_digit(token[i]); ++i)
+        if (non_zero || token[i] != '0') non_zero = true, ++whole_digits;
+    if (i < token.size() && token[i] == '.') {
+        for (++i; i < token.size() && is_digit(token[i]); ++i) {
+            if (!non_zero && token[i] == '0') ++fraction_zeros;
+            else non_zero = true;
+        }
+    }
+    if (!non_zero) return false;   // zero is never out of range
+    long power = whole_digits > 0 ? whole_digits - 1 : -(fraction_zeros + 1);   // of the leading digit
+    if (i + 1 < token.size() && (token[i] == 'e' || token[i] == 'E')) {
+        const char* first = token.data() + i + 1 + (token[i + 1] == '+' ? 1 : 0);
+        long exponent = 0;
+        const auto [ptr, ec] = std::from_chars(first, token.data() + token.size(), exponent);
+        if (ec == std::errc::result_out_of_range) return *first == '-';
+        power += std::clamp(exponent, -1000000L, 1000000L);
+    }
+    return power < 0;
+}
+
 /// Parses a number at the start of [first, last) like std::from_chars (general format), which it
 /// calls for anything but plain decimals: those with at most 19 digits, a mantissa below 2^53 and a
 /// power of ten up to 22 are one exact multiplication or division away from the correctly rounded
@@ -84,14 +111,24 @@ inline std::from_chars_result parse_double(const char* first, const char* last, 
                                                1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
     const bool fast =
         digits > 0 && digits < 20 && mantissa <= (std::uint64_t{1} << 53) && exponent >= -22 && exponent <= 22;
-    if (!fast) return std::from_chars(first, last, value);
+    if (!fast) {
+        std::from_chars_result result = std::from_chars(first, last, value);
+        // Too small for a double (1e-400): zero with its sign, as strtod gives it, not an error.
+        if (result.ec == std::errc::result_out_of_range &&
+            is_underflow(std::string_view(first, static_cast<std::size_t>(result.ptr - first)))) {
+            value = negative ? -0.0 : 0.0;
+            result.ec = std::errc();
+        }
+        return result;
+    }
     const double magnitude = exponent < 0 ? static_cast<double>(mantissa) / powers_of_ten[-exponent]
                                           : static_cast<double>(mantissa) * powers_of_ten[exponent];
     value = negative ? -magnitude : magnitude;
     return {p, std::errc()};
 }
 
-/// The whole of `token` as a double (which may be infinite or NaN); nullopt unless all of it is a number.
+/// The whole of `token` as a double (which may be infinite or NaN); nullopt unless all of it is a
+/// number. A number too small for a double (1e-400) is zero, with its sign.
 inline std::optional<double> to_double(std::string_view token) {
     double value = 0.0;
     const char* end = token.data() + token.size();
@@ -138,23 +175,31 @@ inline std::size_t printable_length(std::string_view text) {
     return 0;
 }
 
-/// `text` as an error message shows what it found: quoted, or "nothing" when empty. Control bytes
-/// and bytes that are not UTF-8 are written as \xNN, so that a message stays one clean line of
-/// text (for a terminal, a log, a JSON string) whatever the input holds.
-inline std::string in_quotes(std::string_view text) {
-    if (text.empty()) return "nothing";
-    std::string quoted = "'";
-    for (std::size_t i = 0; i < text.size();) {
+/// Characters of the offending text an error message shows at most; a longer one ends in "…".
+constexpr std::size_t max_quoted = 80;
+
+/// `text` as an error message shows it: control bytes and bytes that are not UTF-8 written as
+/// \xNN, so that a message stays one clean line of text (for a terminal, a log, a JSON string)
+/// whatever the input holds, and only its first `limit` characters, so that a 60 MB line makes a
+/// short message.
+inline std::string shown(std::string_view text, std::size_t limit = max_quoted) {
+    std::string out;
+    std::size_t count = 0;
+    for (std::size_t i = 0; i < text.size(); ++count) {
+        if (count == limit) return out + "\u2026";
         if (const std::size_t length = printable_length(text.substr(i))) {
-            quoted.append(text.substr(i, length));
+            out.append(text.substr(i, length));
             i += length;
             continue;
         }
         static constexpr char hex[] = "0123456789ABCDEF";
         const auto byte = static_cast<unsigned char>(text[i++]);
-        quoted += {'\\', 'x', hex[byte >> 4], hex[byte & 0xF]};
+        out += {'\\', 'x', hex[byte >> 4], hex[byte & 0xF]};
     }
-    return quoted + "'";
+    return out;
 }
+
+/// `text` as an error message shows what it found: shown() in quotes, or "nothing" when empty.
+inline std::string in_quotes(std::string_view text) { return text.empty() ? "nothing" : "'" + shown(text) + "'"; }
 
 }  // namespace mocapseg::text

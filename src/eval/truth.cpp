@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <istream>
+#include <new>
 #include <optional>
 #include <string_view>
 
@@ -170,7 +171,7 @@ struct MocapLine {
 TrialTruth mocap_block(const std::string& trial, long header_line, const std::vector<MocapLine>& block,
                        const std::string& file) {
     if (block.empty())
-        throw Error(file, header_line, "expected lines 'label earliest most_likely latest' after block " + trial +
+        throw Error(file, header_line, "expected lines 'label earliest most_likely latest' after block " + text::shown(trial) +
                                            ", found none");
     const MocapLine& end = block.back();
     if (end.cut.earliest != end.cut.most_likely || end.cut.most_likely != end.cut.latest)
@@ -204,7 +205,7 @@ TruthSet read_mocap_blocks(const std::vector<Line>& lines, const std::string& fi
     const auto close_block = [&]() {
         if (trial.empty()) return;
         if (!truth.emplace(trial, mocap_block(trial, header_line, block, file)).second)
-            throw Error(file, header_line, "expected each trial once, found a second block " + trial);
+            throw Error(file, header_line, "expected each trial once, found a second block " + text::shown(trial));
         block.clear();
     };
     for (const Line& line : lines) {
@@ -238,7 +239,7 @@ bool starts_with(std::string_view text, std::string_view prefix) { return text.s
 
 template <typename T>
 void require_same(const T& a, const T& b, const std::string& what, const std::string& trial) {
-    if (!(a == b)) throw Error("truth files disagree on the " + what + " of trial " + trial);
+    if (!(a == b)) throw Error("truth files disagree on the " + what + " of trial " + text::shown(trial));
 }
 
 }  // namespace
@@ -260,7 +261,11 @@ TruthSet read_truth(std::istream& in, const std::string& name) {
 TruthSet read_truth(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw Error(path, "cannot open the ground-truth file");
-    return read_truth(in, path);
+    try {
+        return read_truth(in, path);
+    } catch (const std::bad_alloc&) {   // a huge file: say which, rather than abort or print "std::bad_alloc"
+        throw Error(path, "out of memory reading the ground-truth file");
+    }
 }
 
 TruthSet merge_truth(TruthSet a, const TruthSet& b) {

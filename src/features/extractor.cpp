@@ -1,6 +1,7 @@
 #include "mocapseg/features/extractor.hpp"
 
 #include "mocapseg/error.hpp"
+#include "detail/text_scan.hpp"
 #include "detail/math.hpp"
 
 #include <algorithm>
@@ -93,13 +94,13 @@ FeatureExtractor::FeatureExtractor(std::vector<JointChannels> joints, bool degre
     : joints_(std::move(joints)), degrees_(degrees) {
     for (const JointChannels& joint : joints_) {
         if (joint.value_index.size() != joint.axes.size())
-            throw Error("feature joint '" + joint.name + "': expected as many axes as value indices, found " +
+            throw Error("feature joint " + text::in_quotes(joint.name) + ": expected as many axes as value indices, found " +
                         std::to_string(joint.axes.size()) + " axes and " +
                         std::to_string(joint.value_index.size()) + " indices");
         for (std::size_t i = 0; i < joint.axes.size(); ++i) {
-            require_valid_axis(joint.axes[i], "feature joint '" + joint.name + "'");
+            require_valid_axis(joint.axes[i], "feature joint " + text::in_quotes(joint.name));
             if (joint.value_index[i] < 0)
-                throw Error("feature joint '" + joint.name + "': expected a value index >= 0, found " +
+                throw Error("feature joint " + text::in_quotes(joint.name) + ": expected a value index >= 0, found " +
                             std::to_string(joint.value_index[i]));
         }
     }
@@ -114,7 +115,7 @@ FeatureExtractor FeatureExtractor::for_amc(const Skeleton& skeleton, const std::
     for (const std::string& name : joints) {
         const int bone_index = skeleton.find(name);
         if (bone_index < 0)
-            throw Error(source, "feature joint '" + name + "' is not a bone of skeleton '" + skeleton.name + "'");
+            throw Error(source, "feature joint " + text::in_quotes(name) + " is not a bone of skeleton '" + text::shown(skeleton.name) + "'");
         const Bone& bone = skeleton.bones[static_cast<std::size_t>(bone_index)];
         JointChannels joint{name, {}, {}};
         for (std::size_t d = 0; d < bone.dofs.size(); ++d) {
@@ -126,7 +127,7 @@ FeatureExtractor FeatureExtractor::for_amc(const Skeleton& skeleton, const std::
         const bool present =
             std::find(bones_present.begin(), bones_present.end(), bone_index) != bones_present.end();
         if (!joint.axes.empty() && !present)
-            throw Error(source, "feature joint '" + name + "' has rotational dofs but no values in the motion");
+            throw Error(source, "feature joint " + text::in_quotes(name) + " has rotational dofs but no values in the motion");
         channels.push_back(std::move(joint));
     }
     return FeatureExtractor(std::move(channels), degrees);
@@ -139,10 +140,10 @@ FeatureExtractor FeatureExtractor::for_bvh(const BvhHierarchy& hierarchy, const 
     for (const std::string& name : joints) {
         const auto mapped = map.find(name);
         if (mapped == map.end())
-            throw Error(source, "feature joint '" + name + "' has no entry in the BVH joint map");
+            throw Error(source, "feature joint " + text::in_quotes(name) + " has no entry in the BVH joint map");
         const int joint_index = hierarchy.find(mapped->second);
         if (joint_index < 0)
-            throw Error(source, "BVH joint '" + mapped->second + "' (for feature joint '" + name +
+            throw Error(source, "BVH joint " + text::in_quotes(mapped->second) + " (for feature joint " + text::in_quotes(name) +
                                     "') is not in the hierarchy");
         const BvhJoint& bvh_joint = hierarchy.joints[static_cast<std::size_t>(joint_index)];
         JointChannels joint{name, {}, {}};
@@ -154,7 +155,7 @@ FeatureExtractor FeatureExtractor::for_bvh(const BvhHierarchy& hierarchy, const 
             joint.axes.push_back(axis);
         }
         if (joint.axes.empty())
-            throw Error(source, "BVH joint '" + mapped->second + "' (for feature joint '" + name +
+            throw Error(source, "BVH joint " + text::in_quotes(mapped->second) + " (for feature joint " + text::in_quotes(name) +
                                     "') has no rotation channels");
         channels.push_back(std::move(joint));
     }

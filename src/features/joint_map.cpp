@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <array>
+#include <new>
 #include <string_view>
 #include <utility>
 #include <vector>
@@ -69,30 +70,12 @@ std::vector<std::string> missing_joints(const BvhHierarchy& hierarchy, const Joi
 }
 
 std::string joined(const std::vector<std::string>& names) {
-    std::string text;
-    for (const std::string& name : names) text += (text.empty() ? "" : ", ") + name;
-    return text;
+    std::string list;
+    for (const std::string& name : names) list += (list.empty() ? "" : ", ") + text::shown(name);
+    return list;
 }
 
-}  // namespace
-
-BvhJointMap builtin_bvh_joint_map(const BvhHierarchy& hierarchy, const std::string& source) {
-    const BuiltinRig* closest = nullptr;
-    std::vector<std::string> closest_missing;
-    for (const BuiltinRig& rig : builtin_rigs()) {
-        std::vector<std::string> missing = missing_joints(hierarchy, rig.joints);
-        if (missing.empty()) return BvhJointMap(rig.joints.begin(), rig.joints.end());
-        if (!closest || missing.size() < closest_missing.size()) {
-            closest = &rig;
-            closest_missing = std::move(missing);
-        }
-    }
-    throw Error(source, "no built-in BVH joint map fits this hierarchy: the closest, " + closest->name +
-                            ", needs joints not found: " + joined(closest_missing) +
-                            "; pass a joint map file (--joint-map FILE) with lines 'feature_joint bvh_joint'");
-}
-
-BvhJointMap read_bvh_joint_map(const std::string& path) {
+BvhJointMap read_joint_map_lines(const std::string& path) {
     io::LineReader lines(path, "joint map file");
     BvhJointMap map;
     std::string_view line;
@@ -115,6 +98,32 @@ BvhJointMap read_bvh_joint_map(const std::string& path) {
     }
     if (map.empty()) throw Error(path, "no 'feature_joint bvh_joint' lines in the joint map");
     return map;
+}
+
+}  // namespace
+
+BvhJointMap builtin_bvh_joint_map(const BvhHierarchy& hierarchy, const std::string& source) {
+    const BuiltinRig* closest = nullptr;
+    std::vector<std::string> closest_missing;
+    for (const BuiltinRig& rig : builtin_rigs()) {
+        std::vector<std::string> missing = missing_joints(hierarchy, rig.joints);
+        if (missing.empty()) return BvhJointMap(rig.joints.begin(), rig.joints.end());
+        if (!closest || missing.size() < closest_missing.size()) {
+            closest = &rig;
+            closest_missing = std::move(missing);
+        }
+    }
+    throw Error(source, "no built-in BVH joint map fits this hierarchy: the closest, " + closest->name +
+                            ", needs joints not found: " + joined(closest_missing) +
+                            "; pass a joint map file (--joint-map FILE) with lines 'feature_joint bvh_joint'");
+}
+
+BvhJointMap read_bvh_joint_map(const std::string& path) {
+    try {
+        return read_joint_map_lines(path);
+    } catch (const std::bad_alloc&) {   // say which file, rather than abort or print "std::bad_alloc"
+        throw Error(path, "out of memory reading the joint map file");
+    }
 }
 
 }  // namespace mocapseg

@@ -84,7 +84,13 @@ void LineReader::refill() {
         capacity_ = std::min(2 * capacity_, max_line_);
         buffer_.resize(capacity_ + 1 + padding);
     }
-    const std::size_t read = read_some(buffer_.data() + end_, std::min(chunk_size, capacity_ - end_));
+    std::size_t read = read_some(buffer_.data() + end_, std::min(chunk_size, capacity_ - end_));
+    // A UTF-8 byte order mark (as Windows editors write) is not part of the first line.
+    if (!started_ && read >= 3 && std::memcmp(buffer_.data(), "\xEF\xBB\xBF", 3) == 0) {
+        std::memmove(buffer_.data(), buffer_.data() + 3, read - 3);
+        read -= 3;
+    }
+    started_ = true;
     if (const void* nul = std::memchr(buffer_.data() + end_, '\0', read)) {
         const auto before = std::count(static_cast<const char*>(buffer_.data()), static_cast<const char*>(nul), '\n');
         throw Error(name_, line_ + 1 + static_cast<long>(before), "expected text, found a NUL byte (binary data?)");

@@ -2,7 +2,8 @@
 // Private to src/: the one line reader of every text format mocapseg reads (ASF, AMC, BVH, joint
 // maps, truth files, and the lines split copies). Memory stays bounded whatever the input holds: a
 // line longer than `max_line` bytes is an error, not an allocation, and a NUL byte (binary or
-// corrupt data) is reported on its line instead of surfacing as a confusing parse error later.
+// corrupt data) is reported on its line instead of surfacing as a confusing parse error later. A
+// leading UTF-8 byte order mark is skipped.
 //
 //   io::LineReader lines(path, "AMC file");
 //   std::string_view line;
@@ -66,6 +67,7 @@ private:
     std::size_t begin_ = 0;     // start of the unread part of buffer_
     std::size_t complete_ = 0;  // end of the last whole line in buffer_
     std::size_t end_ = 0;       // end of the valid data in buffer_
+    bool started_ = false;      // the first chunk is read (and a byte order mark skipped)
     bool at_end_ = false;
     bool added_newline_ = false;  // the input's last line had no line ending; buffer_[end_ - 1] is ours
     long line_ = 0;

@@ -1,6 +1,7 @@
 #include "mocapseg/outputs/formats.hpp"
 
 #include "mocapseg/detail/format.hpp"
+#include "detail/text_scan.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -48,7 +49,9 @@ std::string to_csv(const Segmentation& r) {
 
 std::string to_text(const Segmentation& r, const std::string& input) {
     std::ostringstream out;
-    out << input << ": " << r.frames << " frames at " << shortest(r.fps) << " fps, " << r.clips << " clips, " << r.segments.size()
+    // A file name may hold any byte but '/' and NUL: control characters are shown as \xNN, so that
+    // a name cannot break the line or drive the terminal.
+    out << text::shown(input, input.size()) << ": " << r.frames << " frames at " << shortest(r.fps) << " fps, " << r.clips << " clips, " << r.segments.size()
         << " segments\n";
     for (std::size_t i = 0; i < r.segments.size(); ++i) {
         const Segment& s = r.segments[i];
