@@ -168,6 +168,27 @@ std::vector<std::string> long_batch(int copies) {
     return args;
 }
 
+// `count` symlinks to the sample in `dir` with distinct trial names, so that their pieces do not collide.
+std::vector<std::string> linked_samples(const fs::path& dir, int count) {
+    std::vector<std::string> inputs;
+    for (int i = 1; i <= count; ++i) {
+        const fs::path link = dir / ("take" + std::to_string(i) + ".amc");
+        fs::create_symlink(sample_amc(), link);
+        inputs.push_back(link.string());
+    }
+    return inputs;
+}
+
+// Sends `signal` once a temporary piece exists in `pieces`, i.e. while the CLI writes its outputs;
+// false if the CLI ended before one was seen.
+bool signal_while_writing(const Child& child, const fs::path& pieces, int signal) {
+    while (!ended(child)) {
+        if (fs::is_directory(pieces) && !hidden_files(pieces).empty()) return ::kill(child.pid, signal) == 0;
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+    return false;
+}
+
 }  // namespace
 
 TEST_CASE("an input that cannot be read is one clean error") {
@@ -284,12 +305,7 @@ TEST_CASE("a run stopped by a signal leaves the target as it was and no temporar
 
 TEST_CASE("a --split run stopped while writing pieces: SIGTERM removes the temporary pieces") {
     const fs::path dir = scratch("split-stopped");
-    std::vector<std::string> inputs;  // distinct trial names, so that their pieces do not collide
-    for (int i = 1; i <= 12; ++i) {
-        const fs::path link = dir / ("take" + std::to_string(i) + ".amc");
-        fs::create_symlink(sample_amc(), link);
-        inputs.push_back(link.string());
-    }
+    const std::vector<std::string> inputs = linked_samples(dir, 12);
     const mocapseg::Skeleton skeleton = mocapseg::read_asf(sample_asf());
     for (const int signal : {SIGTERM, SIGKILL}) {
         INFO("signal " << signal);
@@ -298,13 +314,7 @@ TEST_CASE("a --split run stopped while writing pieces: SIGTERM removes the tempo
                                       (dir / "result.json").string()};
         args.insert(args.end(), inputs.begin(), inputs.end());
         const Child child = start_cli(args);
-        // Wait until a temporary piece exists, i.e. the CLI is in the middle of writing pieces.
-        bool writing = false;
-        while (!writing && !ended(child)) {
-            writing = fs::is_directory(pieces) && !hidden_files(pieces).empty();
-            if (!writing) std::this_thread::sleep_for(std::chrono::microseconds(200));
-        }
-        if (writing) ::kill(child.pid, signal);
+        const bool writing = signal_while_writing(child, pieces, signal);
         const Run r = wait_for(child);
         if (!writing) {
             WARN("the CLI finished before a temporary piece was seen; nothing was interrupted");
@@ -530,12 +540,7 @@ TEST_CASE("issue 13.3: -o over an existing file keeps its permissions; a new fil
 TEST_CASE("issue 13.4: every terminating signal removes the temporary files; a file size limit fails cleanly") {
     const fs::path dir = scratch("more-signals");
     const fs::path target = dir / "result.json";
-    std::vector<std::string> inputs;  // distinct trial names, so that their pieces do not collide
-    for (int i = 1; i <= 12; ++i) {
-        const fs::path link = dir / ("take" + std::to_string(i) + ".amc");
-        fs::create_symlink(sample_amc(), link);
-        inputs.push_back(link.string());
-    }
+    const std::vector<std::string> inputs = linked_samples(dir, 12);
     int interrupted = 0;
     for (const int signal : {SIGQUIT, SIGPIPE, SIGUSR1, SIGUSR2, SIGALRM, SIGXFSZ, SIGXCPU, SIGVTALRM}) {
         INFO("signal " << signal);
@@ -548,13 +553,7 @@ TEST_CASE("issue 13.4: every terminating signal removes the temporary files; a f
             const rlimit no_core{0, 0};
             ::setrlimit(RLIMIT_CORE, &no_core);
         });
-        // Signal while temporary pieces exist, i.e. in the middle of writing the outputs.
-        bool writing = false;
-        while (!writing && !ended(child)) {
-            writing = fs::is_directory(pieces) && !hidden_files(pieces).empty();
-            if (!writing) std::this_thread::sleep_for(std::chrono::microseconds(200));
-        }
-        if (writing) ::kill(child.pid, signal);
+        const bool writing = signal_while_writing(child, pieces, signal);
         const Run r = wait_for(child);
         if (!writing) continue;
         ++interrupted;

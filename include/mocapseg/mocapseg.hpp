@@ -29,6 +29,7 @@
 
 #include "mocapseg/outputs/atomic_file.hpp"
 #include "mocapseg/outputs/formats.hpp"
+#include "mocapseg/outputs/output_plan.hpp"
 #include "mocapseg/outputs/report.hpp"
 #include "mocapseg/outputs/split.hpp"
 
