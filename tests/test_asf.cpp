@@ -314,7 +314,7 @@ TEST_CASE("issue 13.9: ASF parsing is linear in the bones: a 100,000-bone chain 
     for (const int bones : {30000, 100000}) {
         INFO(bones << " bones");
         Skeleton skeleton;
-        CHECK(seconds_to_parse(chain_asf(bones), skeleton) < 1.0);
+        CHECK(seconds_to_parse(chain_asf(bones), skeleton) < 1.0 * test_support::sanitizer_slowdown);
         REQUIRE(skeleton.bones.size() == static_cast<std::size_t>(bones) + 1);
         CHECK(skeleton.bones.back().name == "b" + std::to_string(bones));
         CHECK(skeleton.bones.back().parent == bones - 1);

@@ -431,6 +431,15 @@ std::vector<std::string> all_files(const fs::path& folder) {
     return names;
 }
 
+// Runs the CLI, killing it after `seconds` (a run that would block reading a pipe).
+Run cli_within(const std::vector<std::string>& args, double seconds) {
+    const Child child = start_cli(args);
+    const auto deadline = Clock::now() + std::chrono::duration<double>(seconds);
+    while (!ended(child) && Clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    if (!ended(child)) ::kill(child.pid, SIGKILL);
+    return wait_for(child);
+}
+
 // A copy of the sample recording and its skeleton in `dir`.
 fs::path copy_sample(const fs::path& dir) {
     fs::copy_file(sample_asf(), dir / "sample.asf");
@@ -472,9 +481,16 @@ TEST_CASE("issue 13.1: an output that resolves to an input or to another output 
         CHECK(r.status == 1);
         CHECK(lines(r.err) == 1);
         CHECK(r.err.find(c.message) != std::string::npos);
-        CHECK(r.seconds < 0.5);   // before reading: the sample takes longer to segment
         CHECK(r.out.empty());
     }
+    // Refused before reading: a pipe nobody writes to would block the first read.
+    const fs::path fifo = dir / "pipe.amc";
+    REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+    const Run piped = cli_within({"--asf", (dir / "sample.asf").string(), "-o", fifo.string(), fifo.string()}, 5.0);
+    CHECK(piped.signal == 0);
+    CHECK(piped.status == 1);
+    CHECK(piped.err.find(fifo.string() + ": is also an input") != std::string::npos);
+    fs::remove(fifo);
     CHECK(slurp(input) == original);
     CHECK(fs::is_symlink(dir / "link.json"));
     CHECK_FALSE(fs::exists(not_yet));
@@ -495,9 +511,18 @@ TEST_CASE("issue 13.2: a failing run leaves no output behind, whatever fails") {
         CHECK(lines(r.err) == 1);
         CHECK(r.err.find("/nonexistent/") != std::string::npos);
         CHECK(r.err.find("cannot write output: folder /nonexistent: No such file or directory") != std::string::npos);
-        CHECK(r.seconds < 0.5);
+        CHECK(r.seconds < 0.5 * test_support::sanitizer_slowdown);
         CHECK(all_files(dir) == std::vector<std::string>{"sample.amc", "sample.asf"});
     }
+    // Before the work: with a pipe as input, nothing is opened (the first read would block).
+    const fs::path fifo = dir / "pipe.amc";
+    REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+    const Run piped = cli_within({"--asf", (dir / "sample.asf").string(), "--report", (dir / "r.svg").string(), "-o",
+                                  "/nonexistent/o.json", fifo.string()},
+                                 5.0);
+    CHECK(piped.signal == 0);
+    CHECK(piped.err.find("/nonexistent/o.json: cannot write output: folder /nonexistent") != std::string::npos);
+    fs::remove(fifo);
     // --force with a folder where the last piece goes: refused before any piece is committed.
     const Run first = cli({"--split", pieces.string(), input.string()});
     REQUIRE(first.status == 0);
@@ -514,7 +539,7 @@ TEST_CASE("issue 13.2: a failing run leaves no output behind, whatever fails") {
     const Run blocked = cli({"--split", (dir / "sample.asf" / "pieces").string(), "-o", (dir / "o.json").string(), input.string()});
     CHECK(blocked.status == 1);
     CHECK(blocked.err.find("cannot create output directory") != std::string::npos);
-    CHECK(blocked.seconds < 0.5);
+    CHECK(blocked.seconds < 0.5 * test_support::sanitizer_slowdown);
     CHECK_FALSE(fs::exists(dir / "o.json"));
 }
 
@@ -585,7 +610,7 @@ TEST_CASE("issue 13.5: --split refuses a pipe before reading it, and an input ch
     CHECK(r.status == 1);
     CHECK(lines(r.err) == 1);
     CHECK(r.err.find(fifo.string() + ": cannot split: expected a regular file") != std::string::npos);
-    CHECK(r.seconds < 1.0);   // never opened: opening a FIFO nobody writes would hang
+    CHECK(r.seconds < 1.0 * test_support::sanitizer_slowdown);   // never opened: opening a FIFO nobody writes would hang
     CHECK_FALSE(fs::exists(dir / "pieces"));
 }
 
@@ -650,8 +675,8 @@ TEST_CASE("issue 13.8: option values do not drive memory or time without bound")
         CHECK(r.status == c.status);
         if (c.status == 0) CHECK(nlohmann::json::parse(r.out).at("frames") == (c.input == sample ? 3600 : 46800));
         else CHECK(r.err.find(c.input + ": " + c.message) != std::string::npos);
-        CHECK(r.max_rss_kb < 100 * 1024);
-        CHECK(r.seconds < 10.0);
+        CHECK(r.max_rss_kb < 100 * 1024 * test_support::sanitizer_slowdown);
+        CHECK(r.seconds < 10.0 * test_support::sanitizer_slowdown);
     }
 }
 
@@ -669,8 +694,8 @@ TEST_CASE("issue 13.6: truth and joint-map readers: binary data is an error on i
             // /dev/urandom has a NUL within a few hundred bytes, almost surely on line 1 or 2.
             CHECK(r.err.find(device + ":") != std::string::npos);
             CHECK(r.err.find(": expected text, found a NUL byte (binary data?)") != std::string::npos);
-            CHECK(r.seconds < 2.0);
-            CHECK(r.max_rss_kb < 100 * 1024);
+            CHECK(r.seconds < 2.0 * test_support::sanitizer_slowdown);
+            CHECK(r.max_rss_kb < 100 * 1024 * test_support::sanitizer_slowdown);
             CHECK(r.out.empty());
         }
     }
@@ -712,8 +737,8 @@ TEST_CASE("issue 13.10: error messages quote at most ~80 characters of a huge li
         CHECK(r.status == 1);
         CHECK(lines(r.err) == 1);
         CHECK(r.err.size() < 400);   // was 240 MB after 21 s and 1.4 GB
-        CHECK(r.seconds < 10.0);
-        CHECK(r.max_rss_kb < 300 * 1024);
+        CHECK(r.seconds < 10.0 * test_support::sanitizer_slowdown);
+        CHECK(r.max_rss_kb < 300 * 1024 * test_support::sanitizer_slowdown);
     }
     const Run value = cli({long_value.string()});
     CHECK(value.err.find(long_value.string() + ":") != std::string::npos);

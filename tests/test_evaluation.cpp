@@ -609,17 +609,17 @@ TEST_CASE("issue 13.7: thousands of truth cuts evaluate in well under a second",
         TrialMetrics m;
         mocapseg::EvalOptions wide;
         wide.tolerance_s = 1000.0;   // 120,000 frames: every cut competes with every other, one group
-        CHECK(seconds_to_evaluate(prediction_with_cuts(predicted, frames), truth_with_cuts(cuts, frames), {}, m) < 1.0);
+        CHECK(seconds_to_evaluate(prediction_with_cuts(predicted, frames), truth_with_cuts(cuts, frames), {}, m) < 1.0 * test_support::sanitizer_slowdown);
         CHECK(m.strict.hits == n);
         CHECK(m.strict.mean_offset_frames == Approx(2.0));
         CHECK(m.accuracy == Approx(1.0));
-        CHECK(seconds_to_evaluate(prediction_with_cuts(predicted, frames), truth_with_cuts(cuts, frames), wide, m) < 2.0);
+        CHECK(seconds_to_evaluate(prediction_with_cuts(predicted, frames), truth_with_cuts(cuts, frames), wide, m) < 2.0 * test_support::sanitizer_slowdown);
         CHECK(m.tolerant.hits == n);   // a maximum matching even when greedy
         CHECK(m.tolerant.recall == Approx(1.0));
         // Twice as many predictions as truth cuts, every other one far off: half are hits.
         std::vector<long> doubled = predicted;
         for (long i = 1; i <= n; ++i) doubled.push_back(100 * i + 51);
-        CHECK(seconds_to_evaluate(prediction_with_cuts(doubled, frames), truth_with_cuts(cuts, frames), {}, m) < 1.0);
+        CHECK(seconds_to_evaluate(prediction_with_cuts(doubled, frames), truth_with_cuts(cuts, frames), {}, m) < 1.0 * test_support::sanitizer_slowdown);
         CHECK(m.strict.hits == n);
         CHECK(m.strict.precision == Approx(0.5));
         CHECK(m.false_alarm == Approx(static_cast<double>(n * 45) / static_cast<double>(frames)));

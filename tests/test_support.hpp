@@ -12,6 +12,14 @@
 
 namespace test_support {
 
+/// How much slower and larger code runs under the sanitizers (`make sanitize`): the time and memory
+/// bounds of the robustness tests are multiplied by it, so that they still catch what is unbounded.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr double sanitizer_slowdown = 4.0;
+#else
+constexpr double sanitizer_slowdown = 1.0;
+#endif
+
 inline std::string test_data(const std::string& name) { return std::string(MOCAPSEG_TEST_DATA) + "/" + name; }
 inline std::string sample_data(const std::string& name) { return std::string(MOCAPSEG_SAMPLE_DATA) + "/" + name; }
 inline std::string cmu_data(const std::string& name) { return std::string(MOCAPSEG_CMU_DATA) + "/" + name; }
