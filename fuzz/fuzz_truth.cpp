@@ -17,10 +17,11 @@ void check_truth(const mocapseg::TrialTruth& t) {
     using fuzz::check;
     for (const mocapseg::TruthCut& cut : t.cuts)
         check(cut.first() >= 1 && cut.first() <= cut.most_likely && cut.most_likely <= cut.last(), "a cut outside [first, last]");
-    long expected = 1;
+    long previous_end = 0;
     for (const mocapseg::TruthSegment& s : t.segments) {
-        check(s.start_frame == expected && s.end_frame >= s.start_frame, "segments not contiguous from frame 1");
-        expected = s.end_frame + 1;
+        check(previous_end < s.start_frame && s.start_frame - 1 == previous_end && s.end_frame >= s.start_frame,
+              "segments not contiguous from frame 1");
+        previous_end = s.end_frame;
     }
     check(t.segments.empty() || t.frames == t.segments.back().end_frame, "frame count is not the last segment's end");
 }

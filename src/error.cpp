@@ -1,11 +1,15 @@
 #include "mocapseg/error.hpp"
 
+#include "detail/text_scan.hpp"
+
 namespace mocapseg {
 namespace {
+// A file name may hold a line break or a terminal escape: shown as \xNN, the message stays one line.
 std::string located(const std::string& file, long line, const std::string& message) {
     if (file.empty()) return message;
-    if (line <= 0) return file + ": " + message;
-    return file + ":" + std::to_string(line) + ": " + message;
+    const std::string name = text::shown(file, file.size());
+    if (line <= 0) return name + ": " + message;
+    return name + ":" + std::to_string(line) + ": " + message;
 }
 }  // namespace
 

@@ -802,4 +802,9 @@ TEST_CASE("issue 13.13: batch CSV quotes the input column (RFC 4180); text outpu
     CHECK(text.out.find('\x1B') == std::string::npos);
     CHECK(text.out.find(dir.string() + "/red\\x1B[31m.amc: 3600 frames") != std::string::npos);
     CHECK(text.out.find(dir.string() + "/new\\x0Aline.amc: 3600 frames") != std::string::npos);
+    // An error naming such a file is still one line.
+    const Run missing = cli({"--asf", sample_asf(), (dir / "gone\nfor good.amc").string()});
+    CHECK(missing.status == 1);
+    CHECK(lines(missing.err) == 1);
+    CHECK(missing.err.find(dir.string() + "/gone\\x0Afor good.amc: cannot open AMC file") != std::string::npos);
 }

@@ -746,3 +746,10 @@ TEST_CASE("issue 13.10: a long offending line is quoted by its first 80 characte
     std::istringstream huge(std::string(3 << 20, 'x'));
     CHECK_THROWS_WITH(mocapseg::read_truth(huge, "huge.tsv"), "huge.tsv:1: expected lines shorter than 1 MiB, found a longer one");
 }
+
+TEST_CASE("issue 13.12: a label table segment ending at LONG_MAX ends the trial", "[evaluation][read]") {
+    std::istringstream in("trial\tsegment_index\tlabel\tstart_frame\tend_frame\n86_01\t1\twalk\t1\t9223372036854775807\n"
+                          "86_01\t2\trun\t1\t5\n");
+    CHECK_THROWS_WITH(mocapseg::read_truth(in, "max.tsv"),
+                      "max.tsv:3: expected no segment after one that ends at frame 9223372036854775807");
+}

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <istream>
+#include <limits>
 #include <new>
 #include <optional>
 #include <string_view>
@@ -144,6 +145,9 @@ TruthSet read_segment_table(const std::vector<Line>& lines, std::size_t header, 
         segment.label = fields[2];
         segment.start_frame = parse_frame(fields[3], "start_frame", file, line.number);
         segment.end_frame = parse_frame(fields[4], "end_frame", file, line.number);
+        // A segment may end at LONG_MAX; none can follow it (and frames + 1 would overflow).
+        if (trial.frames == std::numeric_limits<long>::max())
+            throw Error(file, line.number, "expected no segment after one that ends at frame " + std::to_string(trial.frames));
         if (segment.start_frame != trial.frames + 1)
             throw Error(file, line.number,
                         "expected start_frame " + std::to_string(trial.frames + 1) +

@@ -1,6 +1,7 @@
 #include "mocapseg/outputs/output_plan.hpp"
 
 #include "mocapseg/error.hpp"
+#include "detail/text_scan.hpp"
 
 #include <cerrno>
 #include <cstring>
@@ -17,6 +18,9 @@ namespace mocapseg {
 namespace {
 
 namespace fs = std::filesystem;
+
+// A path in a message: control and non-UTF-8 bytes as \xNN, as Error shows the file it names.
+std::string name(const std::string& path) { return text::shown(path, path.size()); }
 
 std::string parent_of(const std::string& path) {
     const fs::path folder = fs::path(path).parent_path();
@@ -35,10 +39,10 @@ std::string resolved(const std::string& path) {
 void require_writable_folder(const std::string& output, const std::string& folder) {
     struct stat info {};
     if (::stat(folder.c_str(), &info) != 0)
-        throw Error(output, "cannot write output: folder " + folder + ": " + std::strerror(errno));
-    if (!S_ISDIR(info.st_mode)) throw Error(output, "cannot write output: " + folder + " is not a folder");
+        throw Error(output, "cannot write output: folder " + name(folder) + ": " + std::strerror(errno));
+    if (!S_ISDIR(info.st_mode)) throw Error(output, "cannot write output: " + name(folder) + " is not a folder");
     if (::access(folder.c_str(), W_OK | X_OK) != 0)
-        throw Error(output, "cannot write output: folder " + folder + ": " + std::strerror(errno));
+        throw Error(output, "cannot write output: folder " + name(folder) + ": " + std::strerror(errno));
 }
 
 }  // namespace
@@ -77,10 +81,10 @@ void check_outputs(const std::vector<std::string>& inputs, const std::vector<std
         const FileKey key = key_of(output, &info);
         if (key.exists && S_ISDIR(info.st_mode)) throw Error(output, "is a directory, expected an output file name");
         if (const auto input = read.find(key); input != read.end())
-            throw Error(output, "is also an input (" + *input->second + "); refusing to overwrite it, choose another output name");
+            throw Error(output, "is also an input (" + name(*input->second) + "); refusing to overwrite it, choose another output name");
         if (key.exists && !S_ISREG(info.st_mode)) continue;   // a device or pipe: written through, never replaced
         if (const auto [earlier, inserted] = written.emplace(key, &output); !inserted)
-            throw Error(output, "would be written twice (also as " + *earlier->second + "); choose distinct output names");
+            throw Error(output, "would be written twice (also as " + name(*earlier->second) + "); choose distinct output names");
         const std::string folder = parent_of(output);
         if (usable_folders.insert(folder).second) require_writable_folder(output, folder);
     }
@@ -94,9 +98,9 @@ void check_output_directory(const std::string& directory) {
     while (!fs::exists(fs::status(folder, ec)) && folder.has_parent_path() && folder.parent_path() != folder)
         folder = folder.parent_path();
     if (!fs::is_directory(folder, ec))
-        throw Error(directory, "cannot create output directory: " + folder.string() + " is not a folder");
+        throw Error(directory, "cannot create output directory: " + name(folder.string()) + " is not a folder");
     if (::access(folder.c_str(), W_OK | X_OK) != 0)
-        throw Error(directory, "cannot create output directory: " + folder.string() + ": " + std::strerror(errno));
+        throw Error(directory, "cannot create output directory: " + name(folder.string()) + ": " + std::strerror(errno));
 }
 
 FileStamp stamp_of(const std::string& path) {
