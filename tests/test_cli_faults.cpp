@@ -667,11 +667,11 @@ TEST_CASE("issue 13.8: option values do not drive memory or time without bound")
         {{"--k", "20000", "--m", "2"}, recording.string(), 0, ""},   // 3 clips of up to 20,000 frames: PCA O(k d^2)
     };
     for (const Case& c : cases) {
-        std::vector<std::string> args{"--asf", asf};
+        std::vector<std::string> args{"--asf", asf, "--method", "paper"};   // sigma, K and k are its options
         args.insert(args.end(), c.options.begin(), c.options.end());
         args.push_back(c.input);
         const Run r = cli(args);
-        INFO(args[2] << " " << args[3] << " " << c.input << ": " << r.err << " in " << r.seconds << " s, " << r.max_rss_kb << " kB");
+        INFO(args[4] << " " << args[5] << " " << c.input << ": " << r.err << " in " << r.seconds << " s, " << r.max_rss_kb << " kB");
         CHECK(r.status == c.status);
         if (c.status == 0) CHECK(nlohmann::json::parse(r.out).at("frames") == (c.input == sample ? 3600 : 46800));
         else CHECK(r.err.find(c.input + ": " + c.message) != std::string::npos);
@@ -807,4 +807,46 @@ TEST_CASE("issue 13.13: batch CSV quotes the input column (RFC 4180); text outpu
     CHECK(missing.status == 1);
     CHECK(lines(missing.err) == 1);
     CHECK(missing.err.find(dir.string() + "/gone\\x0Afor good.amc: cannot open AMC file") != std::string::npos);
+}
+
+TEST_CASE("issue 13.11: a motionless recording is one segment (identical frames, all zeros, BVH)") {
+    const fs::path dir = scratch("motionless");
+    // The sample's first frame block, 10,000 times; the same with every value 0; a BVH frame 10,000 times.
+    std::istringstream sample(slurp(sample_amc()));
+    std::string header, line;
+    std::vector<std::string> frame;
+    while (std::getline(sample, line) && line != "1") header += line + "\n";
+    while (std::getline(sample, line) && line != "2") frame.push_back(line);
+    std::string still = header, zeros = header;
+    for (int f = 1; f <= 10000; ++f) {
+        still += std::to_string(f) + "\n";
+        zeros += std::to_string(f) + "\n";
+        for (const std::string& bone : frame) {
+            still += bone + "\n";
+            std::istringstream words(bone);
+            std::string name, value;
+            words >> name;
+            zeros += name;
+            while (words >> value) zeros += " 0";
+            zeros += "\n";
+        }
+    }
+    spit(dir / "still.amc", still);
+    spit(dir / "zeros.amc", zeros);
+    const std::string bvh = slurp(test_support::test_data("cgspeed.bvh"));
+    std::istringstream motion(bvh.substr(bvh.find("Frame Time:")));
+    std::getline(motion, line);   // the Frame Time line
+    std::getline(motion, line);   // the first frame
+    std::string still_bvh = bvh.substr(0, bvh.find("MOTION")) + "MOTION\nFrames: 10000\nFrame Time: 0.0083333\n";
+    for (int f = 0; f < 10000; ++f) still_bvh += line + "\n";
+    spit(dir / "still.bvh", still_bvh);
+    for (const std::string name : {"still.amc", "zeros.amc", "still.bvh"}) {
+        const Run r = cli({"--asf", sample_asf(), (dir / name).string()});
+        INFO(name << ": " << r.err);
+        REQUIRE(r.status == 0);
+        const auto result = nlohmann::json::parse(r.out);
+        CHECK(result.at("frames") == 10000);
+        CHECK(result.at("cuts").empty());
+        CHECK(result.at("segments").size() == 1);   // was 9 cuts
+    }
 }

@@ -1,5 +1,6 @@
 #pragma once
 // Shared helpers of the Catch2 tests: data locations and skipping when the CMU data is absent.
+#include <mocapseg/stages/clip_kernel.hpp>
 #include <mocapseg/stages/graph.hpp>
 
 #include <catch2/catch.hpp>
@@ -23,6 +24,7 @@ constexpr double sanitizer_slowdown = 1.0;
 inline std::string test_data(const std::string& name) { return std::string(MOCAPSEG_TEST_DATA) + "/" + name; }
 inline std::string sample_data(const std::string& name) { return std::string(MOCAPSEG_SAMPLE_DATA) + "/" + name; }
 inline std::string cmu_data(const std::string& name) { return std::string(MOCAPSEG_CMU_DATA) + "/" + name; }
+inline std::string exercise_data(const std::string& name) { return std::string(MOCAPSEG_EXERCISE_DATA) + "/" + name; }
 /// The bytes of the file at `path`.
 inline std::string read_text(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
@@ -69,9 +71,30 @@ mocapseg::SimilarityBand make_band(Eigen::Index clips, int width, Similarity sim
     return band;
 }
 
+/// A kernel band equal to `similarity` (pose weight 0), built through mocapseg::clip_kernel.
+template <class Similarity>
+mocapseg::KernelBand make_kernel(Eigen::Index clips, int width, Similarity similarity) {
+    mocapseg::ClipMeans means(1);
+    for (Eigen::Index i = 0; i < clips; ++i) means.push(Eigen::MatrixXd::Zero(2, 1));
+    mocapseg::KernelOptions options;
+    options.pose_weight = 0.0;
+    return mocapseg::clip_kernel(make_band(clips, width, similarity), means, 1, options);
+}
+
 inline bool cmu_available() { return std::filesystem::exists(cmu_data("86.asf")); }
+inline bool exercise_available() { return std::filesystem::exists(exercise_data("13.asf")); }
 
 }  // namespace test_support
+
+// Ends the current test case with a visible message unless both development data sets are there.
+#define MOCAPSEG_REQUIRE_DEVELOPMENT_DATA()                                                                  \
+    do {                                                                                                     \
+        if (!test_support::cmu_available() || !test_support::exercise_available()) {                         \
+            WARN("skipped: development data not found at " << test_support::cmu_data("") << " and "         \
+                                                           << test_support::exercise_data(""));               \
+            return;                                                                                          \
+        }                                                                                                    \
+    } while (false)
 
 // Ends the current test case with a visible message when ../shared/data/cmu86 is not there.
 #define MOCAPSEG_REQUIRE_CMU_DATA()                                                              \

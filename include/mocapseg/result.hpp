@@ -9,6 +9,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <variant>
 #include <vector>
@@ -18,6 +19,10 @@ namespace mocapseg {
 struct Cut {
     long frame = 0;        // 1-based first frame of the new segment
     double time_s = 0.0;   // (frame - 1) / fps
+    // How different the two sides are: the kernel's MMD^2 between up to 2 s either side, 0 (alike)
+    // to 2 (nothing in common); cuts below the floor (0.3) are not made. NaN where the method gives
+    // no score (--method paper).
+    double score = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct Segment {
@@ -25,7 +30,21 @@ struct Segment {
     long end_frame = 0;    // 1-based, inclusive
     double start_s = 0.0;  // (start_frame - 1) / fps
     double end_s = 0.0;    // end_frame / fps
-    int label = 0;         // cluster label from k-means (0..m-1); equal labels: the same kind of motion
+    int label = 0;         // paper method: k-means cluster (0..m-1), equal labels the same kind of motion;
+                           // kernel method: the segment's number (0, 1, ...), segments are not grouped
+    int behaviour = -1;    // behaviour id (0-based, by first appearance): equal ids are alike motion, also
+                           // across the recordings of one batch; -1 if the segments were not grouped
+};
+
+/// What grouping segments into behaviours needs of one segment (stages/behaviours.hpp computes and
+/// compares them); its size depends only on the feature dimension d, never on the segment's length.
+struct SegmentSummary {
+    std::vector<float> pose;      // d: mean feature row
+    std::vector<float> motion;    // d: mean |x(t) - x(t-1)| per feature
+    // d(d+1)/2 + 1: the mean projector of the clips' leading PCA axes, its upper triangle row by row
+    // with off-diagonal entries times sqrt(2) (so a dot product is the Frobenius product), scaled to
+    // unit norm; the last entry is 1 (the rest 0) when every clip holds still.
+    std::vector<float> subspace;
 };
 
 /// One segmented recording: `segments` cover frames 1..frames contiguously, and each cut is the
@@ -36,19 +55,42 @@ struct Segmentation {
     long clips = 0;                  // the clips of k frames the recording was cut into
     std::vector<Cut> cuts;
     std::vector<Segment> segments;
+    std::vector<SegmentSummary> summaries;     // one per segment, to group several recordings alike
+    std::vector<std::string> behaviour_names;  // names of behaviour ids (index = id); missing or empty: "B<id>"
 };
+
+/// The name outputs give behaviour `id`: segmentation.behaviour_names[id] if given, else "B<id>".
+std::string behaviour_name(const Segmentation& segmentation, int id);
+
+/// What outputs call a segment: its behaviour's name, or "label N" if the segments were not grouped.
+std::string segment_name(const Segmentation& segmentation, const Segment& segment);
+
+/// One behaviour's share of a recording.
+struct BehaviourTotal {
+    int id = 0;
+    long segments = 0;
+    long frames = 0;
+    double seconds = 0.0;
+};
+
+/// Every behaviour of `segmentation` in id order (ids without segments left out).
+std::vector<BehaviourTotal> behaviour_totals(const Segmentation& segmentation);
 
 /// One setting that produced a segmentation, as outputs print it: "k" = 15, "sigma" = 50.0.
 struct Parameter {
     std::string key;
-    std::variant<long long, unsigned long long, double> value;
+    std::variant<long long, unsigned long long, double, std::string> value;
 };
 
 /// The timed stages of the pipeline, in the order they run.
-enum class Stage { read, features, clip_pca, graph, embedding, kmeans, filters };
-constexpr std::size_t stage_count = 7;
+/// (The kernel method times its kernel as "graph" and its search, placement and scores as
+/// "change_points"; the paper's method leaves "change_points" at 0, the kernel method "embedding",
+/// "kmeans" and "filters". Both group segments in "behaviours".)
+enum class Stage { read, features, clip_pca, graph, embedding, kmeans, filters, change_points, behaviours };
+constexpr std::size_t stage_count = 9;
 
-/// The stage's key in outputs: "read", "features", "clip_pca", "graph", "embedding", "kmeans", "filters".
+/// The stage's key in outputs: "read", "features", "clip_pca", "graph", "embedding", "kmeans", "filters",
+/// "change_points", "behaviours".
 const char* stage_key(Stage stage);
 
 /// Wall time of each stage, in milliseconds.

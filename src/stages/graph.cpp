@@ -205,16 +205,17 @@ int band_width(double sigma) {
     return std::max(1, static_cast<int>(std::ceil(3.0 * sigma)));
 }
 
-BandBuilder::BandBuilder(int width, bool compact) : compact_(compact), limit_(width) {
+BandBuilder::BandBuilder(int width, bool compact, bool fit_to_clips)
+    : compact_(compact), limit_(width), fit_to_clips_(fit_to_clips) {
     if (width < 1) throw Error("similarity band width must be >= 1, found " + std::to_string(width));
-    band_.width = std::min(width, kFirstWidth);
+    band_.width = fit_to_clips ? std::min(width, kFirstWidth) : width;
 }
 
 void BandBuilder::reserve(Eigen::Index clips) {
     // Clips further apart than the recording is long have no similarity to hold: the width is set
     // to what `clips` can use, so memory follows the recording, not sigma.
     const auto usable = static_cast<int>(std::min<Eigen::Index>(limit_, std::max<Eigen::Index>(clips - 1, 1)));
-    if (usable > band_.width) relayout(usable);
+    if (fit_to_clips_ && usable > band_.width) relayout(usable);
     const auto values = static_cast<std::size_t>(std::max<Eigen::Index>(clips, 0)) * static_cast<std::size_t>(band_.width);
     // Only a hint, and often a generous upper bound: if it cannot be had, the band grows as clips come.
     try {
@@ -273,10 +274,10 @@ void BandBuilder::push(ClipBasis basis) {
 // Leaves the builder empty (same width limit), ready for another sequence.
 SimilarityBand BandBuilder::finish() {
     const auto usable = static_cast<int>(std::min<Eigen::Index>(limit_, std::max<Eigen::Index>(band_.clips - 1, 1)));
-    if (usable != band_.width) relayout(usable);
+    if (fit_to_clips_ && usable != band_.width) relayout(usable);
     SimilarityBand band = std::move(band_);
     band_ = SimilarityBand{};
-    band_.width = std::min(limit_, kFirstWidth);
+    band_.width = fit_to_clips_ ? std::min(limit_, kFirstWidth) : limit_;
     window_.clear();
     return band;
 }

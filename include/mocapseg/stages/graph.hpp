@@ -47,7 +47,9 @@ struct SimilarityBand {
 class BandBuilder {
 public:
     /// `compact`: store the similarities rounded to float (SimilarityBand::compact_values).
-    explicit BandBuilder(int width, bool compact = false);
+    /// `fit_to_clips` false: the band is `width` wide however few the clips (for a reader of the band
+    /// that needs its full width).
+    explicit BandBuilder(int width, bool compact = false, bool fit_to_clips = true);
     /// Room for `clips` clips in the band (an upper bound).
     void reserve(Eigen::Index clips);
     void push(ClipBasis basis);
@@ -61,6 +63,7 @@ private:
     SimilarityBand band_;
     bool compact_ = false;
     int limit_ = 1;   // the width asked for
+    bool fit_to_clips_ = true;
     std::deque<ClipBasis> window_;
 };
 
