@@ -12,11 +12,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -24,6 +27,7 @@
 
 #include <fcntl.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -82,8 +86,9 @@ struct Child {
     Clock::time_point start;
 };
 
-/// Starts mocapseg-cli with `args`, its stdout and stderr going to files in the scratch folder.
-Child start_cli(const std::vector<std::string>& args) {
+/// Starts mocapseg-cli with `args`, its stdout and stderr going to files in the scratch folder;
+/// `in_child` runs in the child just before exec (e.g. to set a resource limit).
+Child start_cli(const std::vector<std::string>& args, const std::function<void()>& in_child = {}) {
     static int runs = 0;
     Child child;
     child.out = scratch_root() / ("stdout-" + std::to_string(++runs));
@@ -104,6 +109,7 @@ Child start_cli(const std::vector<std::string>& args) {
         sigset_t none;
         sigemptyset(&none);
         ::sigprocmask(SIG_SETMASK, &none, nullptr);
+        if (in_child) in_child();
         ::execv(argv[0], argv.data());
         ::_exit(127);
     }
@@ -124,7 +130,9 @@ Run wait_for(const Child& child) {
     return r;
 }
 
-Run cli(const std::vector<std::string>& args) { return wait_for(start_cli(args)); }
+Run cli(const std::vector<std::string>& args, const std::function<void()>& in_child = {}) {
+    return wait_for(start_cli(args, in_child));
+}
 
 // Whether the child has ended, without reaping it (wait_for still can).
 bool ended(const Child& child) {
@@ -158,6 +166,27 @@ std::vector<std::string> long_batch(int copies) {
     std::vector<std::string> args{"-j", "1", "--asf", sample_asf()};
     for (int i = 0; i < copies; ++i) args.push_back(sample_amc());
     return args;
+}
+
+// `count` symlinks to the sample in `dir` with distinct trial names, so that their pieces do not collide.
+std::vector<std::string> linked_samples(const fs::path& dir, int count) {
+    std::vector<std::string> inputs;
+    for (int i = 1; i <= count; ++i) {
+        const fs::path link = dir / ("take" + std::to_string(i) + ".amc");
+        fs::create_symlink(sample_amc(), link);
+        inputs.push_back(link.string());
+    }
+    return inputs;
+}
+
+// Sends `signal` once a temporary piece exists in `pieces`, i.e. while the CLI writes its outputs;
+// false if the CLI ended before one was seen.
+bool signal_while_writing(const Child& child, const fs::path& pieces, int signal) {
+    while (!ended(child)) {
+        if (fs::is_directory(pieces) && !hidden_files(pieces).empty()) return ::kill(child.pid, signal) == 0;
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+    return false;
 }
 
 }  // namespace
@@ -212,7 +241,8 @@ TEST_CASE("output (-o) into a missing, read-only or non-file target fails withou
     const Run r = cli({"-o", missing.string(), sample_amc()});
     CHECK(r.status == 1);
     CHECK(lines(r.err) == 1);
-    CHECK(r.err.find(missing.string() + ": cannot create output file: No such file or directory") != std::string::npos);
+    CHECK(r.err.find(missing.string() + ": cannot write output: folder " + missing.parent_path().string() +
+                     ": No such file or directory") != std::string::npos);
     CHECK_FALSE(fs::exists(missing.parent_path()));
 
     const Run folder = cli({"-o", dir.string(), sample_amc()});
@@ -235,7 +265,8 @@ TEST_CASE("output (-o) into a missing, read-only or non-file target fails withou
     } else {
         const Run denied = cli({"-o", (read_only / "result.json").string(), sample_amc()});
         CHECK(denied.status == 1);
-        CHECK(denied.err.find("result.json: cannot create output file: Permission denied") != std::string::npos);
+        CHECK(denied.err.find("result.json: cannot write output: folder " + read_only.string() + ": Permission denied") !=
+              std::string::npos);
         CHECK(fs::is_empty(read_only));
     }
     fs::permissions(read_only, fs::perms::owner_all);
@@ -274,12 +305,7 @@ TEST_CASE("a run stopped by a signal leaves the target as it was and no temporar
 
 TEST_CASE("a --split run stopped while writing pieces: SIGTERM removes the temporary pieces") {
     const fs::path dir = scratch("split-stopped");
-    std::vector<std::string> inputs;  // distinct trial names, so that their pieces do not collide
-    for (int i = 1; i <= 12; ++i) {
-        const fs::path link = dir / ("take" + std::to_string(i) + ".amc");
-        fs::create_symlink(sample_amc(), link);
-        inputs.push_back(link.string());
-    }
+    const std::vector<std::string> inputs = linked_samples(dir, 12);
     const mocapseg::Skeleton skeleton = mocapseg::read_asf(sample_asf());
     for (const int signal : {SIGTERM, SIGKILL}) {
         INFO("signal " << signal);
@@ -288,13 +314,7 @@ TEST_CASE("a --split run stopped while writing pieces: SIGTERM removes the tempo
                                       (dir / "result.json").string()};
         args.insert(args.end(), inputs.begin(), inputs.end());
         const Child child = start_cli(args);
-        // Wait until a temporary piece exists, i.e. the CLI is in the middle of writing pieces.
-        bool writing = false;
-        while (!writing && !ended(child)) {
-            writing = fs::is_directory(pieces) && !hidden_files(pieces).empty();
-            if (!writing) std::this_thread::sleep_for(std::chrono::microseconds(200));
-        }
-        if (writing) ::kill(child.pid, signal);
+        const bool writing = signal_while_writing(child, pieces, signal);
         const Run r = wait_for(child);
         if (!writing) {
             WARN("the CLI finished before a temporary piece was seen; nothing was interrupted");
@@ -400,5 +420,439 @@ TEST_CASE("a 2 GB sparse file of zeros is rejected at once, in bounded memory") 
         CHECK(r.seconds < 2.0);
         CHECK(r.max_rss_kb < 256 * 1024);
         fs::remove(zeros);
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Issue 13: nothing lost, nothing partial.
+
+namespace {
+
+// Every file in `folder`, hidden ones included.
+std::vector<std::string> all_files(const fs::path& folder) {
+    std::vector<std::string> names;
+    std::error_code ignored;
+    for (const auto& entry : fs::directory_iterator(folder, ignored)) names.push_back(entry.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+// Runs the CLI, killing it after `seconds` (a run that would block reading a pipe).
+Run cli_within(const std::vector<std::string>& args, double seconds) {
+    const Child child = start_cli(args);
+    const auto deadline = Clock::now() + std::chrono::duration<double>(seconds);
+    while (!ended(child) && Clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    if (!ended(child)) ::kill(child.pid, SIGKILL);
+    return wait_for(child);
+}
+
+// A copy of the sample recording and its skeleton in `dir`.
+fs::path copy_sample(const fs::path& dir) {
+    fs::copy_file(sample_asf(), dir / "sample.asf");
+    fs::copy_file(sample_amc(), dir / "sample.amc");
+    return dir / "sample.amc";
+}
+
+}  // namespace
+
+TEST_CASE("issue 13.1: an output that resolves to an input or to another output is refused before reading") {
+    const fs::path dir = scratch("overwrite-input");
+    const fs::path input = copy_sample(dir);
+    const std::string original = slurp(input);
+    fs::create_symlink(input, dir / "link.json");
+    fs::create_hard_link(input, dir / "hard.json");
+    const fs::path not_yet = dir / "new.json";
+    struct Case {
+        std::vector<std::string> args;
+        std::string message;
+    };
+    const std::vector<Case> cases{
+        {{"-o", input.string(), input.string()}, input.string() + ": is also an input (" + input.string() + ")"},
+        {{"--report", (dir / "sample.asf").string(), input.string()}, (dir / "sample.asf").string() + ": is also an input"},
+        {{"-o", (dir / "link.json").string(), input.string()}, (dir / "link.json").string() + ": is also an input"},
+        {{"-o", (dir / "hard.json").string(), input.string()}, (dir / "hard.json").string() + ": is also an input"},
+        {{"-o", (dir / "." / "sample.amc").string(), input.string()}, "is also an input"},
+        // Two outputs that are one file, the file not existing yet (realpath), or named two ways.
+        {{"--report", not_yet.string(), "-o", not_yet.string(), input.string()}, not_yet.string() + ": would be written twice"},
+        {{"--report", not_yet.string(), "-o", (dir / ".." / dir.filename() / "new.json").string(), input.string()},
+         "would be written twice"},
+        // eval -o onto its truth file.
+        {{"eval", "--truth", test_support::sample_data("sample_truth.tsv"), "-o",
+          test_support::sample_data("sample_truth.tsv"), input.string()},
+         "sample_truth.tsv: is also an input"},
+    };
+    for (const Case& c : cases) {
+        INFO(c.args[1]);
+        const Run r = cli(c.args);
+        CHECK(r.status == 1);
+        CHECK(lines(r.err) == 1);
+        CHECK(r.err.find(c.message) != std::string::npos);
+        CHECK(r.out.empty());
+    }
+    // Refused before reading: a pipe nobody writes to would block the first read.
+    const fs::path fifo = dir / "pipe.amc";
+    REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+    const Run piped = cli_within({"--asf", (dir / "sample.asf").string(), "-o", fifo.string(), fifo.string()}, 5.0);
+    CHECK(piped.signal == 0);
+    CHECK(piped.status == 1);
+    CHECK(piped.err.find(fifo.string() + ": is also an input") != std::string::npos);
+    fs::remove(fifo);
+    CHECK(slurp(input) == original);
+    CHECK(fs::is_symlink(dir / "link.json"));
+    CHECK_FALSE(fs::exists(not_yet));
+    CHECK(all_files(dir) == std::vector<std::string>{"hard.json", "link.json", "sample.amc", "sample.asf"});
+}
+
+TEST_CASE("issue 13.2: a failing run leaves no output behind, whatever fails") {
+    const fs::path dir = scratch("all-or-nothing");
+    const fs::path input = copy_sample(dir);
+    const fs::path pieces = dir / "pieces";
+    // A missing folder for one output: refused before the work, no piece, no other output.
+    for (const std::vector<std::string>& args :
+         {std::vector<std::string>{"--split", pieces.string(), "--report", "/nonexistent/r.svg", input.string()},
+          std::vector<std::string>{"--split", pieces.string(), "-o", "/nonexistent/o.json", input.string()},
+          std::vector<std::string>{"--report", (dir / "r.svg").string(), "-o", "/nonexistent/o.json", input.string()}}) {
+        const Run r = cli(args);
+        CHECK(r.status == 1);
+        CHECK(lines(r.err) == 1);
+        CHECK(r.err.find("/nonexistent/") != std::string::npos);
+        CHECK(r.err.find("cannot write output: folder /nonexistent: No such file or directory") != std::string::npos);
+        CHECK(r.seconds < 0.5 * test_support::sanitizer_slowdown);
+        CHECK(all_files(dir) == std::vector<std::string>{"sample.amc", "sample.asf"});
+    }
+    // Before the work: with a pipe as input, nothing is opened (the first read would block).
+    const fs::path fifo = dir / "pipe.amc";
+    REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+    const Run piped = cli_within({"--asf", (dir / "sample.asf").string(), "--report", (dir / "r.svg").string(), "-o",
+                                  "/nonexistent/o.json", fifo.string()},
+                                 5.0);
+    CHECK(piped.signal == 0);
+    CHECK(piped.err.find("/nonexistent/o.json: cannot write output: folder /nonexistent") != std::string::npos);
+    fs::remove(fifo);
+    // --force with a folder where the last piece goes: refused before any piece is committed.
+    const Run first = cli({"--split", pieces.string(), input.string()});
+    REQUIRE(first.status == 0);
+    const std::vector<std::string> names = all_files(pieces);
+    REQUIRE(names.size() >= 3);
+    for (const std::string& name : names) fs::remove(pieces / name);
+    fs::create_directory(pieces / names.back());
+    const Run forced = cli({"--split", pieces.string(), "--force", "-o", (dir / "o.json").string(), input.string()});
+    CHECK(forced.status == 1);
+    CHECK(forced.err.find((pieces / names.back()).string() + ": is a directory") != std::string::npos);
+    CHECK(all_files(pieces) == std::vector<std::string>{names.back()});
+    CHECK_FALSE(fs::exists(dir / "o.json"));
+    // A split folder that cannot be created is refused before the work too.
+    const Run blocked = cli({"--split", (dir / "sample.asf" / "pieces").string(), "-o", (dir / "o.json").string(), input.string()});
+    CHECK(blocked.status == 1);
+    CHECK(blocked.err.find("cannot create output directory") != std::string::npos);
+    CHECK(blocked.seconds < 0.5 * test_support::sanitizer_slowdown);
+    CHECK_FALSE(fs::exists(dir / "o.json"));
+}
+
+TEST_CASE("issue 13.3: -o over an existing file keeps its permissions; a new file gets the umask's") {
+    const fs::path dir = scratch("modes");
+    const fs::path target = dir / "private.json";
+    spit(target, "old\n");
+    fs::permissions(target, fs::perms::owner_read | fs::perms::owner_write);
+    const Run r = cli({"-o", target.string(), sample_amc()});
+    REQUIRE(r.status == 0);
+    CHECK(slurp(target).find("\"cuts\"") != std::string::npos);
+    CHECK(fs::status(target).permissions() == (fs::perms::owner_read | fs::perms::owner_write));
+    fs::permissions(target, fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read | fs::perms::others_read |
+                                fs::perms::owner_exec);
+    REQUIRE(cli({"-o", target.string(), sample_amc()}).status == 0);
+    CHECK(fs::status(target).permissions() == (fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read |
+                                               fs::perms::others_read | fs::perms::owner_exec));
+    const fs::path fresh = dir / "fresh.json";
+    REQUIRE(cli({"-o", fresh.string(), sample_amc()}, [] { ::umask(027); }).status == 0);
+    CHECK(fs::status(fresh).permissions() == (fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read));
+}
+
+TEST_CASE("issue 13.4: every terminating signal removes the temporary files; a file size limit fails cleanly") {
+    const fs::path dir = scratch("more-signals");
+    const fs::path target = dir / "result.json";
+    const std::vector<std::string> inputs = linked_samples(dir, 12);
+    int interrupted = 0;
+    for (const int signal : {SIGQUIT, SIGPIPE, SIGUSR1, SIGUSR2, SIGALRM, SIGXFSZ, SIGXCPU, SIGVTALRM}) {
+        INFO("signal " << signal);
+        spit(target, "previous result\n");
+        const fs::path pieces = dir / ("pieces-" + std::to_string(signal));
+        std::vector<std::string> args{"-j", "1", "--asf", sample_asf(), "--split", pieces.string(), "-o", target.string()};
+        args.insert(args.end(), inputs.begin(), inputs.end());
+        // No core file for the signals whose default action dumps one.
+        const Child child = start_cli(args, [] {
+            const rlimit no_core{0, 0};
+            ::setrlimit(RLIMIT_CORE, &no_core);
+        });
+        const bool writing = signal_while_writing(child, pieces, signal);
+        const Run r = wait_for(child);
+        if (!writing) continue;
+        ++interrupted;
+        CHECK(r.signal == signal);
+        CHECK(hidden_files(pieces).empty());
+        CHECK(all_files(pieces).empty());   // pieces are committed together with the result, after it is staged
+        CHECK(slurp(target) == "previous result\n");
+        CHECK(hidden_files(dir).empty());
+    }
+    CHECK(interrupted >= 6);   // the pieces of 12 inputs take a while: most signals arrive in time
+    // `ulimit -f 100` (51,200 bytes) with --split: pieces larger than that cannot be written.
+    const fs::path pieces = dir / "pieces";
+    const Run limited = cli({"--split", pieces.string(), "-o", target.string(), sample_amc()}, [] {
+        const rlimit small{100 * 512, 100 * 512};
+        ::setrlimit(RLIMIT_FSIZE, &small);
+    });
+    CHECK(limited.status == 1);
+    CHECK(lines(limited.err) == 1);
+    CHECK(limited.err.find("cannot write output file: File too large") != std::string::npos);
+    CHECK(all_files(pieces).empty());
+    CHECK(slurp(target) == "previous result\n");
+}
+
+TEST_CASE("issue 13.5: --split refuses a pipe before reading it, and an input changed since it was segmented") {
+    const fs::path dir = scratch("split-twice");
+    const fs::path fifo = dir / "take.amc";
+    REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+    const Run r = cli({"--asf", sample_asf(), "--split", (dir / "pieces").string(), fifo.string()});
+    CHECK(r.status == 1);
+    CHECK(lines(r.err) == 1);
+    CHECK(r.err.find(fifo.string() + ": cannot split: expected a regular file") != std::string::npos);
+    CHECK(r.seconds < 1.0 * test_support::sanitizer_slowdown);   // never opened: opening a FIFO nobody writes would hang
+    CHECK_FALSE(fs::exists(dir / "pieces"));
+}
+
+namespace {
+
+// The sample recording `copies` times over as one AMC file (frames renumbered): 3,600 frames a copy.
+fs::path long_recording(const fs::path& dir, int copies) {
+    std::istringstream in(slurp(sample_amc()));
+    std::string header, frames, line;
+    bool in_frames = false;
+    while (std::getline(in, line)) {
+        const bool number = !line.empty() && std::all_of(line.begin(), line.end(), [](char c) { return c >= '0' && c <= '9'; });
+        in_frames = in_frames || number;
+        if (!in_frames) header += line + "\n";
+        else if (!number) frames += line + "\n";
+        else frames += "#\n";   // a frame number, written below
+    }
+    const fs::path path = dir / "long.amc";
+    std::ofstream out(path, std::ios::binary);
+    out << header;
+    long number = 0;
+    for (int c = 0; c < copies; ++c)
+        for (std::size_t at = 0; at < frames.size();) {
+            const std::size_t end = frames.find('\n', at) + 1;
+            if (frames.compare(at, 2, "#\n") == 0) out << ++number << "\n";
+            else out.write(frames.data() + at, static_cast<std::streamsize>(end - at));
+            at = end;
+        }
+    return path;
+}
+
+}  // namespace
+
+TEST_CASE("issue 13.8: option values do not drive memory or time without bound") {
+    const fs::path dir = scratch("option-bounds");
+    const fs::path recording = long_recording(dir, 13);   // 46,800 frames, 3,120 clips
+    const std::string asf = sample_asf();
+    struct Case {
+        std::vector<std::string> options;
+        std::string input;
+        int status;
+        std::string message;
+    };
+    // Before: --sigma 1e6 took 3.6 GB on 4,579 frames (a band 3 sigma wide whatever the clips),
+    // --neighbours 100000 1.2 GB on 45,790, --k 4579 over 60 s before "too few frames".
+    const std::string sample = sample_amc();   // 3,600 frames, 240 clips
+    const std::vector<Case> cases{
+        {{"--sigma", "1e6"}, sample, 0, ""},
+        {{"--sigma", "1e6", "--neighbours", "100000"}, sample, 0, ""},
+        {{"--k", "3600"}, sample, 1, "too few frames to segment: 3600 frames make 1 clip(s) of 3600"},
+        {{"--k", "100000"}, sample, 1, "too few frames to segment: 3600 frames make 1 clip(s) of 100000"},
+        {{"--neighbours", "100000"}, recording.string(), 0, ""},
+        {{"--k", "46800"}, recording.string(), 1, "too few frames to segment: 46800 frames make 1 clip(s) of 46800"},
+        {{"--k", "20000", "--m", "2"}, recording.string(), 0, ""},   // 3 clips of up to 20,000 frames: PCA O(k d^2)
+    };
+    for (const Case& c : cases) {
+        std::vector<std::string> args{"--asf", asf, "--method", "paper"};   // sigma, K and k are its options
+        args.insert(args.end(), c.options.begin(), c.options.end());
+        args.push_back(c.input);
+        const Run r = cli(args);
+        INFO(args[4] << " " << args[5] << " " << c.input << ": " << r.err << " in " << r.seconds << " s, " << r.max_rss_kb << " kB");
+        CHECK(r.status == c.status);
+        if (c.status == 0) CHECK(nlohmann::json::parse(r.out).at("frames") == (c.input == sample ? 3600 : 46800));
+        else CHECK(r.err.find(c.input + ": " + c.message) != std::string::npos);
+        CHECK(r.max_rss_kb < 100 * 1024 * test_support::sanitizer_slowdown);
+        CHECK(r.seconds < 10.0 * test_support::sanitizer_slowdown);
+    }
+}
+
+TEST_CASE("issue 13.6: truth and joint-map readers: binary data is an error on its line, in bounded memory") {
+    const std::string bvh = test_support::test_data("cgspeed.bvh");
+    for (const std::string device : {"/dev/zero", "/dev/urandom"}) {
+        for (const std::vector<std::string>& args :
+             {std::vector<std::string>{"eval", "--truth", device, sample_amc()},
+              std::vector<std::string>{"--report", (scratch("truth-devices") / "r.svg").string(), "--truth", device, sample_amc()},
+              std::vector<std::string>{"--joint-map", device, bvh}}) {
+            const Run r = cli(args);
+            INFO(args[0] << " " << device << ": " << r.err << " in " << r.seconds << " s, " << r.max_rss_kb << " kB");
+            CHECK(r.status == 1);
+            CHECK(lines(r.err) == 1);
+            // /dev/urandom has a NUL within a few hundred bytes, almost surely on line 1 or 2.
+            CHECK(r.err.find(device + ":") != std::string::npos);
+            CHECK(r.err.find(": expected text, found a NUL byte (binary data?)") != std::string::npos);
+            CHECK(r.seconds < 2.0 * test_support::sanitizer_slowdown);
+            CHECK(r.max_rss_kb < 100 * 1024 * test_support::sanitizer_slowdown);
+            CHECK(r.out.empty());
+        }
+    }
+}
+
+#if !defined(__SANITIZE_ADDRESS__)   // AddressSanitizer reserves terabytes of address space: no RLIMIT_AS
+TEST_CASE("issue 13.6: running out of memory reading a truth file names the file") {
+    const fs::path dir = scratch("truth-memory");
+    const fs::path truth = dir / "many-lines.tsv";
+    {
+        std::ofstream out(truth, std::ios::binary);
+        const std::string block(1 << 20, '\n');
+        for (int mb = 0; mb < 24; ++mb) out << block;   // 25 million lines, each held as a string
+        out << "x\n";
+    }
+    const Run r = cli({"eval", "--truth", truth.string(), sample_amc()}, [] {
+        const rlimit space{512u << 20, 512u << 20};
+        ::setrlimit(RLIMIT_AS, &space);
+    });
+    INFO(r.err);
+    CHECK(r.status == 1);
+    CHECK(lines(r.err) == 1);
+    CHECK(r.err == "mocapseg-cli: " + truth.string() + ": out of memory reading the ground-truth file\n");
+}
+#endif
+
+TEST_CASE("issue 13.10: error messages quote at most ~80 characters of a huge line") {
+    const fs::path dir = scratch("long-lines");
+    const std::string header = test_support::read_text(test_support::test_data("cgspeed.bvh"));
+    const std::string hierarchy = header.substr(0, header.find("MOTION"));
+    const fs::path long_value = dir / "long-value.bvh";
+    spit(long_value, hierarchy + "MOTION\nFrames: 1\nFrame Time: 0.0083\n" + std::string(60 << 20, 'x') + "\n");
+    const fs::path long_truth = dir / "long-line.tsv";
+    spit(long_truth, std::string(50 << 20, 't') + "\n");
+    for (const std::vector<std::string>& args : {std::vector<std::string>{long_value.string()},
+                                                 std::vector<std::string>{"eval", "--truth", long_truth.string(), sample_amc()}}) {
+        const Run r = cli(args);
+        INFO(r.err.substr(0, 300) << " in " << r.seconds << " s, " << r.max_rss_kb << " kB");
+        CHECK(r.status == 1);
+        CHECK(lines(r.err) == 1);
+        CHECK(r.err.size() < 400);   // was 240 MB after 21 s and 1.4 GB
+        CHECK(r.seconds < 10.0 * test_support::sanitizer_slowdown);
+        CHECK(r.max_rss_kb < 300 * 1024 * test_support::sanitizer_slowdown);
+    }
+    const Run value = cli({long_value.string()});
+    CHECK(value.err.find(long_value.string() + ":") != std::string::npos);
+    CHECK(value.err.find("'" + std::string(80, 'x') + "\xE2\x80\xA6'") != std::string::npos);
+}
+
+namespace {
+
+// The rows of RFC 4180 CSV text, each a list of fields.
+std::vector<std::vector<std::string>> parse_csv(const std::string& text) {
+    std::vector<std::vector<std::string>> rows(1, std::vector<std::string>(1));
+    bool quoted = false;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+        const char c = text[i];
+        if (quoted) {
+            if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') rows.back().back() += '"', ++i;
+            else if (c == '"') quoted = false;
+            else rows.back().back() += c;
+        } else if (c == '"') {
+            quoted = true;
+        } else if (c == ',') {
+            rows.back().emplace_back();
+        } else if (c == '\n') {
+            rows.emplace_back(1);
+        } else {
+            rows.back().back() += c;
+        }
+    }
+    if (rows.back() == std::vector<std::string>(1)) rows.pop_back();
+    return rows;
+}
+
+}  // namespace
+
+TEST_CASE("issue 13.13: batch CSV quotes the input column (RFC 4180); text output escapes control characters") {
+    const fs::path dir = scratch("names");
+    const std::vector<std::string> names{"x,\"q\".amc", "new\nline.amc", "plain.amc"};
+    std::vector<std::string> args{"--format", "csv", "--asf", sample_asf()};
+    for (const std::string& name : names) {
+        fs::create_symlink(sample_amc(), dir / name);
+        args.push_back((dir / name).string());
+    }
+    const Run csv = cli(args);
+    REQUIRE(csv.status == 0);
+    const auto rows = parse_csv(csv.out);
+    REQUIRE(rows.size() > 3);
+    CHECK(rows[0] == std::vector<std::string>{"input", "start_frame", "end_frame", "start_s", "end_s", "label"});
+    std::set<std::string> inputs;
+    for (std::size_t r = 1; r < rows.size(); ++r) {
+        CHECK(rows[r].size() == 6);
+        inputs.insert(rows[r][0]);
+    }
+    CHECK(inputs == std::set<std::string>{(dir / names[0]).string(), (dir / names[1]).string(), (dir / names[2]).string()});
+    CHECK(csv.out.find("\"" + dir.string() + "/x,\"\"q\"\".amc\",1,") != std::string::npos);
+    CHECK(csv.out.find((dir / "plain.amc").string() + ",1,") != std::string::npos);   // unquoted when it needs none
+
+    const fs::path escape = dir / "red\x1B[31m.amc";
+    fs::create_symlink(sample_amc(), escape);
+    const Run text = cli({"--format", "text", "--asf", sample_asf(), escape.string(), (dir / names[1]).string()});
+    REQUIRE(text.status == 0);
+    CHECK(text.out.find('\x1B') == std::string::npos);
+    CHECK(text.out.find(dir.string() + "/red\\x1B[31m.amc: 3600 frames") != std::string::npos);
+    CHECK(text.out.find(dir.string() + "/new\\x0Aline.amc: 3600 frames") != std::string::npos);
+    // An error naming such a file is still one line.
+    const Run missing = cli({"--asf", sample_asf(), (dir / "gone\nfor good.amc").string()});
+    CHECK(missing.status == 1);
+    CHECK(lines(missing.err) == 1);
+    CHECK(missing.err.find(dir.string() + "/gone\\x0Afor good.amc: cannot open AMC file") != std::string::npos);
+}
+
+TEST_CASE("issue 13.11: a motionless recording is one segment (identical frames, all zeros, BVH)") {
+    const fs::path dir = scratch("motionless");
+    // The sample's first frame block, 10,000 times; the same with every value 0; a BVH frame 10,000 times.
+    std::istringstream sample(slurp(sample_amc()));
+    std::string header, line;
+    std::vector<std::string> frame;
+    while (std::getline(sample, line) && line != "1") header += line + "\n";
+    while (std::getline(sample, line) && line != "2") frame.push_back(line);
+    std::string still = header, zeros = header;
+    for (int f = 1; f <= 10000; ++f) {
+        still += std::to_string(f) + "\n";
+        zeros += std::to_string(f) + "\n";
+        for (const std::string& bone : frame) {
+            still += bone + "\n";
+            std::istringstream words(bone);
+            std::string name, value;
+            words >> name;
+            zeros += name;
+            while (words >> value) zeros += " 0";
+            zeros += "\n";
+        }
+    }
+    spit(dir / "still.amc", still);
+    spit(dir / "zeros.amc", zeros);
+    const std::string bvh = slurp(test_support::test_data("cgspeed.bvh"));
+    std::istringstream motion(bvh.substr(bvh.find("Frame Time:")));
+    std::getline(motion, line);   // the Frame Time line
+    std::getline(motion, line);   // the first frame
+    std::string still_bvh = bvh.substr(0, bvh.find("MOTION")) + "MOTION\nFrames: 10000\nFrame Time: 0.0083333\n";
+    for (int f = 0; f < 10000; ++f) still_bvh += line + "\n";
+    spit(dir / "still.bvh", still_bvh);
+    for (const std::string name : {"still.amc", "zeros.amc", "still.bvh"}) {
+        const Run r = cli({"--asf", sample_asf(), (dir / name).string()});
+        INFO(name << ": " << r.err);
+        REQUIRE(r.status == 0);
+        const auto result = nlohmann::json::parse(r.out);
+        CHECK(result.at("frames") == 10000);
+        CHECK(result.at("cuts").empty());
+        CHECK(result.at("segments").size() == 1);   // was 9 cuts
     }
 }

@@ -77,6 +77,11 @@ void write_output(const std::string& path, const std::string& content);
 /// (`--median-window`): one name everywhere, spelt as each interface spells it.
 std::string with_flags(const std::string& message);
 
+/// Every file a run reads (the inputs, their ASF skeletons, the joint map, the truth files), which
+/// no output may replace.
+std::vector<std::string> files_read(const std::vector<std::string>& files, const mocapseg::InputOptions& input,
+                                    const std::vector<std::string>& truth_files);
+
 /// Runs `task(i)` for i in [0, count) on up to `jobs` threads (0: all cores), taking i in order.
 void parallel_for(std::size_t count, int jobs, const std::function<void(std::size_t)>& task);
 

@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 #include <istream>
+#include <limits>
+#include <new>
 #include <optional>
 #include <string_view>
 
@@ -143,6 +145,9 @@ TruthSet read_segment_table(const std::vector<Line>& lines, std::size_t header, 
         segment.label = fields[2];
         segment.start_frame = parse_frame(fields[3], "start_frame", file, line.number);
         segment.end_frame = parse_frame(fields[4], "end_frame", file, line.number);
+        // A segment may end at LONG_MAX; none can follow it (and frames + 1 would overflow).
+        if (trial.frames == std::numeric_limits<long>::max())
+            throw Error(file, line.number, "expected no segment after one that ends at frame " + std::to_string(trial.frames));
         if (segment.start_frame != trial.frames + 1)
             throw Error(file, line.number,
                         "expected start_frame " + std::to_string(trial.frames + 1) +
@@ -170,7 +175,7 @@ struct MocapLine {
 TrialTruth mocap_block(const std::string& trial, long header_line, const std::vector<MocapLine>& block,
                        const std::string& file) {
     if (block.empty())
-        throw Error(file, header_line, "expected lines 'label earliest most_likely latest' after block " + trial +
+        throw Error(file, header_line, "expected lines 'label earliest most_likely latest' after block " + text::shown(trial) +
                                            ", found none");
     const MocapLine& end = block.back();
     if (end.cut.earliest != end.cut.most_likely || end.cut.most_likely != end.cut.latest)
@@ -204,7 +209,7 @@ TruthSet read_mocap_blocks(const std::vector<Line>& lines, const std::string& fi
     const auto close_block = [&]() {
         if (trial.empty()) return;
         if (!truth.emplace(trial, mocap_block(trial, header_line, block, file)).second)
-            throw Error(file, header_line, "expected each trial once, found a second block " + trial);
+            throw Error(file, header_line, "expected each trial once, found a second block " + text::shown(trial));
         block.clear();
     };
     for (const Line& line : lines) {
@@ -238,7 +243,7 @@ bool starts_with(std::string_view text, std::string_view prefix) { return text.s
 
 template <typename T>
 void require_same(const T& a, const T& b, const std::string& what, const std::string& trial) {
-    if (!(a == b)) throw Error("truth files disagree on the " + what + " of trial " + trial);
+    if (!(a == b)) throw Error("truth files disagree on the " + what + " of trial " + text::shown(trial));
 }
 
 }  // namespace
@@ -260,7 +265,11 @@ TruthSet read_truth(std::istream& in, const std::string& name) {
 TruthSet read_truth(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw Error(path, "cannot open the ground-truth file");
-    return read_truth(in, path);
+    try {
+        return read_truth(in, path);
+    } catch (const std::bad_alloc&) {   // a huge file: say which, rather than abort or print "std::bad_alloc"
+        throw Error(path, "out of memory reading the ground-truth file");
+    }
 }
 
 TruthSet merge_truth(TruthSet a, const TruthSet& b) {

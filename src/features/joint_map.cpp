@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <new>
 #include <string_view>
 #include <utility>
 #include <vector>
@@ -94,9 +95,9 @@ JointPairs matched(const BvhHierarchy& hierarchy, const JointPairs& joints, std:
 }
 
 std::string joined(const std::vector<std::string>& names) {
-    std::string text;
-    for (const std::string& name : names) text += (text.empty() ? "" : ", ") + name;
-    return text;
+    std::string list;
+    for (const std::string& name : names) list += (list.empty() ? "" : ", ") + text::shown(name);
+    return list;
 }
 
 }  // namespace
@@ -120,7 +121,9 @@ BvhJointMap builtin_bvh_joint_map(const BvhHierarchy& hierarchy, const std::stri
                             joined(names) + "; name a joint map file with option 'joint_map' (lines 'feature_joint bvh_joint')");
 }
 
-BvhJointMap read_bvh_joint_map(const std::string& path) {
+namespace {
+
+BvhJointMap read_joint_map_lines(const std::string& path) {
     io::LineReader lines(path, "joint map file");
     BvhJointMap map;
     std::string_view line;
@@ -143,6 +146,16 @@ BvhJointMap read_bvh_joint_map(const std::string& path) {
     }
     if (map.empty()) throw Error(path, "no 'feature_joint bvh_joint' lines in the joint map");
     return map;
+}
+
+}  // namespace
+
+BvhJointMap read_bvh_joint_map(const std::string& path) {
+    try {
+        return read_joint_map_lines(path);
+    } catch (const std::bad_alloc&) {   // say which file, rather than abort or print "std::bad_alloc"
+        throw Error(path, "out of memory reading the joint map file");
+    }
 }
 
 }  // namespace mocapseg

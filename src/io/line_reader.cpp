@@ -87,7 +87,13 @@ void LineReader::refill() {
         std::memcpy(larger.get(), buffer_.get(), end_);
         buffer_ = std::move(larger);
     }
-    const std::size_t read = read_some(buffer_.get() + end_, std::min(chunk_size, capacity_ - end_));
+    std::size_t read = read_some(buffer_.get() + end_, std::min(chunk_size, capacity_ - end_));
+    // A UTF-8 byte order mark (as Windows editors write) is not part of the first line.
+    if (!started_ && read >= 3 && std::memcmp(buffer_.get(), "\xEF\xBB\xBF", 3) == 0) {
+        std::memmove(buffer_.get(), buffer_.get() + 3, read - 3);
+        read -= 3;
+    }
+    started_ = true;
     if (const void* nul = std::memchr(buffer_.get() + end_, '\0', read)) {
         const auto before = std::count(static_cast<const char*>(buffer_.get()), static_cast<const char*>(nul), '\n');
         throw Error(name_, line_ + 1 + static_cast<long>(before), "expected text, found a NUL byte (binary data?)");

@@ -100,16 +100,17 @@ public:
     bool started() const { return current_.has_value(); }
     void write(std::string_view text) { current_->write(text); }
 
-    // Renames every piece into place once the input is read to the end (`frames` frames).
-    void commit(long frames) {
+    // Closes the last piece once the input is read to the end (`frames` frames).
+    void finish(long frames) {
         if (frames != segments_.back().end_frame)
             throw Error(input_, "cannot split: the file has " + std::to_string(frames) + " frames, the segments cover " +
                                     std::to_string(segments_.back().end_frame));
         current_->close();
         finished_.push_back(std::move(*current_));
         current_.reset();
-        for (AtomicFile& piece : finished_) piece.commit();
     }
+
+    std::vector<AtomicFile> take() { return std::move(finished_); }
 
 private:
     const std::string& input_;
@@ -139,7 +140,7 @@ void split_amc(const std::string& input, Pieces& pieces) {
         }
     }
     if (frames == 0) throw Error(input, lines.line_number(), "cannot split: no frame number found; expected AMC frames");
-    pieces.commit(frames);
+    pieces.finish(frames);
 }
 
 // BVH: the header runs from HIERARCHY to the `Frame Time:` line, `Frames:` rewritten per piece;
@@ -193,7 +194,7 @@ void split_bvh(const std::string& input, Pieces& pieces) {
     }
     if (part != Part::motion || frames == 0)
         throw Error(input, lines.line_number(), "cannot split: no motion lines found; expected MOTION, Frames:, Frame Time: and frames");
-    pieces.commit(frames);
+    pieces.finish(frames);
 }
 
 // The whole of a small file (a skeleton), byte for byte.
@@ -240,11 +241,19 @@ std::string split_skeleton_path(const std::string& input, const std::string& dir
     return (fs::path(directory) / (trial.substr(0, trial.find('_')) + ".asf")).string();
 }
 
-std::vector<std::string> split_motion_file(const std::string& input, const std::vector<Segment>& segments,
-                                           const std::string& directory, const SplitOptions& options) {
+std::vector<AtomicFile> stage_split(const std::string& input, const std::vector<Segment>& segments,
+                                    const std::string& directory, const SplitOptions& options) {
     const MotionFormat format = format_of(input);
+    const FileStamp before = stamp_of(input);
+    if (!before.regular)
+        throw Error(input, "cannot split: expected a regular file (it is read again for the pieces), found a pipe or device");
+    const auto require_unchanged = [&](const FileStamp& now) {
+        if (options.expected && !(now == *options.expected))
+            throw Error(input, "cannot split: the file changed after it was segmented; run again");
+    };
+    require_unchanged(before);
     check_segments(input, segments);
-    std::vector<std::string> paths = split_paths(input, segments, directory);
+    const std::vector<std::string> paths = split_paths(input, segments, directory);
     if (!options.overwrite) require_absent(paths);
     const bool copy_skeleton = format == MotionFormat::amc && !options.skeleton.empty();
     const std::string skeleton_copy = copy_skeleton ? split_skeleton_path(input, directory) : "";
@@ -265,10 +274,30 @@ std::vector<std::string> split_motion_file(const std::string& input, const std::
         split_amc(input, pieces);
     else
         split_bvh(input, pieces);
-    if (copy_skeleton) {
-        write_file_atomically(skeleton_copy, skeleton);
-        paths.push_back(skeleton_copy);
+    require_unchanged(stamp_of(input));
+    std::vector<AtomicFile> staged = pieces.take();
+    // Committed with the pieces, so a failed split leaves no skeleton either; the same skeleton
+    // already there (the input's own folder) is left as it is.
+    std::error_code exists_ec;
+    const bool same_there = copy_skeleton && fs::is_regular_file(skeleton_copy, exists_ec) &&
+                            read_file(skeleton_copy, "skeleton") == skeleton;
+    if (copy_skeleton && !same_there) {
+        AtomicFile copy(skeleton_copy);
+        copy.write(skeleton);
+        copy.close();
+        staged.push_back(std::move(copy));
     }
+    return staged;
+}
+
+std::vector<std::string> split_motion_file(const std::string& input, const std::vector<Segment>& segments,
+                                           const std::string& directory, const SplitOptions& options) {
+    OutputSet outputs;
+    for (AtomicFile& file : stage_split(input, segments, directory, options)) outputs.add(std::move(file));
+    outputs.commit();
+    std::vector<std::string> paths = split_paths(input, segments, directory);
+    if (format_of(input) == MotionFormat::amc && !options.skeleton.empty())
+        paths.push_back(split_skeleton_path(input, directory));
     return paths;
 }
 

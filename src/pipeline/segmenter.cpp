@@ -69,7 +69,9 @@ Segmenter::Segmenter(const Options& options, int dimension, double fps, Observer
       kernel_(kernel_clips(options, fps)),
       clip_length_(options.method == Method::paper ? options.clips.length : kernel_.clip_length), observer_(observer),
       means_(options.method == Method::kernel ? dimension : 0), clip_(clip_length_, std::max(dimension, 1)),
-      band_(options.method == Method::paper ? band_width(options.graph.sigma) : kernel_.band_width, /*compact=*/true),
+      // The paper's band follows the recording (a huge sigma costs nothing); the kernel's is read at its full width.
+      band_(options.method == Method::paper ? band_width(options.graph.sigma) : kernel_.band_width, /*compact=*/true,
+            /*fit_to_clips=*/options.method == Method::paper),
       summariser_(std::max(dimension, 1), clip_length_) {
     if (dimension < 1) throw Error("segmenter: feature dimension must be at least 1");
 }
@@ -122,11 +124,12 @@ Fit Segmenter::fit() {
     if (!std::isfinite(static_cast<double>(frames_) / fps_))
         throw Error("frame rate " + shortest(fps_) + " is too small: the times of " + std::to_string(frames_) +
                     " frames overflow");
-    if (clip_rows_ > 0) close_clip();
-    const Eigen::Index clips = band_.clips();
+    // Known from the frame count alone, so checked before the last clip's PCA (a long one with a large k).
+    const Eigen::Index clips = band_.clips() + (clip_rows_ > 0 ? 1 : 0);
     if (clips < 2)
         throw Error("too few frames to segment: " + std::to_string(frames_) + " frames make " + std::to_string(clips) +
                     " clip(s) of " + std::to_string(clip_length_) + "; at least 2 clips are needed");
+    if (clip_rows_ > 0) close_clip();
     Observer quiet;
     Observer& observer = observer_ ? *observer_ : quiet;
     Fit fit;

@@ -12,9 +12,12 @@
 // number (AMC) and the `Frames:` count (BVH) is copied byte for byte, line endings included, so the
 // pieces put back together are the input's frames exactly. The input is streamed: memory stays
 // bounded whatever the length of the recording or of a segment.
+#include "mocapseg/outputs/atomic_file.hpp"
+#include "mocapseg/outputs/output_plan.hpp"
 #include "mocapseg/result.hpp"
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,18 +41,29 @@ struct SplitOptions {
     /// name up to its first '_', "86" for 86_01), where the readers look for the skeleton of
     /// 86_01_seg01_....amc, so every piece reads as it is. Empty: no skeleton is copied.
     std::string skeleton;
+    /// The input as it was when the segments were found (stamp_of before reading it): if it is not
+    /// the same file, unchanged, before and after it is read again for the pieces, the split is
+    /// refused, so that no piece holds data the segmentation did not validate.
+    std::optional<FileStamp> expected;
 };
 
 /// Where split_motion_file copies `input`'s skeleton in `directory`: "<subject>.asf".
 std::string split_skeleton_path(const std::string& input, const std::string& directory);
 
+/// split_motion_file without the renames: the pieces (and the skeleton copy, if one is to be
+/// written), complete and synced, as uncommitted files in segment order, for the caller to commit
+/// together with its other outputs (OutputSet). Refuses inputs that are not regular files: a pipe
+/// cannot be read a second time.
+std::vector<AtomicFile> stage_split(const std::string& input, const std::vector<Segment>& segments,
+                                    const std::string& directory, const SplitOptions& options = {});
+
 /// Writes each of `segments` of `input` (.amc or .bvh) to `directory` (created if missing) and
-/// returns the paths written (the pieces, then the skeleton copied, if any). The segments must be contiguous from frame 1 and cover the file's
-/// frames exactly. Unless `options.overwrite`, nothing is written when any target exists (a skeleton
-/// already there with the same bytes is no conflict). Every
-/// piece goes to a temporary file first and all are renamed into place only when the whole input
-/// has been read, so a failure (malformed input, disk full) leaves no piece behind. Throws
-/// mocapseg::Error naming the file (and line) at fault.
+/// returns the paths written (the pieces, then the skeleton copied, if any). The segments must be
+/// contiguous from frame 1 and cover the file's frames exactly. Unless `options.overwrite`, nothing
+/// is written when any target exists (a skeleton already there with the same bytes is no
+/// conflict). Every file goes to a temporary file first and all are renamed into place only when
+/// the whole input has been read, so a failure (malformed input, disk full) leaves nothing behind.
+/// Throws mocapseg::Error naming the file (and line) at fault.
 std::vector<std::string> split_motion_file(const std::string& input, const std::vector<Segment>& segments,
                                            const std::string& directory, const SplitOptions& options = {});
 
