@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The two commands of the README: `make demo` (segment the bundled sample) and `make test`.
 MAKEFLAGS += --no-print-directory
 BUILD ?= build

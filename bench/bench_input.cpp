@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "bench_input.hpp"
 
 #include "mocapseg/error.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Inputs of mocapseg-bench: AMC files of a chosen length written to a temporary directory, made of
 // real CMU frames (86_01 then 86_09, cycled and renumbered) when the data is there, else of the

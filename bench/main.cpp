@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // mocapseg-bench: how fast the default pipeline is, stage by stage, and how it scales.
 //
 //   mocapseg-bench                                  # 10,616-frame case + scaling sweep 1e4, 1e5, 1e6 frames

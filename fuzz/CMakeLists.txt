@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # libFuzzer harnesses for the readers and the whole pipeline. A project of its own, configured by
 # scripts/fuzz.sh with clang: the library sources are compiled into every harness with the same
 # coverage and sanitizer flags as the harness itself, so the fuzzer steers by (and checks) library code.

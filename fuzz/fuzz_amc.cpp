@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // AMC reader against a fixed valid skeleton (data/sample.asf, read once): any bytes either stream
 // into well-formed frames, the same ones read_amc loads, or fail with mocapseg::Error.
 #include "fuzz_support.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ASF reader: any bytes either parse into a well-formed skeleton or fail with mocapseg::Error. A
 // skeleton that parses is also handed to the AMC feature set-up, which trusts its structure.
 #include "fuzz_support.hpp"

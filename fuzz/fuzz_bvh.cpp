@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // BVH reader: any bytes either stream into a consistent hierarchy and motion lines, the same ones
 // read_bvh loads, or fail with mocapseg::Error. A hierarchy that parses also goes through the
 // built-in joint maps and the feature set-up.

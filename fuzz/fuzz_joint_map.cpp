@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // BVH joint-map reader: any bytes either read into a map of feature joints to BVH joint names or
 // fail with mocapseg::Error naming the file.
 #include "fuzz_support.hpp"

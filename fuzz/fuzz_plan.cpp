@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // What the CLI decides before it reads anything: which outputs may be written (mocapseg::
 // check_outputs against the files read, in a folder with a file, a symlink and a hard link to it, a
 // folder and a pipe) and whether option values can work (validate, then a short run of the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The whole pipeline as the CLI runs it (segment_file: read, features, clips, graph, embedding,
 // k-means, filters). The first two bytes choose the format and small options so that short inputs
 // reach every stage; the rest is the motion file (AMC against data/sample.asf, or BVH). The outcome

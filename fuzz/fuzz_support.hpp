@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Shared by the harnesses: the fuzz input as a file that the path-based readers can open, and the
 // rule that mocapseg::Error is the one expected way for bad input to fail. Anything else -- another

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Truth reader and evaluation: any bytes either read into well-formed truth or fail with
 // mocapseg::Error; truth that reads is scored against cuts taken from the input's first bytes, and
 // the scores must be in range (frame numbers up to LONG_MAX included: UBSan checks the arithmetic).

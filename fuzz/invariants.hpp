@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // What must hold whatever the input, shared by the fuzz harnesses and the tests: every
 // segmentation, together with what a mocapseg::Trace saw of its run, satisfies

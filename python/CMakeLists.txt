@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The Python package mocapseg: the extension mocapseg._core (nanobind), its generated type stubs and
 # the pure-Python wrapper, laid out as an importable package in the build tree (<build>/python) for
 # the tests, and installed by `pip install .` (scikit-build-core runs this project's CMake).

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Proves the installed package works: installs the build into a temporary prefix, then builds and
 # runs tests/consumer, a separate project that does find_package(mocapseg), builds the same program
 # again with pkg-config alone, and checks that the man page and licence were installed.

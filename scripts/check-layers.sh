@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The architecture as a check (README, "Architecture"): each layer's public headers include only
 # the layers below it, an outputs/ header reaches nothing of io/ even through other headers, and
 # (where the `duplicates` command is installed) no block of six or more lines repeats inside src/

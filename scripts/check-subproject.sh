@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Proves mocapseg builds inside another project (add_subdirectory, as FetchContent does): builds
 # tests/consumer with this tree as its subdirectory and runs it; only the library may be built.
 set -euo pipefail

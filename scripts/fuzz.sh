@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Fuzzes the ASF, AMC, BVH, truth and joint-map readers, the whole pipeline and the CLI's output
 # and option planning with libFuzzer under ASan + UBSan:
 # builds fuzz/ with clang into build-fuzz/ (outside the CMake test build), then runs each harness

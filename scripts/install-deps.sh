@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Installs the Debian packages mocapseg builds and tests with. Idempotent: does nothing when all are
 # present; uses sudo when not run as root.
 set -euo pipefail

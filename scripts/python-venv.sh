@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Makes the virtual environment the Python package is built and tested in: VENV (default
 # build/venv) sees the system's site-packages and gets nanobind and scikit-build-core from PyPI,
 # plus numpy and pytest when the system lacks them. Idempotent; fails (never skips) when a package

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Parameter sweep behind the README's choice of defaults: mean A, F1 at 0.5 s and frame accuracy over
 # the CMU trials 86_01 + 86_09, and A / F1 on the project's synthetic sample, for each combination.
 # Usage: scripts/sweep.sh [CLI] -- with SIGMAS, NEIGHBOURS, MODES, MINS as space-separated lists.

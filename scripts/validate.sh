@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Leave-one-recording-out and sensitivity tables on the four development recordings (issue 11):
 # builds the validator and runs the ctest label "validate", which `make test` leaves out.
 # Usage: scripts/validate.sh [BUILD_DIR]   (default build; needs ../shared/data)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "mocapseg/error.hpp"
 
 #include "detail/text_scan.hpp"

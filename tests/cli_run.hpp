@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Runs the built mocapseg-cli (MOCAPSEG_CLI, defined by tests/CMakeLists.txt) for the tests of its
 // output options, capturing the exit status, stdout and stderr.

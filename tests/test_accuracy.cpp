@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Guards the README's accuracy tables: both methods on the four development recordings (CMU 86_01,
 // 86_09: Barbič et al.'s cuts; 13_29, 14_14: Fox et al.'s exercise labels) and on the synthetic
 // sample, against the human-marked cuts. Bounds are the measured values minus 0.01, so accuracy

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Tests of the streaming AMC reader: a hand-written motion checked value by value, line endings,
 // chunk boundaries, every malformed-input error with its file:line, and the real CMU trial 86_01.
 #include "mocapseg/io/amc.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Tests of the ASF skeleton reader: a hand-written skeleton checked field by field, line endings,
 // every malformed-input error with its file:line, and the real CMU subject-86 skeleton.
 #include "mocapseg/io/asf.hpp"

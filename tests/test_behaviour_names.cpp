@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "mocapseg/error.hpp"
 #include "mocapseg/io/behaviour_names.hpp"
 #include "mocapseg/result.hpp"

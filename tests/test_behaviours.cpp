@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "mocapseg/error.hpp"
 #include "mocapseg/stages/behaviours.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The penalised kernel change-point search: its optimum against an exhaustive search over every
 // segmentation of small random kernels, and cuts that land on block boundaries.
 #include "test_support.hpp"

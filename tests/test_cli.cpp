@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // mocapseg-cli as a user meets it: exit codes (0 ok, 1 input error, 2 usage error), one-line errors
 // naming the file, output formats, atomic -o, batches with a bad file, and the eval subcommand.
 #include "cli_run.hpp"
@@ -177,9 +178,9 @@ TEST_CASE("the CLI names options by their flags where the library names them by 
     CHECK(bad.err.find("option '") == std::string::npos);
     const Run too_many = cli("--method paper --m 500 " + sample());
     CHECK(too_many.err.find("use a smaller --m or a shorter --k") != std::string::npos);
-    const Run kernel = cli("--penalty -1 " + sample());   // key penalty_s, flag --penalty
+    const Run kernel = cli("--penalty-s -1 " + sample());   // key penalty_s, flag --penalty-s
     CHECK(kernel.status == 2);
-    CHECK(kernel.err.find("invalid --penalty ") != std::string::npos);
+    CHECK(kernel.err.find("invalid --penalty-s ") != std::string::npos);
     const Run no_skeleton = cli("/nonexistent/x.amc");
     CHECK(no_skeleton.err.find("name one with --asf") != std::string::npos);
 }

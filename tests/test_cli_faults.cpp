@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // mocapseg-cli when the world misbehaves: unreadable inputs, directories, outputs that cannot be
 // written (missing or read-only folders, /dev/full), runs stopped by a signal, batches that mix good
 // and bad files, bytes that are not UTF-8, and a 2 GB file of zeros. Every failure is exit 1 and one

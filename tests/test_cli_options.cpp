@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The command-line options of the input and of every pipeline stage: --fps, --joint-map and
 // --joints do what they say, and every option error (a value a stage cannot work with, an unknown
 // flag, a malformed number, options that exclude each other) exits 2 with one line of usage error,

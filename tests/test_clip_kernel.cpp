@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The clip kernel: Algorithm 1 blended with the distance of window-averaged poses, and the block
 // sums read from its row prefix sums, against values worked out by hand.
 #include "test_support.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Exactly n cuts: hand-made embeddings whose best cuts are known, and the pipeline's Fit, whose own
 // count gives its own cuts back.
 #include "test_support.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Fine placement of cuts by the poses on either side.
 #include "test_support.hpp"
 

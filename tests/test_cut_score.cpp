@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Cut scores (MMD^2 of the kernel either side) and the floor below which cuts are dropped.
 #include "test_support.hpp"
 

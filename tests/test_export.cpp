@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Exports for other tools: the ELAN document (structure, ascending time slots, one annotation per
 // segment at the segment's times), the Audacity label track, the CSV kept as it was, the atomic
 // writers, and the CLI formats eaf and labels.

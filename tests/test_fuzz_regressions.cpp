@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Inputs that once broke the readers or the output (found by the fuzz/ harnesses and the fault
 // tests), kept as regression tests: tests/data/fuzz_*. Each must now fail with a mocapseg::Error
 // naming the file and line -- or, for output, succeed -- instead of undefined behaviour, unbounded

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // MotionSource and skeleton discovery: which ASF an AMC finds beside it (and the errors when none
 // or several fit), the format chosen by extension in any case, and feature rows that are exactly
 // what the reader and the feature extractor give on their own, at the file's rate or an override.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Properties of the whole pipeline on generated motions of every awkward length (1, k-1, k, k+1
 // frames and random ones), random m and K, held poses and huge angles: the outcome is either a
 // result that satisfies every invariant of fuzz/invariants.hpp (cuts strictly increasing and

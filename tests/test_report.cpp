@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The SVG report: heat-map pooling by hand, well-formed and self-contained SVG, one bar per label
 // run in each row at the right place, every cut marked, truth drawn and scored, text escaped, and
 // a one-hour recording kept small. Also `mocapseg-cli --report`.

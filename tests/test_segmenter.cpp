@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The whole pipeline: determinism, errors for input that cannot be segmented, and cuts that land
 // where a hand-made motion changes.
 #include "test_support.hpp"

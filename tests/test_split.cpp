@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Per-segment motion files: names, exact pieces of hand-written files, pieces that the readers
 // accept with the original values, byte-identical reassembly (LF and CRLF), refusing to overwrite
 // (writing nothing), no partial or temporary files after a failure, and `mocapseg-cli --split`.

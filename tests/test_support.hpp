@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Shared helpers of the Catch2 tests: data locations and skipping when the CMU data is absent.
 #include <mocapseg/stages/clip_kernel.hpp>

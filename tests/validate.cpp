@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // `make validate`: validation that cannot fool itself, on the four development recordings.
 //
 // 1. Leave-one-recording-out: every candidate (the kernel method over a grid of penalty, pose weight

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // A small, strict XML reader for the tests of the SVG and EAF outputs: it checks well-formedness
 // (one root, balanced and properly nested tags, quoted attributes without '<', no duplicate

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The subcommands of mocapseg-cli. Each registers its options on the CLI11 app and runs after parsing.
 #include <mocapseg/outputs/report.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Stopping mocapseg-cli (Ctrl-C, kill, a closed terminal) leaves no temporary output files behind.
 

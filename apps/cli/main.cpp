@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // mocapseg-cli: segments motion-capture files into behaviours and prints the cut points.
 //
 //   mocapseg-cli --k 15 --m 10 86_01.amc            JSON on stdout

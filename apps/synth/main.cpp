@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // mocapseg-synth: writes the synthetic recording (skeleton, motion, truth) with known cuts.
 //
 //   mocapseg-synth --out-dir data                      # data/sample.asf, sample.amc, sample_truth.tsv

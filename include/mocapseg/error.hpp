@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The one exception type of mocapseg. Every failure the library reports -- unreadable or malformed
 // input, options that cannot work, a solver that does not converge -- is an mocapseg::Error whose

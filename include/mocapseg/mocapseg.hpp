@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Umbrella header: the stable API of mocapseg, layer by layer in the order data flows (see the
 // README's ARCHITECTURE section). What is not API lives in mocapseg/detail/ and src/.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // What a segmentation produces, as plain values: the cuts and the segments between them, and the
 // settings and stage times that outputs print beside them. Depends on nothing else of mocapseg, so

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Cut motion-capture recordings into their distinct behaviours.
 
 mocapseg reads CMU ASF/AMC and BVH files (or takes your own frames x features array), builds the

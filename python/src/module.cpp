@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // mocapseg._core: the C++ library as a Python extension (nanobind). The Python package
 // (python/mocapseg/__init__.py) wraps it in the documented API; this file only converts values.
 //

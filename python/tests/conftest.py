@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Paths the tests share: the bundled sample, the CMU recordings (../shared/data/cmu86, or
 MOCAPSEG_CMU_DATA) and the CLI (MOCAPSEG_CLI, set by ctest)."""
 import json

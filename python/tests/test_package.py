@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The Python package against the CLI, hand-made arrays and human truth."""
 import json
 import threading
@@ -31,7 +32,7 @@ def test_options_are_the_cli_flags_and_reach_the_pipeline():
     assert (params["m"], params["median_window"], params["min_segment"]) == (4, 5, 10)
     assert set(params) - {"method"} <= set(mocapseg.OPTIONS)
     kernel = mocapseg.segment(SAMPLE, penalty_s=2.0)
-    assert kernel.cuts.tolist() == cli_cuts("--penalty", 2, SAMPLE)
+    assert kernel.cuts.tolist() == cli_cuts("--penalty-s", 2, SAMPLE)
     with pytest.raises(mocapseg.Error, match="invalid option 'method'"):
         mocapseg.segment(SAMPLE, method="spectral")
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The ruptures-shaped estimator: fit once, predict the method's cuts or exactly n."""
 import numpy as np
 import pytest

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Private to src/: word-at-a-time scanning of text lines for the AMC reader's fast path.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Private to src/: mathematical constants (C++17 has no std::numbers).
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Private to src/: the small text-scanning pieces the readers share. Everything works on
 // std::string_view and std::from_chars (behind a fast path for plain decimals), so scanning neither

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Private to src/: text inside XML documents (the SVG report and the ELAN export).
 #include <string>

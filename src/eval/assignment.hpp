@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Private to src/ (and its tests): optimal one-to-one assignment, for frame accuracy.
 #include <Eigen/Core>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "mocapseg/eval/truth.hpp"
 
 #include "mocapseg/error.hpp"

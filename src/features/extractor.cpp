@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "mocapseg/features/extractor.hpp"
 
 #include "mocapseg/error.hpp"

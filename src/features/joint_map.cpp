@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "mocapseg/features/joint_map.hpp"
 
 #include "mocapseg/error.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "mocapseg/features/motion_source.hpp"
 
 #include "mocapseg/error.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "mocapseg/io/asf.hpp"
 
 #include "mocapseg/error.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "mocapseg/io/behaviour_names.hpp"
 
 #include "mocapseg/error.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "mocapseg/io/bvh.hpp"
 
 #include "mocapseg/error.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Private to src/: the one line reader of every text format mocapseg reads (ASF, AMC, BVH, joint
 // maps, truth files, and the lines split copies). Memory stays bounded whatever the input holds: a

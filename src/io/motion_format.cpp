@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "mocapseg/io/motion_format.hpp"
 
 #include "detail/paths.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "mocapseg/io/skeleton.hpp"
 
 namespace mocapseg {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "mocapseg/io/synthetic.hpp"
 
 #include "mocapseg/error.hpp"

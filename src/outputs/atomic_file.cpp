@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "mocapseg/outputs/atomic_file.hpp"
 
 #include "mocapseg/error.hpp"

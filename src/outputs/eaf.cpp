@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "mocapseg/outputs/formats.hpp"
 
 #include "detail/paths.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "mocapseg/outputs/formats.hpp"
 
 #include "mocapseg/detail/format.hpp"

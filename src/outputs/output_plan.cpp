@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "mocapseg/outputs/output_plan.hpp"
 
 #include "mocapseg/error.hpp"

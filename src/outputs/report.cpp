@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "mocapseg/outputs/report.hpp"
 
 #include "mocapseg/detail/format.hpp"

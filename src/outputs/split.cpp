@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "mocapseg/outputs/split.hpp"
 
 #include "mocapseg/error.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "mocapseg/pipeline/options.hpp"
 
 #include "mocapseg/detail/format.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "mocapseg/pipeline/segmenter.hpp"
 
 #include "mocapseg/stages/clip_pca.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "mocapseg/stages/behaviours.hpp"
 
 #include "mocapseg/error.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "mocapseg/stages/change_points.hpp"
 
 #include "mocapseg/error.hpp"

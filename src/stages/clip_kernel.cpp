@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "mocapseg/stages/clip_kernel.hpp"
 
 #include "mocapseg/error.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "mocapseg/stages/clips.hpp"
 
 #include "mocapseg/error.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "mocapseg/stages/cut_count.hpp"
 
 #include "mocapseg/error.hpp"

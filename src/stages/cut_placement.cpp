@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "mocapseg/stages/cut_placement.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "mocapseg/stages/cut_score.hpp"
 
 #include "mocapseg/error.hpp"

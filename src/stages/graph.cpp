@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "mocapseg/stages/graph.hpp"
 
 #include "mocapseg/error.hpp"

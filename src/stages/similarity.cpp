@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "mocapseg/stages/similarity.hpp"
 
 #include "mocapseg/error.hpp"

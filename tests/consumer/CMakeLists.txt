@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # A stand-in for an animation tool: links the installed mocapseg package and nothing else of the tree,
 # or, with -DMOCAPSEG_SOURCE_DIR=..., builds mocapseg inside itself as add_subdirectory and
 # FetchContent do.

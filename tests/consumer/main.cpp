@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Segments a synthetic motion of two behaviours through the installed library, with the default
 // (kernel) method and with the paper's.
 #include <mocapseg/mocapseg.hpp>

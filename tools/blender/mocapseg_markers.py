@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Blender add-on: mocapseg segments as timeline markers.
 
 Install: Edit > Preferences > Add-ons > Install... and pick this file, then enable

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Tests of the Blender add-on's pure part (no Blender needed): parsing mocapseg-cli results,
 mapping motion frames to scene frames, and adding/replacing markers.
 

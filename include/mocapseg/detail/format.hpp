@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Not API: the one way mocapseg writes numbers as text, independent of iostream state.
 #include <cstdio>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Not API: how a stage's options describe themselves. Each stage's option struct lists its fields
 // once, in a static `fields(self, visit)` that calls `visit(member, OptionField{...})` per field;

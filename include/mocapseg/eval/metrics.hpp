@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Accuracy of a segmentation against human ground truth (eval/truth.hpp).
 //

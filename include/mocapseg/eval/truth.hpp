@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Human ground truth of segmentations (CMU subject 86: Barbič et al. 2004 cut triples and the
 // ACA/HACA labelling; the CMU exercise trials of Fox et al. 2014).

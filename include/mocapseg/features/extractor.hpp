@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Per-frame features: each chosen joint's rotation as a unit quaternion (w, x, y, z), 4 values per
 // joint, in the order of the joint list. The default list is the paper's 14 joints, giving 56 values.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Which BVH joint plays which feature joint: BVH rigs name their joints freely ("RightArm",
 // "rShldr"), the features use the ASF bone names of the paper's 14 joints.

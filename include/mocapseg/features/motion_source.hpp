@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Motion files as a stream of feature rows: opens an AMC (with its ASF skeleton) or a BVH file,
 // chosen by extension, and hands forward one feature row per frame without holding the motion.

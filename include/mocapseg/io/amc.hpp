@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Reader for Acclaim motion files (AMC), streaming: frames are delivered one at a time, so a file of
 // any length is read in bounded memory.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Reader for Acclaim skeleton files (ASF), as used by the CMU motion capture database.
 //

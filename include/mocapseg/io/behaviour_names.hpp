@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Names for behaviour ids (mocapseg-cli --behaviour-names FILE), so that outputs say "walk" where
 // they would say "B0". One name per line, `B<id> name` or `<id> name`; the name is the rest of the

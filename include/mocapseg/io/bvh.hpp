@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Reader for Biovision hierarchy files (BVH): HIERARCHY (joints, offsets, CHANNELS in any order)
 // and MOTION (Frames, Frame Time), streaming like the AMC reader.

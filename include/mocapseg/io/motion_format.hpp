@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Which reader a motion file needs, from its extension (in any case): the one place that decides.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The skeleton models the readers fill and the features read: an ASF Skeleton (bones, their degrees
 // of freedom, the hierarchy) and a BVH hierarchy (joints, offsets, channels).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // A synthetic recording with known cuts: a CMU-style skeleton (ASF), its motion (AMC) and the truth
 // (a TSV in the format of truth/barbic2004.tsv), made from a seed alone, so tests, examples and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Output files that no reader ever sees half-written: content goes to a temporary file beside the
 // target, which is renamed over it only when complete.

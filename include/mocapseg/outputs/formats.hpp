@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Segmentations as text for people and tools: JSON (the CLI's default), CSV, a plain-text table,
 // ELAN (EAF) and Audacity label tracks. Each is a pure function of the segmentation (and for JSON

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The files one run writes, checked against the files it reads before anything is read, and
 // written together: a run either replaces all its outputs with complete files or leaves every one

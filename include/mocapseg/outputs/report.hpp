@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // A visual report of one segmentation: a single self-contained SVG (no external files or fonts)
 // that shows, on one time axis in seconds,

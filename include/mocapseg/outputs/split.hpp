@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Per-segment motion files: each segment of a result written as its own file in the input's format,
 // so a behaviour can be opened on its own in any tool that reads AMC or BVH.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // What the pipeline shows along the way, for whoever wants to watch: the similarity band, the
 // per-clip labels after each step, and each stage's time. A report draws the band and labels, a

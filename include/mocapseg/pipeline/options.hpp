@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The settings of the whole pipeline: one option struct per stage, each with its own defaults and
 // checks, composed in the order the stages run.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The whole method in one call. Configuration (Options) is separate from the data; the same data and
 // options give the same Segmentation on every run.

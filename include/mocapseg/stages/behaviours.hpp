@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Behaviours: the segments of one or several recordings grouped so that alike motion gets one id,
 // however far apart in time (walk ... jump ... walk) or in which file it happens.
@@ -62,7 +63,7 @@ struct BehaviourOptions {
         visit(self.cross_threshold, OptionField{"behaviour_cross_threshold", "behaviour-cross-threshold",
                                                 "largest mean clip-subspace distance of one behaviour across recordings",
                                                 "behaviour cross threshold", "from 0 to 1", 0, 1});
-        visit(self.trim_s, OptionField{"behaviour_trim_s", "behaviour-trim",
+        visit(self.trim_s, OptionField{"behaviour_trim_s", "behaviour-trim-s",
                                        "seconds left out at each end of a segment when it is summarised",
                                        "behaviour trim", "from 0 to 3600 s", 0, 3600});
     }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Where the behaviours change: the exact minimum of a penalised kernel segmentation cost, found by
 // dynamic programming over the kernel band. The number of cuts comes out of the data: a cut is made
@@ -33,7 +34,7 @@ struct ChangePointOptions {
 
     template <class Self, class Visit>
     static void fields(Self& self, Visit&& visit) {
-        visit(self.penalty, OptionField{"penalty_s", "penalty", "kernel method: cost of one cut, in seconds of dissimilarity",
+        visit(self.penalty, OptionField{"penalty_s", "penalty-s", "kernel method: cost of one cut, in seconds of dissimilarity",
                                         "penalty", "positive, at most 1e6 seconds", 0, 1e6, true});
         visit(self.min_segment, OptionField{"min_segment_s", "min-segment-s", "kernel method: shortest segment, in seconds",
                                             "minimum segment", "positive, at most 3600 seconds", 0, 3600, true});

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The kernel the change-point search compares clips with: the paper's clip similarity (Algorithm 1:
 // what kind of movement) blended with a Gaussian of the distance between mean poses (where the body
@@ -36,9 +37,9 @@ struct KernelOptions {
 
     template <class Self, class Visit>
     static void fields(Self& self, Visit&& visit) {
-        visit(self.clip_duration, OptionField{"clip_duration_s", "clip-duration", "kernel method: clip length in seconds",
+        visit(self.clip_duration, OptionField{"clip_duration_s", "clip-duration-s", "kernel method: clip length in seconds",
                                               "clip duration", "positive, at most 60 seconds", 0, 60, true});
-        visit(self.pose_window, OptionField{"pose_window_s", "pose-window", "kernel method: seconds the mean pose is averaged over",
+        visit(self.pose_window, OptionField{"pose_window_s", "pose-window-s", "kernel method: seconds the mean pose is averaged over",
                                             "pose window", "in [0, 3600] seconds", 0, 3600});
         visit(self.pose_weight, OptionField{"pose_weight", "pose-weight", "kernel method: weight of the pose term against Algorithm 1",
                                             "pose weight", "in [0, 1e6]", 0, 1e6});

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Principal axes of one clip (rows = frames, columns = feature dimensions).
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Clip boundaries: N frames cut into clips of k frames, floor(N/k)+1 clips with the last one shorter
 // (a last clip of 0 frames does not exist, so there are ceil(N/k) clips).

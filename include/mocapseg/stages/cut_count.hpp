@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Exactly n cuts from a segmentation of the spectral embedding, for callers who know how many
 // behaviours a take holds (and for code written for ruptures' predict(n_bkps=...)).

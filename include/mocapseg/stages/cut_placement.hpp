@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Fine placement of each cut by the pose on either side. The change-point search sees poses averaged
 // over seconds (clip_kernel.hpp), which blurs where a change happens; here each cut moves, within
@@ -29,10 +30,10 @@ struct PlacementOptions {
 
     template <class Self, class Visit>
     static void fields(Self& self, Visit&& visit) {
-        visit(self.window, OptionField{"placement_window_s", "placement-window",
+        visit(self.window, OptionField{"placement_window_s", "placement-window-s",
                                        "kernel method: seconds a cut may move to fit the poses (0: off)", "placement window",
                                        "in [0, 3600] seconds", 0, 3600});
-        visit(self.guard, OptionField{"placement_guard_s", "placement-guard",
+        visit(self.guard, OptionField{"placement_guard_s", "placement-guard-s",
                                       "kernel method: seconds around a cut left out of the reference poses",
                                       "placement guard", "in [0, 3600] seconds", 0, 3600});
     }

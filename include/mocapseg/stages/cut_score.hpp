@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // How different the two sides of a cut are, and the floor below which a cut is not made.
 //
@@ -30,7 +31,7 @@ struct CutScoreOptions {
     static void fields(Self& self, Visit&& visit) {
         // The window must be positive (a cut compares at least one clip either side); any floor in the scale works.
         visit(self.window,
-              OptionField{"score_window_s", "score-window", "kernel method: seconds either side a cut's score compares", "score window",
+              OptionField{"score_window_s", "score-window-s", "kernel method: seconds either side a cut's score compares", "score window",
                           "positive, at most 3600 seconds", 0, 3600, true});
         visit(self.floor,
               OptionField{"score_floor", "score-floor", "kernel method: cuts scoring less are not made (0..2)", "score floor", "in [0, 2]", 0, 2});

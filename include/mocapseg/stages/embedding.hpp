@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Spectral embedding: the eigenvectors of the graph Laplacian with the smallest eigenvalues,
 // computed with Spectra (shift-invert around a small negative shift, with a sparse LDL^T

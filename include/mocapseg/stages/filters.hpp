@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Cleaning of the per-clip label sequence, in the paper's order: an adaptive median filter, then a
 // "most frequent" (mode) filter, then merging of segments that are too short.

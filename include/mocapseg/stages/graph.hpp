@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The clip graph: similarity inside a temporal band, a Gaussian temporal kernel, K nearest
 // neighbours, and the sparse Laplacian L = D - W. Nothing n x n dense is ever formed.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // k-means with k-means++ seeding, deterministic for a given seed on every platform (its own
 // random number generator; no std:: distributions, whose output differs between libraries).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Similarity of two clips: the paper's Algorithm 1.
 //
