@@ -91,8 +91,8 @@ TEST_CASE("EAF document: ELAN 3.0 structure linked to the media file") {
     CHECK(root.attribute("AUTHOR") == "mocapseg");
     CHECK(root.attribute("xsi:noNamespaceSchemaLocation") == "http://www.mpi.nl/tools/elan/EAFv3.0.xsd");
     // The schema's order of the top-level elements.
-    CHECK(child_names(d, root) == std::vector<std::string>{"HEADER", "TIME_ORDER", "TIER", "LINGUISTIC_TYPE",
-                                                            "LANGUAGE", "CONTROLLED_VOCABULARY"});
+    CHECK(child_names(d, root) == std::vector<std::string>{"HEADER", "TIME_ORDER", "TIER", "TIER", "LINGUISTIC_TYPE",
+                                                            "LINGUISTIC_TYPE", "LANGUAGE", "CONTROLLED_VOCABULARY"});
 
     const Element& header = *d.named("HEADER").at(0);
     CHECK(header.attribute("TIME_UNITS") == "milliseconds");
@@ -102,11 +102,18 @@ TEST_CASE("EAF document: ELAN 3.0 structure linked to the media file") {
     CHECK(media.attribute("MIME_TYPE") == "video/mp4");
     CHECK(media.attribute("RELATIVE_MEDIA_URL") == "./take one&two.mp4");
 
-    const Element& tier = *d.named("TIER").at(0);
-    CHECK(tier.attribute("TIER_ID") == "mocapseg");
-    CHECK(tier.attribute("LINGUISTIC_TYPE_REF") == "default");
-    const Element& type = *d.named("LINGUISTIC_TYPE").at(0);
-    CHECK(type.attribute("LINGUISTIC_TYPE_ID") == "default");
+    // A tier of the segments and a tier of their behaviours, each with its own type.
+    const Element& segments = *d.named("TIER").at(0);
+    CHECK(segments.attribute("TIER_ID") == "segments");
+    CHECK(segments.attribute("LINGUISTIC_TYPE_REF") == "segment");
+    const Element& behaviours = *d.named("TIER").at(1);
+    CHECK(behaviours.attribute("TIER_ID") == "behaviours");
+    CHECK(behaviours.attribute("LINGUISTIC_TYPE_REF") == "behaviour");
+    const Element& segment_type = *d.named("LINGUISTIC_TYPE").at(0);
+    CHECK(segment_type.attribute("LINGUISTIC_TYPE_ID") == "segment");
+    CHECK(segment_type.attributes.count("CONTROLLED_VOCABULARY_REF") == 0);
+    const Element& type = *d.named("LINGUISTIC_TYPE").at(1);
+    CHECK(type.attribute("LINGUISTIC_TYPE_ID") == "behaviour");
     CHECK(type.attribute("TIME_ALIGNABLE") == "true");
     // The annotations' names (three_segments() has no behaviours: label 0, 2, 1) as the vocabulary,
     // each once, in order of first appearance.
@@ -123,7 +130,7 @@ TEST_CASE("EAF document: ELAN 3.0 structure linked to the media file") {
 TEST_CASE("EAF without media links nothing") {
     const Document d = xml_reader::parse(mocapseg::to_eaf(three_segments(), "", "2024-01-02T03:04:05Z"));
     CHECK(d.named("MEDIA_DESCRIPTOR").empty());
-    CHECK(d.named("ALIGNABLE_ANNOTATION").size() == 3);
+    CHECK(d.named("ALIGNABLE_ANNOTATION").size() == 6);
 }
 
 TEST_CASE("EAF time slots ascend and each segment is one annotation at its times") {
@@ -142,16 +149,16 @@ TEST_CASE("EAF time slots ascend and each segment is one annotation at its times
     CHECK(previous == 12508);
 
     const std::vector<const Element*> annotations = d.named("ALIGNABLE_ANNOTATION");
-    REQUIRE(annotations.size() == 3);
+    REQUIRE(annotations.size() == 6);   // the segments tier, then the behaviours tier
     const long expected[3][2] = {{0, 5000}, {5000, 10000}, {10000, 12508}};
-    const char* const values[3] = {"label 0", "label 2", "label 1"};
+    const char* const values[6] = {"segment 1", "segment 2", "segment 3", "label 0", "label 2", "label 1"};
     std::set<std::string> ids;
-    for (std::size_t i = 0; i < 3; ++i) {
+    for (std::size_t i = 0; i < 6; ++i) {
         const Element& a = *annotations[i];
         CHECK(d.elements[a.parent].name == "ANNOTATION");
         CHECK(ids.insert(a.attribute("ANNOTATION_ID")).second);
-        CHECK(slot_ms.at(a.attribute("TIME_SLOT_REF1")) == expected[i][0]);
-        CHECK(slot_ms.at(a.attribute("TIME_SLOT_REF2")) == expected[i][1]);
+        CHECK(slot_ms.at(a.attribute("TIME_SLOT_REF1")) == expected[i % 3][0]);
+        CHECK(slot_ms.at(a.attribute("TIME_SLOT_REF2")) == expected[i % 3][1]);
         REQUIRE(a.children.size() == 1);
         CHECK(d.elements[a.children[0]].name == "ANNOTATION_VALUE");
         CHECK(d.elements[a.children[0]].text == values[i]);
@@ -202,7 +209,7 @@ TEST_CASE("behaviours name the segments of every export, B<id> unless a name is 
     const Document d = xml_reader::parse(mocapseg::to_eaf(r, "take.amc", "2024-01-02T03:04:05Z"));
     std::vector<std::string> values;
     for (const Element* v : d.named("ANNOTATION_VALUE")) values.push_back(v->text);
-    CHECK(values == std::vector<std::string>{"walk", "B1", "walk"});
+    CHECK(values == std::vector<std::string>{"segment 1", "segment 2", "segment 3", "walk", "B1", "walk"});
     CHECK(split(mocapseg::to_labels(r), '\n')[1] == "5.000000\t10.000000\tB1");
     CHECK(mocapseg::to_text(r, "take.amc").find("label 2  behaviour B1") != std::string::npos);
 
@@ -268,7 +275,7 @@ TEST_CASE("mocapseg-cli --format eaf and --format labels") {
     const cli_run::Run eaf = cli_run::cli("--format eaf " + sample);
     REQUIRE(eaf.status == 0);
     const Document d = xml_reader::parse(eaf.out);
-    CHECK(d.named("ALIGNABLE_ANNOTATION").size() == segments);
+    CHECK(d.named("ALIGNABLE_ANNOTATION").size() == 2 * segments);   // a segments and a behaviours tier
     CHECK(d.named("MEDIA_DESCRIPTOR").empty());   // the motion file is no media ELAN can play
 
     const cli_run::Run video = cli_run::cli("--format eaf --media take.mp4 " + sample);

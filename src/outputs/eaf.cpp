@@ -78,23 +78,32 @@ std::string to_eaf(const Segmentation& r, const std::string& media, const std::s
         out += "        <MEDIA_DESCRIPTOR MEDIA_URL=\"" + xml::escape(file_url(media)) + "\" MIME_TYPE=\"" +
                mime_type(media) + "\" RELATIVE_MEDIA_URL=\"./" +
                xml::escape(std::filesystem::path(media).filename().string()) + "\"/>\n";
-    out += "        <PROPERTY NAME=\"lastUsedAnnotationId\">" + std::to_string(r.segments.size()) + "</PROPERTY>\n";
+    out += "        <PROPERTY NAME=\"lastUsedAnnotationId\">" + std::to_string(2 * r.segments.size()) + "</PROPERTY>\n";
     out += "    </HEADER>\n    <TIME_ORDER>\n";
     for (const auto& [ms, id] : slots)
         out += "        <TIME_SLOT TIME_SLOT_ID=\"ts" + std::to_string(id) + "\" TIME_VALUE=\"" + std::to_string(ms) + "\"/>\n";
-    out += "    </TIME_ORDER>\n    <TIER LINGUISTIC_TYPE_REF=\"default\" TIER_ID=\"mocapseg\">\n";
-    for (std::size_t i = 0; i < r.segments.size(); ++i) {
-        const Segment& s = r.segments[i];
-        out += "        <ANNOTATION>\n            <ALIGNABLE_ANNOTATION ANNOTATION_ID=\"a" + std::to_string(i + 1) +
-               "\" TIME_SLOT_REF1=\"ts" + std::to_string(slots.at(milliseconds(s.start_s))) + "\" TIME_SLOT_REF2=\"ts" +
-               std::to_string(slots.at(milliseconds(s.end_s))) + "\">\n                <ANNOTATION_VALUE>" +
-               xml::escape(segment_name(r, s)) + "</ANNOTATION_VALUE>\n            </ALIGNABLE_ANNOTATION>\n        </ANNOTATION>\n";
-    }
-    out += "    </TIER>\n";
-    // The annotations' names (the behaviours) as a controlled vocabulary, so ELAN offers them when
-    // an annotation is edited; each once, in order of first appearance.
+    out += "    </TIME_ORDER>\n";
+    // Two tiers over the same time slots: the segments in order, and what each one is (its
+    // behaviour), so that ELAN can search and colour "every B3" across the take.
+    std::size_t annotation = 0;
+    const auto tier = [&](const char* id, const char* type, auto&& value) {
+        out += std::string("    <TIER LINGUISTIC_TYPE_REF=\"") + type + "\" TIER_ID=\"" + id + "\">\n";
+        for (std::size_t i = 0; i < r.segments.size(); ++i) {
+            const Segment& s = r.segments[i];
+            out += "        <ANNOTATION>\n            <ALIGNABLE_ANNOTATION ANNOTATION_ID=\"a" + std::to_string(++annotation) +
+                   "\" TIME_SLOT_REF1=\"ts" + std::to_string(slots.at(milliseconds(s.start_s))) + "\" TIME_SLOT_REF2=\"ts" +
+                   std::to_string(slots.at(milliseconds(s.end_s))) + "\">\n                <ANNOTATION_VALUE>" +
+                   xml::escape(value(i, s)) + "</ANNOTATION_VALUE>\n            </ALIGNABLE_ANNOTATION>\n        </ANNOTATION>\n";
+        }
+        out += "    </TIER>\n";
+    };
+    tier("segments", "segment", [](std::size_t i, const Segment&) { return "segment " + std::to_string(i + 1); });
+    tier("behaviours", "behaviour", [&](std::size_t, const Segment& s) { return segment_name(r, s); });
+    // The behaviours' names as a controlled vocabulary, so ELAN offers them when an annotation of
+    // that tier is edited; each once, in order of first appearance.
+    out += "    <LINGUISTIC_TYPE GRAPHIC_REFERENCES=\"false\" LINGUISTIC_TYPE_ID=\"segment\" TIME_ALIGNABLE=\"true\"/>\n";
     out += "    <LINGUISTIC_TYPE CONTROLLED_VOCABULARY_REF=\"mocapseg-behaviours\" GRAPHIC_REFERENCES=\"false\" "
-           "LINGUISTIC_TYPE_ID=\"default\" TIME_ALIGNABLE=\"true\"/>\n";
+           "LINGUISTIC_TYPE_ID=\"behaviour\" TIME_ALIGNABLE=\"true\"/>\n";
     out += "    <LANGUAGE LANG_DEF=\"http://cdb.iso.org/lg/CDB-00130975-001\" LANG_ID=\"und\" LANG_LABEL=\"undetermined (und)\"/>\n";
     out += "    <CONTROLLED_VOCABULARY CV_ID=\"mocapseg-behaviours\">\n"
            "        <DESCRIPTION LANG_REF=\"und\">mocapseg behaviours: equal names, the same kind of motion</DESCRIPTION>\n";
