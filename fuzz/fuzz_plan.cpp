@@ -94,14 +94,14 @@ void check_options(const std::uint8_t* data, std::size_t size) {
     const int frames = used < size ? data[used] * 4 : 0;
     fuzz::expect_only_mocapseg_errors([&] {
         constexpr int dimension = 4;
-        mocapseg::Segmenter segmenter(options, dimension);   // validates the options
+        mocapseg::Segmenter segmenter(options, dimension, 120.0);   // validates the options
         segmenter.reserve(frames);
         double frame[dimension];
         for (int f = 0; f < frames; ++f) {
             for (int d = 0; d < dimension; ++d) frame[d] = std::sin(0.01 * f * (d + 1)) + (f / 150 % 3 == d ? 1.0 : 0.0);
             segmenter.push(frame);
         }
-        const mocapseg::Segmentation s = segmenter.finish(120.0);
+        const mocapseg::Segmentation s = segmenter.finish();
         fuzz::check(!s.segments.empty() && s.segments.back().end_frame == frames, "segments that do not cover the frames");
     });
 }
