@@ -259,13 +259,16 @@ std::vector<AtomicFile> stage_split(const std::string& input, const std::vector<
     const bool copy_skeleton = format == MotionFormat::amc && !options.skeleton.empty();
     const std::string skeleton_copy = copy_skeleton ? split_skeleton_path(input, directory) : "";
     std::string skeleton;
+    bool same_there = false;   // the same skeleton already there (the input's own folder) is left as it is
     if (copy_skeleton) {
         skeleton = read_file(options.skeleton, "skeleton");
         std::error_code ec;
-        if (!options.overwrite && fs::exists(fs::symlink_status(skeleton_copy, ec)) &&
-            read_file(skeleton_copy, "skeleton") != skeleton)
-            throw Error(skeleton_copy, "already exists and is another skeleton; not overwriting it (option 'force' "
-                                       "replaces existing files)");
+        if (fs::exists(fs::symlink_status(skeleton_copy, ec)) && (!options.overwrite || fs::is_regular_file(skeleton_copy, ec))) {
+            same_there = read_file(skeleton_copy, "skeleton") == skeleton;
+            if (!same_there && !options.overwrite)
+                throw Error(skeleton_copy, "already exists and is another skeleton; not overwriting it (option 'force' "
+                                           "replaces existing files)");
+        }
     }
     std::error_code ec;
     fs::create_directories(directory, ec);
@@ -277,12 +280,7 @@ std::vector<AtomicFile> stage_split(const std::string& input, const std::vector<
         split_bvh(input, pieces);
     require_unchanged(stamp_of(input));
     std::vector<AtomicFile> staged = pieces.take();
-    // Committed with the pieces, so a failed split leaves no skeleton either; the same skeleton
-    // already there (the input's own folder) is left as it is.
-    std::error_code exists_ec;
-    const bool same_there = copy_skeleton && fs::is_regular_file(skeleton_copy, exists_ec) &&
-                            read_file(skeleton_copy, "skeleton") == skeleton;
-    if (copy_skeleton && !same_there) {
+    if (copy_skeleton && !same_there) {   // committed with the pieces: a failed split leaves no skeleton either
         AtomicFile copy(skeleton_copy);
         copy.write(skeleton);
         copy.close();
