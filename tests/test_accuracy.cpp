@@ -84,8 +84,8 @@ Eigen::MatrixXd features_of(const std::string& path, int step = 1) {
 TEST_CASE("kernel method (default) on the four development recordings keeps its measured accuracy") {
     MOCAPSEG_REQUIRE_DEVELOPMENT_DATA();
     const mocapseg::Evaluation e = evaluate_files(development_files(), development_truth(), mocapseg::Options{});
-    check_table(e, {{"86_01", 0.9891, 1.0}, {"86_09", 0.9270, 0.889}, {"13_29", 0.9736, 1.0}, {"14_14", 0.9843, 1.0}},
-                {"mean", 0.9685, 0.972});
+    check_table(e, {{"86_01", 0.9924, 1.0}, {"86_09", 0.9239, 0.889}, {"13_29", 0.9819, 1.0}, {"14_14", 0.9968, 1.0}},
+                {"mean", 0.9737, 0.972});
     // No recording below F1 0.8 (issue 11's target), and each source's mean.
     for (const mocapseg::TrialEvaluation& t : e.trials) CHECK(t.metrics.tolerant.f1 >= 0.8);
     const auto mean_of = [&](const char* a, const char* b, auto metric) {
@@ -98,7 +98,7 @@ TEST_CASE("kernel method (default) on the four development recordings keeps its 
     const auto f1 = [](const mocapseg::TrialMetrics& m) { return m.tolerant.f1; };
     CHECK(mean_of("86_01", "86_09", accuracy) >= 0.958 - 0.01);
     CHECK(mean_of("86_01", "86_09", f1) >= 0.944 - 0.01);
-    CHECK(mean_of("13_29", "14_14", accuracy) >= 0.979 - 0.01);
+    CHECK(mean_of("13_29", "14_14", accuracy) >= 0.989 - 0.01);
     CHECK(mean_of("13_29", "14_14", f1) >= 1.0 - 0.01);
 }
 
@@ -208,7 +208,7 @@ void check_behaviours(const mocapseg::Options& options, const std::vector<double
 
 TEST_CASE("behaviours of the kernel method's segments: frame accuracy, and one name per exercise across two subjects") {
     MOCAPSEG_REQUIRE_DEVELOPMENT_DATA();
-    check_behaviours(mocapseg::Options{}, {0.954, 0.903, 0.961, 0.975});   // README, "Behaviours"
+    check_behaviours(mocapseg::Options{}, {0.952, 0.894, 0.972, 0.988});   // README, "Behaviours"
 }
 
 TEST_CASE("behaviours of the paper method's segments: frame accuracy, and one name per exercise across two subjects") {

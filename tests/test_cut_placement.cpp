@@ -21,8 +21,10 @@ TEST_CASE("a cut moves to where the pose changes, within its window") {
     const mocapseg::ClipMeans means = clips_of(poses);
     CHECK(mocapseg::place_cuts(means, {10}, {8, 2}) == std::vector<Eigen::Index>{13});
     CHECK(mocapseg::place_cuts(means, {16}, {8, 2}) == std::vector<Eigen::Index>{13});
-    // Out of reach: the cut moves as far as its window lets it, toward the change.
-    CHECK(mocapseg::place_cuts(means, {5}, {3, 1}) == std::vector<Eigen::Index>{8});
+    // Out of reach: the cut moves as far as its window lets it, toward the change (separation 0: the
+    // side after it holds both poses, 7.7 times less apart than spread, which the default 9 would not move).
+    CHECK(mocapseg::place_cuts(means, {5}, {3, 1, 0.0}) == std::vector<Eigen::Index>{8});
+    CHECK(mocapseg::place_cuts(means, {5}, {3, 1}) == std::vector<Eigen::Index>{5});
     // Window 0 leaves cuts alone.
     CHECK(mocapseg::place_cuts(means, {10}, {0, 2}) == std::vector<Eigen::Index>{10});
 }
@@ -31,7 +33,20 @@ TEST_CASE("every feature counts by its own spread: a small change outweighs a la
     // Feature 0 swings by 10 every clip and does not change; feature 1 steps by 0.1 at clip 20.
     Eigen::MatrixXd poses(40, 2);
     for (Eigen::Index i = 0; i < 40; ++i) poses.row(i) << (i % 2 ? 10.0 : -10.0), (i < 20 ? 0.0 : 0.1);
-    CHECK(mocapseg::place_cuts(clips_of(poses), {17}, {6, 2}) == std::vector<Eigen::Index>{20});
+    CHECK(mocapseg::place_cuts(clips_of(poses), {17}, {6, 2, 0.0}) == std::vector<Eigen::Index>{20});
+}
+
+TEST_CASE("only a clear change of posture moves a cut: the pose change against the sides' spread") {
+    // The same recording. Worked out by hand for the cut at 17, guard 2 (references: clips 0-14 and
+    // 19-39, standardised): squared change of the mean poses 3.50, spreads 0.995 and 1.172, so the
+    // change is 3.2 times the mean spread.
+    Eigen::MatrixXd poses(40, 2);
+    for (Eigen::Index i = 0; i < 40; ++i) poses.row(i) << (i % 2 ? 10.0 : -10.0), (i < 20 ? 0.0 : 0.1);
+    CHECK(mocapseg::place_cuts(clips_of(poses), {17}, {6, 2, 2.5}) == std::vector<Eigen::Index>{20});
+    CHECK(mocapseg::place_cuts(clips_of(poses), {17}, {6, 2, 4.5}) == std::vector<Eigen::Index>{17});
+    // Sides that do not differ at all never move a cut, whatever the separation asked for.
+    const Eigen::MatrixXd still = Eigen::MatrixXd::Ones(40, 2);
+    CHECK(mocapseg::place_cuts(clips_of(still), {17}, {6, 2, 0.0}) == std::vector<Eigen::Index>{17});
 }
 
 TEST_CASE("two cuts that find the same change become one; the result is sorted") {
@@ -40,5 +55,6 @@ TEST_CASE("two cuts that find the same change become one; the result is sorted")
     Eigen::MatrixXd poses = Eigen::MatrixXd::Zero(30, 1);
     poses.middleRows(10, 10).setConstant(1.0);
     poses.bottomRows(10).setConstant(2.0);
-    CHECK(mocapseg::place_cuts(clips_of(poses), {8, 12, 22}, {5, 1}) == std::vector<Eigen::Index>{10, 20});
+    // Separation 0: the references reach across the neighbouring change, so the gate is set aside here.
+    CHECK(mocapseg::place_cuts(clips_of(poses), {8, 12, 22}, {5, 1, 0.0}) == std::vector<Eigen::Index>{10, 20});
 }

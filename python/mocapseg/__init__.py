@@ -7,7 +7,7 @@ clustering") and reports where one behaviour ends and the next begins::
 
     import mocapseg
     result = mocapseg.segment("86_01.amc")            # skeleton 86.asf found beside it
-    result.cuts                                       # array([ 511, 1171, 1936, 2506, 3256, 4051])
+    result.cuts                                       # array([ 586, 1186, 1951, 2521, 3286, 4051])
     result.segments["label"]                          # one label per segment
     mocapseg.evaluate(result, "truth/barbic2004.tsv")["accuracy"]
 

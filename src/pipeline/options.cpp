@@ -35,6 +35,7 @@ KernelClips kernel_clips(const Options& options, double fps) {
     c.change_points.penalty = p.penalty / c.clip_seconds;
     c.placement.window = clips_of(options.placement.window, c.clip_seconds);
     c.placement.guard = clips_of(options.placement.guard, c.clip_seconds);
+    c.placement.separation = options.placement.separation;
     c.score.window = std::max(1, clips_of(options.score.window, c.clip_seconds));
     c.score.floor = options.score.floor;
     const Eigen::Index width = std::max<Eigen::Index>(c.change_points.max_clips - 1, 2 * c.score.window - 1);

@@ -7,15 +7,32 @@
 namespace mocapseg {
 namespace {
 
-// Frame-weighted mean of the standardised clip sums over clips [first, last).
-Eigen::VectorXd mean_pose(const ClipMeans& means, const Eigen::VectorXd& scale, Eigen::Index first, Eigen::Index last) {
-    Eigen::VectorXd sum = Eigen::VectorXd::Zero(means.dimension());
-    long frames = 0;
+// Frame-weighted mean of the standardised clip means over clips [first, last), and the summed
+// frame-weighted variance of those clip means around it.
+struct SidePose {
+    Eigen::VectorXd mean;
+    double spread = 0;
+};
+
+Eigen::VectorXd standardised(const ClipMeans& means, const Eigen::VectorXd& scale, Eigen::Index clip) {
+    Eigen::VectorXd x(means.dimension());
+    for (int d = 0; d < means.dimension(); ++d) x[d] = means.sum(clip)[d] / scale[d] / std::max(1, means.frames(clip));
+    return x;
+}
+
+SidePose side_pose(const ClipMeans& means, const Eigen::VectorXd& scale, Eigen::Index first, Eigen::Index last) {
+    SidePose side{Eigen::VectorXd::Zero(means.dimension()), 0.0};
+    double frames = 0, squares = 0;
     for (Eigen::Index i = first; i < last; ++i) {
-        for (int c = 0; c < means.dimension(); ++c) sum[c] += means.sum(i)[c];
+        const Eigen::VectorXd x = standardised(means, scale, i);
+        side.mean += x * means.frames(i);
+        squares += x.squaredNorm() * means.frames(i);
         frames += means.frames(i);
     }
-    return sum.cwiseQuotient(scale) / static_cast<double>(std::max(1L, frames));
+    frames = std::max(1.0, frames);
+    side.mean /= frames;
+    side.spread = std::max(0.0, squares / frames - side.mean.squaredNorm());
+    return side;
 }
 
 }  // namespace
@@ -51,15 +68,19 @@ std::vector<Eigen::Index> place_cuts(const ClipMeans& means, const std::vector<E
             placed.push_back(c);
             continue;
         }
-        const Eigen::VectorXd left = mean_pose(means, scale, a, std::max(a + 1, c - settings.guard));
-        const Eigen::VectorXd right = mean_pose(means, scale, std::min(b - 1, c + settings.guard), b);
+        const SidePose left = side_pose(means, scale, a, std::max(a + 1, c - settings.guard));
+        const SidePose right = side_pose(means, scale, std::min(b - 1, c + settings.guard), b);
+        const double change = (left.mean - right.mean).squaredNorm();
+        if (!(change > 0) || change < settings.separation * 0.5 * (left.spread + right.spread)) {
+            placed.push_back(c);   // no clear change of posture: the search's cut stands
+            continue;
+        }
         before.assign(1, 0.0);
         after.assign(1, 0.0);
         for (Eigen::Index i = lo; i < hi; ++i) {
-            Eigen::VectorXd x(dim);
-            for (int d = 0; d < dim; ++d) x[d] = means.sum(i)[d] / scale[d] / std::max(1, means.frames(i));
-            before.push_back(before.back() + (x - left).squaredNorm() * means.frames(i));
-            after.push_back(after.back() + (x - right).squaredNorm() * means.frames(i));
+            const Eigen::VectorXd x = standardised(means, scale, i);
+            before.push_back(before.back() + (x - left.mean).squaredNorm() * means.frames(i));
+            after.push_back(after.back() + (x - right.mean).squaredNorm() * means.frames(i));
         }
         // Cut at lo + s: clips lo .. lo+s-1 go with the segment before, the rest with the one after.
         Eigen::Index best = 0;
