@@ -2,7 +2,7 @@
 // `make validate`: validation that cannot fool itself, on the four development recordings.
 //
 // 1. Leave-one-recording-out: every candidate (the kernel method over a grid of penalty, pose weight
-//    and pose bandwidth, and the paper's method with its defaults) is scored on three recordings and
+//    and pose bandwidth or placement separation, and the paper's method with its defaults) is scored on three recordings and
 //    the choice is scored on the fourth. The choice rule is the one that set the defaults: the
 //    candidate whose worst score (mean F1 at 0.5 s + mean A over the three) at 0.75x, 1x and 1.25x
 //    its penalty (the paper's: its sigma) is highest, ties to the middle of the grid.
@@ -187,6 +187,18 @@ int main() {
             for (const double penalty : penalties) joint.push_back(kernel_candidate(penalty, weight, bandwidth));
     joint.push_back({"paper sigma 50", paper, [](mocapseg::Options& x, double f) { x.graph.sigma *= f; }});
     const Scores b = leave_one_out(joint, "(b) penalty, pose weight and pose bandwidth chosen together, or the paper's method");
+    // (c) Penalty and the placement's separation, from "every cut moves" (0) to "none does" (1e6).
+    std::vector<Candidate> by_separation;
+    for (const double separation : {0.0, 3.0, 9.0, 27.0, 1e6})
+        for (const double penalty : penalties) {
+            Candidate c = kernel_candidate(penalty, defaults.kernel.pose_weight, defaults.kernel.pose_bandwidth);
+            c.options.placement.separation = separation;
+            char suffix[48];
+            std::snprintf(suffix, sizeof suffix, " separation %g", separation);
+            c.name += suffix;
+            by_separation.push_back(std::move(c));
+        }
+    const Scores c = leave_one_out(by_separation, "(c) penalty and placement separation chosen together");
 
     std::printf("\nSensitivity: each kernel-method default x0.75 and x1.25 alone (mean A / mean F1 at 0.5 s)\n\n");
     std::printf("| option | default | x0.75 | x1.25 | largest F1 drop |\n|---|---|---|---|---|\n");
@@ -218,7 +230,7 @@ int main() {
         std::printf(" %.3f |\n", drop);
     }
     bool ok = worst_drop <= 0.05 + 1e-9;
-    for (const auto& [name, held_out] : {std::make_pair("(a)", a), std::make_pair("(b)", b)}) {
+    for (const auto& [name, held_out] : {std::make_pair("(a)", a), std::make_pair("(b)", b), std::make_pair("(c)", c)}) {
         const double loo_a = mean(held_out, trials, &Score::accuracy), loo_f1 = mean(held_out, trials, &Score::f1);
         std::printf("\nTargets %s: leave-one-out mean A %.3f (>= 0.95), F1 %.3f (>= 0.90)", name, loo_a, loo_f1);
         ok = ok && loo_a >= 0.95 && loo_f1 >= 0.90;
