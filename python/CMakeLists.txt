@@ -52,5 +52,6 @@ if(MOCAPSEG_BUILD_TESTS)
   add_test(NAME "python: mocapseg package (pytest)"
     COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR} ${cli_env}
             MOCAPSEG_CMU_DATA=${PROJECT_SOURCE_DIR}/../shared/data/cmu86
+            MOCAPSEG_EXERCISE_DATA=${PROJECT_SOURCE_DIR}/../shared/data/cmu-exercise
             ${Python_EXECUTABLE} -B -m pytest -q -p no:cacheprovider -rs ${CMAKE_CURRENT_SOURCE_DIR}/tests)
 endif()

@@ -33,7 +33,7 @@ from ._core import Error, Motion
 
 __all__ = [
     "Error", "Motion", "Result", "Segmenter", "Skeleton", "Channels", "OPTIONS", "read", "read_asf",
-    "read_amc", "read_bvh", "segment", "evaluate",
+    "read_amc", "read_bvh", "segment", "group_behaviours", "evaluate",
 ]
 __version__ = "0.1.0"
 
@@ -144,7 +144,10 @@ class Result:
         self.clips: int = segmentation.clips
         self.cuts: np.ndarray = segmentation.cuts
         self.cut_times: np.ndarray = (self.cuts - 1) / self.fps
-        bounds, times, labels, behaviours, names = segmentation.segment_table
+        self._read_segments()
+
+    def _read_segments(self) -> None:
+        bounds, times, labels, behaviours, names = self._s.segment_table
         segments = np.empty(len(labels), dtype=SEGMENT_DTYPE)
         segments["start_frame"], segments["end_frame"] = bounds[:, 0], bounds[:, 1]
         segments["start_s"], segments["end_s"] = times[:, 0], times[:, 1]
@@ -288,6 +291,32 @@ class Segmenter:
         if self._fit is None:
             raise RuntimeError("Segmenter.embedding_ before fit()")
         return self._fit.embedding
+
+
+def group_behaviours(results: Sequence[Result], **options: Any) -> None:
+    """Gives several recordings one set of behaviour names, as ``mocapseg-cli --shared-behaviours``.
+
+    Each result is grouped on its own when it is made; this regroups them together, in place, so
+    that equal names mean alike motion across the whole batch (a session's takes, two subjects doing
+    the same exercises). Segments of one recording that were told apart stay apart. Options are the
+    ``behaviour_*`` keywords of :func:`segment` (default: those of the first result)::
+
+        >>> a, b = mocapseg.segment("13_29.amc"), mocapseg.segment("14_14.amc")
+        >>> mocapseg.group_behaviours([a, b])
+        >>> a.behaviours, b.behaviours        # "B0" in both is the same exercise
+
+    Raises :class:`Error` if a result has no behaviour summaries (``Segmenter.predict(n_cuts=...)``
+    results have none) and ``ValueError`` if a result is given twice.
+    """
+    results = list(results)
+    if len({id(r) for r in results}) != len(results):
+        raise ValueError("group_behaviours: a result is given twice")
+    if not results:
+        return
+    merged = {**results[0].options, **options}
+    _core.group_behaviours([r._s for r in results], merged)
+    for r in results:
+        r._read_segments()
 
 
 def evaluate(result: Result, truth_path: PathLike, *, trial: Optional[str] = None,

@@ -389,5 +389,12 @@ NB_MODULE(_core, m) {
         return metrics_dict(mocapseg::evaluate_trial(mocapseg::to_prediction(s), found->second, options));
     }, "segmentation"_a, "truth_path"_a, "trial"_a = nb::none(), "tolerance_s"_a = 0.5);
 
+    m.def("group_behaviours", [](std::vector<mocapseg::Segmentation*> batch, nb::dict options) {
+        const mocapseg::Options o = options_from(options);
+        nb::gil_scoped_release release;
+        mocapseg::group_behaviours(batch, o.behaviours);
+    }, "batch"_a, "options"_a,
+       "Regroups the segments of several segmentations in place into one behaviour space (the CLI's --shared-behaviours).");
+
     m.def("trial_name", &mocapseg::trial_name, "path"_a, "The trial a path names: '86_01' for '/data/86_01.amc'.");
 }

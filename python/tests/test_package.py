@@ -174,3 +174,47 @@ def test_help_lists_every_option():
     doc = mocapseg.segment.__doc__
     for name in mocapseg.OPTIONS:
         assert f"    {name} = " in doc
+
+
+def test_group_behaviours_names_one_motion_alike_in_two_recordings():
+    # The sample (walk 1-600, jump, walk, punch 1801-2400, leg kick, squat 3001-3600: its truth) and
+    # the same motion rotated to start at the punch. Alone, each names behaviours in the order they
+    # first appear, so the names disagree; grouped, each motion has one name in both.
+    motion = mocapseg.read(SAMPLE)
+    rotated = np.ascontiguousarray(np.vstack([motion.features[1800:], motion.features[:1800]]))
+    a, b = mocapseg.segment(motion), mocapseg.segment(rotated, motion.fps)
+    parts = {"walk": (1, 600), "jump": (601, 1200), "punch": (1801, 2400), "kick": (2401, 3000), "squat": (3001, 3600)}
+    def in_b(start, end):   # the frames of the original's start..end in the rotated recording
+        return (start - 1800, end - 1800) if start > 1800 else (start + 1800, end + 1800)
+    def names():
+        return {m: (_covering(a, *f), _covering(b, *in_b(*f))) for m, f in parts.items()}
+    assert any(x != y for x, y in names().values())
+    mocapseg.group_behaviours([a, b])
+    assert all(x == y for x, y in names().values()), names()
+    assert len({x for x, _ in names().values()}) == 5
+    assert [s["behaviour"] for s in json.loads(b.to_json())["segments"]] == b.segments["behaviour"].tolist()
+    with pytest.raises(ValueError, match="given twice"):
+        mocapseg.group_behaviours([a, a])
+
+
+def _covering(result, start, end):
+    """The behaviour name of the segment covering most of frames start..end (1-based, inclusive)."""
+    seg = result.segments
+    overlap = np.minimum(seg["end_frame"], end) - np.maximum(seg["start_frame"], start) + 1
+    return result.behaviours[int(np.argmax(overlap))]
+
+
+def test_group_behaviours_names_the_exercises_both_subjects_do_alike(exercise):
+    truth = {}
+    for line in (exercise / "truth" / "fox2014_labels.tsv").read_text().splitlines()[1:]:
+        trial, _, label, start, end = line.split("\t")
+        truth.setdefault(trial, {})[label] = (int(start), int(end))
+    a, b = mocapseg.segment(exercise / "13_29.amc"), mocapseg.segment(exercise / "14_14.amc")
+    shared = sorted(set(truth["13_29"]) & set(truth["14_14"]))
+    assert shared == ["ArmCircle", "JumpJack", "KneeRaise", "Squat", "Twist"]
+    mocapseg.group_behaviours([a, b])
+    names = {x: (_covering(a, *truth["13_29"][x]), _covering(b, *truth["14_14"][x])) for x in shared}
+    assert all(in_a == in_b for in_a, in_b in names.values()), names
+    assert len({in_a for in_a, _ in names.values()}) == 5   # five exercises, five names
+    cli = run_cli("--shared-behaviours", exercise / "13_29.amc", exercise / "14_14.amc")
+    assert [[s["behaviour"] for s in r["segments"]] for r in cli] == [r.segments["behaviour"].tolist() for r in (a, b)]
