@@ -165,15 +165,15 @@ void Segmenter::fit_paper(Observer& observer, Fit& fit) {
 
 void Segmenter::fit_kernel(Observer& observer, Fit& fit) {
     const Eigen::Index clips = band_.clips();
-    KernelBand kernel;
-    {
-        StageTimer timer(times_[Stage::graph]);
-        SimilarityBand band = band_.finish();
-        observer.on_band(band, clip_length_);
-        kernel = clip_kernel(std::move(band), means_, kernel_.pose_window, options_.kernel);
-    }
     ScoredCuts cuts;
-    {
+    {   // The kernel band (the largest block, 160 floats a clip) is freed before the copy below.
+        KernelBand kernel;
+        {
+            StageTimer timer(times_[Stage::graph]);
+            SimilarityBand band = band_.finish();
+            observer.on_band(band, clip_length_);
+            kernel = clip_kernel(std::move(band), means_, kernel_.pose_window, options_.kernel);
+        }
         StageTimer timer(times_[Stage::change_points]);
         const std::vector<Eigen::Index> found = change_points(kernel, kernel_.change_points);
         cuts = score_cuts(kernel, place_cuts(means_, found, kernel_.placement), kernel_.score);
