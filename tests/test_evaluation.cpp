@@ -14,6 +14,7 @@
 #include <numeric>
 #include <random>
 #include <sstream>
+#include <type_traits>
 
 using Catch::Matchers::Contains;
 using mocapseg::CountMatrix;
@@ -361,6 +362,55 @@ TEST_CASE("evaluate_trial reports frame accuracy when both sides have segments",
     Prediction prediction = prediction_with_cuts({4, 9}, 10);
     prediction.segments = {segment(1, 3, 7), segment(4, 8, 3), segment(9, 10, 7)};
     CHECK(mocapseg::evaluate_trial(prediction, truth).frame_accuracy == Approx(0.8));
+}
+
+TEST_CASE("the field list names every metric once, in output order, with its value", "[evaluation][fields]") {
+    // Cuts 241, 591, 801 -> boundaries 240, 590, 800 against [100, 200] (150) and [500, 600] (550).
+    // a = (40 + 0 + 200) / 1000 = 0.24, both intervals are someone's nearest so e = 0, A = 0.76.
+    // Strict: only 590 hits (offset 40 frames = 1/3 s): P = 1/3, R = 1/2, F1 = (1/3) / (5/6) = 0.4.
+    // Tolerant (60 frames: [40, 260], [440, 660]): 240 (offset 90) and 590 (40) hit: P = 2/3, R = 1,
+    // F1 = 0.8, offset 65 frames = 65/120 s. Frames: walk 1-150, run 151-1000 against 0 on 1-240,
+    // 1 on 241-1000: 150 + 760 agree -> 0.91.
+    TrialTruth truth = two_cuts();
+    truth.segments = {{"walk", 1, 150}, {"run", 151, 1000}};
+    Prediction prediction = prediction_with_cuts({241, 591, 801}, 1000);
+    prediction.segments = {segment(1, 240, 0), segment(241, 1000, 1)};
+    const TrialMetrics m = mocapseg::evaluate_trial(prediction, truth);
+
+    // The list flattened: names with their group ("strict.hits"), the short names that differ, values.
+    std::vector<std::string> names, short_names;
+    std::vector<double> values;
+    const auto list = [&](const auto& metrics, const std::string& prefix, const auto& self) -> void {
+        std::decay_t<decltype(metrics)>::fields([&](auto member, const mocapseg::MetricField& field) {
+            const auto& value = metrics.*member;
+            if constexpr (std::is_same_v<std::decay_t<decltype(value)>, mocapseg::CutScores>) {
+                self(value, prefix + field.name + ".", self);
+            } else {
+                names.push_back(prefix + field.name);
+                if (std::string(field.short_name()) != field.name) short_names.push_back(names.back() + "=" + field.short_name());
+                values.push_back(static_cast<double>(value));
+            }
+        });
+    };
+    list(m, "", list);
+
+    const std::vector<std::string> scores{"tolerance_frames", "hits", "precision", "recall", "f1",
+                                          "mean_offset_frames", "mean_offset_s"};
+    std::vector<std::string> expected_names{"frames", "predicted_cuts", "truth_cuts", "accuracy", "false_alarm", "missed"};
+    for (const char* group : {"strict.", "tolerant."})
+        for (const std::string& score : scores) expected_names.push_back(group + score);
+    expected_names.push_back("frame_accuracy");
+    CHECK(names == expected_names);
+    CHECK(short_names == std::vector<std::string>{"accuracy=A", "false_alarm=a", "missed=e"});
+    const std::vector<double> expected_values{1000, 3, 2, 0.76, 0.24, 0.0,
+                                              0, 1, 1.0 / 3.0, 0.5, 0.4, 40, 40.0 / 120.0,     // strict
+                                              60, 2, 2.0 / 3.0, 1.0, 0.8, 65, 65.0 / 120.0,    // tolerant
+                                              0.91};
+    REQUIRE(values.size() == expected_values.size());
+    for (std::size_t i = 0; i < values.size(); ++i) {
+        INFO(names[i]);
+        CHECK(values[i] == Approx(expected_values[i]).margin(1e-12));
+    }
 }
 
 // ---------------------------------------------------------------------------------------------

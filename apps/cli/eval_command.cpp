@@ -19,6 +19,7 @@
 #include <iostream>
 #include <optional>
 #include <sstream>
+#include <type_traits>
 
 namespace cli {
 namespace {
@@ -149,25 +150,20 @@ std::string table(const mocapseg::Evaluation& evaluation, double tolerance_s) {
     return out;
 }
 
-nlohmann::ordered_json scores_json(const mocapseg::CutScores& s) {
-    const auto value = [](double v) { return std::isnan(v) ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(v); };
-    return {{"tolerance_frames", s.tolerance_frames}, {"hits", s.hits},
-            {"precision", value(s.precision)},       {"recall", value(s.recall)},
-            {"f1", value(s.f1)},                     {"mean_offset_frames", value(s.mean_offset_frames)},
-            {"mean_offset_s", value(s.mean_offset_s)}};
-}
-
-nlohmann::ordered_json metrics_json(const mocapseg::TrialMetrics& m) {
-    const auto value = [](double v) { return std::isnan(v) ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(v); };
-    return {{"frames", m.frames},
-            {"predicted_cuts", m.predicted_cuts},
-            {"truth_cuts", m.truth_cuts},
-            {"A", value(m.accuracy)},
-            {"a", value(m.false_alarm)},
-            {"e", value(m.missed)},
-            {"strict", scores_json(m.strict)},
-            {"tolerant", scores_json(m.tolerant)},
-            {"frame_accuracy", value(m.frame_accuracy)}};
+// The fields of TrialMetrics or CutScores under their short names (the paper's A, a, e); a metric
+// that could not be computed is null.
+template <class Metrics>
+nlohmann::ordered_json metrics_json(const Metrics& m) {
+    nlohmann::ordered_json j = nlohmann::ordered_json::object();
+    Metrics::fields([&](auto member, const mocapseg::MetricField& field) {
+        const auto& value = m.*member;
+        using Value = std::decay_t<decltype(value)>;
+        if constexpr (std::is_same_v<Value, mocapseg::CutScores>) j[field.short_name()] = metrics_json(value);
+        else if constexpr (std::is_floating_point_v<Value>)
+            j[field.short_name()] = std::isnan(value) ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(value);
+        else j[field.short_name()] = value;
+    });
+    return j;
 }
 
 std::string json(const mocapseg::Evaluation& evaluation, double tolerance_s) {

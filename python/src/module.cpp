@@ -164,28 +164,15 @@ std::vector<long> cut_frames(const mocapseg::Segmentation& s) {
     return frames;
 }
 
-nb::dict metrics_dict(const mocapseg::TrialMetrics& m) {
-    const auto scores = [](const mocapseg::CutScores& c) {
-        nb::dict d;
-        d["tolerance_frames"] = c.tolerance_frames;
-        d["hits"] = c.hits;
-        d["precision"] = c.precision;
-        d["recall"] = c.recall;
-        d["f1"] = c.f1;
-        d["mean_offset_frames"] = c.mean_offset_frames;
-        d["mean_offset_s"] = c.mean_offset_s;
-        return d;
-    };
+// The fields of TrialMetrics or CutScores under their names (accuracy, false_alarm, ...); NaN stays NaN.
+template <class Metrics>
+nb::dict metrics_dict(const Metrics& m) {
     nb::dict d;
-    d["frames"] = m.frames;
-    d["predicted_cuts"] = m.predicted_cuts;
-    d["truth_cuts"] = m.truth_cuts;
-    d["accuracy"] = m.accuracy;
-    d["false_alarm"] = m.false_alarm;
-    d["missed"] = m.missed;
-    d["strict"] = scores(m.strict);
-    d["tolerant"] = scores(m.tolerant);
-    d["frame_accuracy"] = m.frame_accuracy;
+    Metrics::fields([&](auto member, const mocapseg::MetricField& field) {
+        const auto& value = m.*member;
+        if constexpr (std::is_same_v<std::decay_t<decltype(value)>, mocapseg::CutScores>) d[field.name] = metrics_dict(value);
+        else d[field.name] = value;
+    });
     return d;
 }
 

@@ -9,6 +9,7 @@
 #include <limits>
 #include <queue>
 #include <tuple>
+#include <type_traits>
 #include <utility>
 
 namespace mocapseg {
@@ -279,22 +280,32 @@ long frame_count(const Prediction& prediction, const TrialTruth& truth) {
 // ---------------------------------------------------------------------------------------------
 // Means
 
-void add_cut_fields(CutScores& scores, std::vector<double*>& fields) {
-    for (double* field : {&scores.tolerance_frames, &scores.precision, &scores.recall, &scores.f1,
-                          &scores.mean_offset_frames, &scores.mean_offset_s})
-        fields.push_back(field);
-}
-
-std::vector<double*> metric_fields(TrialMetrics& metrics) {
-    std::vector<double*> fields{&metrics.accuracy, &metrics.false_alarm, &metrics.missed, &metrics.frame_accuracy};
-    add_cut_fields(metrics.strict, fields);
-    add_cut_fields(metrics.tolerant, fields);
-    return fields;
-}
-
-std::vector<long*> count_fields(TrialMetrics& metrics) {
-    return {&metrics.frames, &metrics.predicted_cuts, &metrics.truth_cuts, &metrics.strict.hits,
-            &metrics.tolerant.hits};
+// The mean row of `rows`, field by field (Metrics: TrialMetrics or CutScores): counts are summed,
+// metrics are the plain mean over the rows that know them (NaN when none does).
+template <class Metrics>
+Metrics mean_of_rows(const std::vector<const Metrics*>& rows) {
+    Metrics mean;
+    Metrics::fields([&](auto member, const MetricField&) {
+        auto& out = mean.*member;
+        using Value = std::decay_t<decltype(out)>;
+        if constexpr (std::is_same_v<Value, CutScores>) {
+            std::vector<const CutScores*> scores;
+            for (const Metrics* row : rows) scores.push_back(&(row->*member));
+            out = mean_of_rows(scores);
+        } else if constexpr (std::is_integral_v<Value>) {
+            for (const Metrics* row : rows) out += row->*member;
+        } else {
+            double sum = 0;
+            long counted = 0;
+            for (const Metrics* row : rows) {
+                if (std::isnan(row->*member)) continue;
+                sum += row->*member;
+                ++counted;
+            }
+            out = counted > 0 ? sum / static_cast<double>(counted) : not_available;
+        }
+    });
+    return mean;
 }
 
 }  // namespace
@@ -334,25 +345,9 @@ TrialMetrics evaluate_trial(const Prediction& prediction, const TrialTruth& trut
 }
 
 TrialMetrics mean_of(const std::vector<TrialEvaluation>& trials) {
-    TrialMetrics mean;
-    std::vector<double*> means = metric_fields(mean);
-    std::vector<long*> totals = count_fields(mean);
-    std::vector<double> sums(means.size(), 0.0);
-    std::vector<long> counted(means.size(), 0);
-    for (const TrialEvaluation& trial : trials) {
-        TrialMetrics row = trial.metrics;
-        const std::vector<double*> values = metric_fields(row);
-        for (std::size_t f = 0; f < values.size(); ++f) {
-            if (std::isnan(*values[f])) continue;
-            sums[f] += *values[f];
-            ++counted[f];
-        }
-        const std::vector<long*> counts = count_fields(row);
-        for (std::size_t f = 0; f < counts.size(); ++f) *totals[f] += *counts[f];
-    }
-    for (std::size_t f = 0; f < means.size(); ++f)
-        *means[f] = counted[f] > 0 ? sums[f] / static_cast<double>(counted[f]) : not_available;
-    return mean;
+    std::vector<const TrialMetrics*> rows;
+    for (const TrialEvaluation& trial : trials) rows.push_back(&trial.metrics);
+    return mean_of_rows(rows);
 }
 
 Evaluation evaluate(const std::map<std::string, Prediction>& predictions, const TruthSet& truth,

@@ -37,6 +37,14 @@
 // the most frames agree (Hungarian algorithm); accuracy = agreeing frames / N. Frames no segment covers never agree; on overlapping
 // predicted segments the later one wins.
 // A metric that cannot be computed (no truth cuts known, no segments, no hits for the offset) is NaN.
+//
+// TrialMetrics::fields lists the metrics once, with their names; eval's JSON, Python's dict and the
+// mean row are all made from it:
+//
+//   mocapseg::TrialMetrics::fields([&](auto member, const mocapseg::MetricField& field) {
+//       if constexpr (std::is_arithmetic_v<std::decay_t<decltype(m.*member)>>)
+//           std::printf("%s %g\n", field.name, static_cast<double>(m.*member));
+//   });
 #include "mocapseg/eval/truth.hpp"
 #include "mocapseg/result.hpp"
 
@@ -60,12 +68,31 @@ struct Prediction {
 
 Prediction to_prediction(const Segmentation& segmentation);
 
+/// A metric's names, for whatever lists the metrics (eval's JSON, Python's dict, the mean row).
+struct MetricField {
+    const char* name;              // "false_alarm": the member's name (Python's key)
+    const char* symbol = nullptr;  // "a": the paper's symbol where it has one (eval's JSON key)
+
+    const char* short_name() const { return symbol != nullptr ? symbol : name; }
+};
+
 struct CutScores {
     double tolerance_frames = 0;    // round(tolerance_s * fps); 0 for the strict scores
     long hits = 0;
     double precision = 0, recall = 0, f1 = 0;
     double mean_offset_frames = 0;  // mean |hit - most likely| over hits; NaN without hits
     double mean_offset_s = 0;
+
+    /// Every field once, in output order: visit(&CutScores::member, MetricField).
+    template <class Visit> static void fields(Visit&& visit) {
+        visit(&CutScores::tolerance_frames, MetricField{"tolerance_frames"});
+        visit(&CutScores::hits, MetricField{"hits"});
+        visit(&CutScores::precision, MetricField{"precision"});
+        visit(&CutScores::recall, MetricField{"recall"});
+        visit(&CutScores::f1, MetricField{"f1"});
+        visit(&CutScores::mean_offset_frames, MetricField{"mean_offset_frames"});
+        visit(&CutScores::mean_offset_s, MetricField{"mean_offset_s"});
+    }
 };
 
 struct TrialMetrics {
@@ -78,6 +105,20 @@ struct TrialMetrics {
     CutScores strict;         // tolerance 0
     CutScores tolerant;       // EvalOptions::tolerance_s
     double frame_accuracy = 0;
+
+    /// Every field once, in output order: visit(&TrialMetrics::member, MetricField); a member is a
+    /// count (long), a metric (double, NaN when unknown) or CutScores (see CutScores::fields).
+    template <class Visit> static void fields(Visit&& visit) {
+        visit(&TrialMetrics::frames, MetricField{"frames"});
+        visit(&TrialMetrics::predicted_cuts, MetricField{"predicted_cuts"});
+        visit(&TrialMetrics::truth_cuts, MetricField{"truth_cuts"});
+        visit(&TrialMetrics::accuracy, MetricField{"accuracy", "A"});
+        visit(&TrialMetrics::false_alarm, MetricField{"false_alarm", "a"});
+        visit(&TrialMetrics::missed, MetricField{"missed", "e"});
+        visit(&TrialMetrics::strict, MetricField{"strict"});
+        visit(&TrialMetrics::tolerant, MetricField{"tolerant"});
+        visit(&TrialMetrics::frame_accuracy, MetricField{"frame_accuracy"});
+    }
 };
 
 /// Throws mocapseg::Error if the prediction and the truth disagree on the frame count, or neither
