@@ -78,17 +78,14 @@ TemporaryFiles& temporary_files() {
     return *files;
 }
 
-void forget_temporary_file(const std::string& temp) noexcept {
-    TemporaryFiles& files = temporary_files();
-    const std::lock_guard<std::mutex> lock(files.mutex);
-    files.paths.erase(temp);
-}
-
 }  // namespace
 
 void remove_uncommitted_files() noexcept {
     TemporaryFiles& files = temporary_files();
-    const std::lock_guard<std::mutex> lock(files.mutex);
+    // Never unlocked: the program ends next, and until it does, no other thread may create a
+    // temporary file (it would be left behind) or rename one that is gone (an error, and an exit
+    // status other than the signal's). They wait for the end instead.
+    files.mutex.lock();
     for (const std::string& temp : files.paths) ::unlink(temp.c_str());
     files.paths.clear();
 }
@@ -126,8 +123,10 @@ void AtomicFile::discard() noexcept {
     if (fd_ >= 0) ::close(fd_);
     fd_ = -1;
     if (!temp_.empty()) {
+        TemporaryFiles& files = temporary_files();
+        const std::lock_guard<std::mutex> lock(files.mutex);  // removed and forgotten together
         std::remove(temp_.c_str());
-        forget_temporary_file(temp_);
+        files.paths.erase(temp_);
     }
     temp_.clear();
 }
@@ -168,8 +167,10 @@ void AtomicFile::commit() {
         ::umask(mask);
         ::chmod(temp_.c_str(), 0666 & ~mask);
     }
+    TemporaryFiles& files = temporary_files();
+    const std::lock_guard<std::mutex> lock(files.mutex);  // renamed and forgotten together
     if (std::rename(temp_.c_str(), path_.c_str()) != 0) throw Error(path_, system_error("cannot replace output file"));
-    forget_temporary_file(temp_);
+    files.paths.erase(temp_);
     temp_.clear();
 }
 

@@ -18,8 +18,10 @@ namespace mocapseg {
 void write_file_atomically(const std::string& path, const std::string& content);
 
 /// Deletes the temporary file of every AtomicFile that is neither committed nor destroyed: for a
-/// program told to stop (SIGTERM) that exits without running their destructors. Thread-safe; call
-/// it from an ordinary thread (e.g. one waiting in sigwait), not from a signal handler.
+/// program told to stop (SIGTERM) that exits without running their destructors. The program must
+/// end right after it: from then on every AtomicFile waits, for good, before it creates, renames or
+/// removes a temporary file, so that none is made or committed while the program ends. Thread-safe;
+/// call it from an ordinary thread (e.g. one waiting in sigwait), not from a signal handler.
 void remove_uncommitted_files() noexcept;
 
 /// write_file_atomically for content produced piece by piece (bounded memory): a temporary file
