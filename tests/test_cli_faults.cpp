@@ -315,23 +315,32 @@ TEST_CASE("a --split run stopped while writing pieces: SIGTERM removes the tempo
                                       (dir / "result.json").string()};
         args.insert(args.end(), inputs.begin(), inputs.end());
         const Child child = start_cli(args);
-        const bool writing = signal_while_writing(child, pieces, signal);
+        const bool sent = signal_while_writing(child, pieces, signal);
         const Run r = wait_for(child);
-        if (!writing) {
-            WARN("the CLI finished before a temporary piece was seen; nothing was interrupted");
-            continue;
+        // The signal is sent once a temporary piece is seen, but the CLI may finish every piece
+        // before it arrives (kill() of a process that has just exited succeeds too): then the run
+        // is whole and exits 0. (That a signal does end a run is checked above, on a longer one.)
+        const bool interrupted = sent && r.signal != 0;
+        if (interrupted) {
+            CHECK(r.signal == signal);
+        } else {
+            CHECK(r.status == 0);
+            WARN("the CLI finished before the signal arrived; nothing was interrupted");
         }
-        CHECK(r.signal == signal);
-        if (signal == SIGKILL) {
+        if (signal == SIGKILL && interrupted) {
             // SIGKILL cannot be caught: temporary pieces may stay, hidden, but never under a piece's name.
             WARN(hidden_files(pieces).size() << " hidden temporary piece(s) left after SIGKILL, as expected");
         } else {
             CHECK(hidden_files(pieces).empty());
         }
+        // Every visible file is whole, whichever step the signal stopped: the pieces and, once the
+        // renames have begun, the skeleton copies beside them.
         for (const auto& entry : fs::directory_iterator(pieces)) {
-            if (entry.path().filename().string().front() == '.') continue;
-            INFO(entry.path().string());
-            CHECK_NOTHROW(mocapseg::read_amc(entry.path().string(), skeleton));  // every visible piece is whole
+            const fs::path file = entry.path();
+            if (file.filename().string().front() == '.') continue;
+            INFO(file.string());
+            if (file.extension() == ".asf") CHECK(slurp(file) == slurp(sample_asf()));
+            else CHECK_NOTHROW(mocapseg::read_amc(file.string(), skeleton));
         }
     }
 }
