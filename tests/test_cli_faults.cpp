@@ -801,10 +801,13 @@ TEST_CASE("issue 13.13: batch CSV quotes the input column (RFC 4180); text outpu
     REQUIRE(csv.status == 0);
     const auto rows = parse_csv(csv.out);
     REQUIRE(rows.size() > 3);
-    CHECK(rows[0] == std::vector<std::string>{"input", "start_frame", "end_frame", "start_s", "end_s", "label"});
+    // A batch's columns (README): input, a result's columns, and error, empty where there is none.
+    CHECK(rows[0] == std::vector<std::string>{"input", "start_frame", "end_frame", "start_s", "end_s", "label",
+                                              "behaviour", "error"});
     std::set<std::string> inputs;
     for (std::size_t r = 1; r < rows.size(); ++r) {
-        CHECK(rows[r].size() == 6);
+        CHECK(rows[r].size() == 8);
+        CHECK(rows[r].back().empty());
         inputs.insert(rows[r][0]);
     }
     CHECK(inputs == std::set<std::string>{(dir / names[0]).string(), (dir / names[1]).string(), (dir / names[2]).string()});
