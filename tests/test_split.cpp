@@ -23,11 +23,20 @@ namespace {
 namespace fs = std::filesystem;
 using cli_run::slurp;
 
-mocapseg::Segment segment(long start, long end, int label) {
+mocapseg::Segment segment(long start, long end, int label, int behaviour = -1) {
     mocapseg::Segment s;
     s.start_frame = start;
     s.end_frame = end;
     s.label = label;
+    s.behaviour = behaviour;
+    return s;
+}
+
+// A segmentation of just `segments`, its behaviours named `names` (none: B0, B1 ...).
+mocapseg::Segmentation split_of(std::vector<mocapseg::Segment> segments, std::vector<std::string> names = {}) {
+    mocapseg::Segmentation s;
+    s.segments = std::move(segments);
+    s.behaviour_names = std::move(names);
     return s;
 }
 
@@ -147,26 +156,69 @@ std::set<std::string> file_names(const std::vector<std::string>& paths) {
 
 }  // namespace
 
-TEST_CASE("segment file names") {
-    CHECK(mocapseg::segment_file_name("data/86_01.amc", 2, segment(551, 1155, 2)) == "86_01_seg03_label2_000551-001155.amc");
-    CHECK(mocapseg::segment_file_name("take.BVH", 0, segment(1, 9, 0)) == "take_seg01_label0_000001-000009.BVH");
-    CHECK(mocapseg::segment_file_name("x.amc", 99, segment(1000000, 1234567, 11)) == "x_seg100_label11_1000000-1234567.amc");
-    CHECK(mocapseg::split_paths("a/b.amc", {segment(1, 5, 0), segment(6, 9, 1)}, "out") ==
-          std::vector<std::string>{"out/b_seg01_label0_000001-000005.amc", "out/b_seg02_label1_000006-000009.amc"});
+TEST_CASE("segment file names carry the behaviour") {
+    // 86_01 as three segments, walk, jump, walk: ids 0, 1, 0 by first appearance.
+    const std::vector<mocapseg::Segment> walk_jump_walk{segment(1, 550, 0, 0), segment(551, 1155, 1, 1),
+                                                        segment(1156, 4579, 2, 0)};
+    const mocapseg::Segmentation named = split_of(walk_jump_walk, {"walk", "jump on the spot"});
+    CHECK(mocapseg::segment_file_name("data/86_01.amc", named, 0) == "86_01_seg01_walk_000001-000550.amc");
+    CHECK(mocapseg::segment_file_name("data/86_01.amc", named, 1) == "86_01_seg02_jump-on-the-spot_000551-001155.amc");
+    CHECK(mocapseg::segment_file_name("data/86_01.amc", named, 2) == "86_01_seg03_walk_001156-004579.amc");
+    CHECK(mocapseg::split_paths("a/86_01.amc", split_of(walk_jump_walk), "out") ==
+          std::vector<std::string>{"out/86_01_seg01_B0_000001-000550.amc", "out/86_01_seg02_B1_000551-001155.amc",
+                                   "out/86_01_seg03_B0_001156-004579.amc"});
+    // Segments not grouped into behaviours keep their label; the extension is the input's.
+    CHECK(mocapseg::segment_file_name("take.BVH", split_of({segment(1, 9, 2)}), 0) == "take_seg01_label-2_000001-000009.BVH");
+    CHECK(mocapseg::segment_file_name("x.amc", split_of({segment(1000000, 1234567, 0, 11)}), 0) == "x_seg01_B11_1000000-1234567.amc");
+}
+
+TEST_CASE("behaviour names are made safe for file names") {
+    const auto name_of = [](const std::string& behaviour) {
+        const std::string file = mocapseg::segment_file_name("t.amc", split_of({segment(1, 2, 0, 0)}, {behaviour}), 0);
+        const std::string prefix = "t_seg01_", suffix = "_000001-000002.amc";
+        REQUIRE(file.size() > prefix.size() + suffix.size());
+        REQUIRE(file.compare(0, prefix.size(), prefix) == 0);
+        REQUIRE(file.compare(file.size() - suffix.size(), suffix.size(), suffix) == 0);
+        return file.substr(prefix.size(), file.size() - prefix.size() - suffix.size());
+    };
+    CHECK(name_of("leg_kick") == "leg-kick");              // '_' separates the name's fields
+    CHECK(name_of("../../etc/passwd") == "etc-passwd");    // never a path
+    CHECK(name_of(".hidden") == "hidden");                 // never a hidden file
+    CHECK(name_of("  Gehen, schnell!  ") == "Gehen-schnell");
+    CHECK(name_of("Sprung über Hürde") == "Sprung-über-Hürde");   // UTF-8 letters stay
+    CHECK(name_of("走る") == "走る");
+    CHECK(name_of(std::string("a\x01\tb\xff\xfe:c*?\"<>|d")) == "a-b-c-d");   // controls, bytes not UTF-8, reserved
+    CHECK(name_of("***") == "B0");                         // nothing left: the id
+    CHECK(name_of("") == "B0");
+    CHECK(name_of(std::string(100, 'a')) == std::string(64, 'a'));
+    std::string accents;                                   // 40 two-byte characters: 32 fit in 64 bytes
+    for (int i = 0; i < 40; ++i) accents += "\u00e9";
+    CHECK(name_of(accents) == accents.substr(0, 64));
+    CHECK(name_of("x" + accents) == "x" + accents.substr(0, 62));   // cut between characters, not inside one
+}
+
+TEST_CASE("pieces of more than 99 segments are numbered so that they sort in order") {
+    std::vector<mocapseg::Segment> segments;
+    for (long i = 0; i < 120; ++i) segments.push_back(segment(i + 1, i + 1, 0, static_cast<int>(i % 3)));
+    const std::vector<std::string> paths = mocapseg::split_paths("t.amc", split_of(segments), "out");
+    CHECK(fs::path(paths.front()).filename() == "t_seg001_B0_000001-000001.amc");
+    CHECK(fs::path(paths[99]).filename() == "t_seg100_B0_000100-000100.amc");
+    CHECK(std::is_sorted(paths.begin(), paths.end()));
+    CHECK(std::set<std::string>(paths.begin(), paths.end()).size() == paths.size());
 }
 
 TEST_CASE("an AMC file splits into pieces with the header and frames renumbered from 1") {
     const auto dir = cli_run::scratch("split-tiny-amc");
     const std::vector<mocapseg::Segment> segments = {segment(1, 1, 0), segment(2, 3, 1)};
-    const auto written = mocapseg::split_motion_file(test_support::test_data("tiny.amc"), segments, dir.string());
+    const auto written = mocapseg::split_motion_file(test_support::test_data("tiny.amc"), split_of(segments), dir.string());
     REQUIRE(written.size() == 2);
     const std::string header = "# tiny hand-written motion for tiny.asf\n:FULLY-SPECIFIED\n:DEGREES\n";
     CHECK(slurp(written[0]) == header + "1\nroot 1 2 3 10 20 30\nfemur -34.8715 -13.608 -82.0038\ntibia 40.5\nspine 1e-3 -2\n");
     CHECK(slurp(written[1]) == header +
                                    "1\nroot 1.5 2 3 11 21 31   \nspine 0 -0.25\n\ntibia 41\nfemur 1 2 3\n"
                                    "2\nroot 0 0 0 0 0 0\nfemur 4 5 6\ntibia -1.39149e-015\nspine 7 8\n");
-    CHECK(folder_listing(dir) == std::set<std::string>{"tiny_seg01_label0_000001-000001.amc",
-                                                      "tiny_seg02_label1_000002-000003.amc"});
+    CHECK(folder_listing(dir) == std::set<std::string>{"tiny_seg01_label-0_000001-000001.amc",
+                                                      "tiny_seg02_label-1_000002-000003.amc"});
     check_amc_reassembly(test_support::test_data("tiny.amc"), written, segments);
 }
 
@@ -176,7 +228,7 @@ TEST_CASE("a BVH file splits into pieces with the hierarchy and Frames updated")
         const auto dir = cli_run::scratch(std::string("split-") + name);
         const std::string input = test_support::test_data(name);
         const std::vector<mocapseg::Segment> segments = {segment(1, 2, 0), segment(3, 3, 4)};
-        const auto written = mocapseg::split_motion_file(input, segments, dir.string());
+        const auto written = mocapseg::split_motion_file(input, split_of(segments), dir.string());
         check_bvh_reassembly(input, written, segments);
         const mocapseg::BvhMotion whole = mocapseg::read_bvh(input);
         for (std::size_t p = 0; p < written.size(); ++p) {
@@ -196,7 +248,7 @@ TEST_CASE("pieces of a segmented recording read back as the original frames") {
     const mocapseg::Segmentation r = mocapseg::segment_file(input, {});
     REQUIRE(r.segments.size() > 2);
     const auto dir = cli_run::scratch("split-sample");
-    const auto written = mocapseg::split_motion_file(input, r.segments, (dir / "new" / "folder").string());
+    const auto written = mocapseg::split_motion_file(input, r, (dir / "new" / "folder").string());
     CHECK(folder_listing(dir / "new" / "folder") == file_names(written));   // created, no temporary files left
     check_amc_reassembly(input, written, r.segments);
     const mocapseg::Skeleton skeleton = mocapseg::read_asf(test_support::sample_data("sample.asf"));
@@ -213,10 +265,10 @@ TEST_CASE("pieces of a segmented recording read back as the original frames") {
 TEST_CASE("CMU 86_01 (CRLF) splits byte for byte") {
     MOCAPSEG_REQUIRE_CMU_DATA();
     const std::string input = test_support::cmu_data("86_01.amc");
-    const std::vector<mocapseg::Segment> segments = {segment(1, 550, 0), segment(551, 1155, 2), segment(1156, 4579, 1)};
+    const std::vector<mocapseg::Segment> segments = {segment(1, 550, 0, 0), segment(551, 1155, 1, 1), segment(1156, 4579, 2, 0)};
     const auto dir = cli_run::scratch("split-86_01");
-    const auto written = mocapseg::split_motion_file(input, segments, dir.string());
-    CHECK(fs::path(written[1]).filename() == "86_01_seg02_label2_000551-001155.amc");
+    const auto written = mocapseg::split_motion_file(input, split_of(segments, {"walk", "jump"}), dir.string());
+    CHECK(fs::path(written[1]).filename() == "86_01_seg02_jump_000551-001155.amc");
     CHECK(slurp(written[1]).find("\r\n1\r\nroot ") != std::string::npos);
     check_amc_reassembly(input, written, segments);
 }
@@ -225,16 +277,16 @@ TEST_CASE("split refuses to overwrite and then writes nothing") {
     const auto dir = cli_run::scratch("split-refuse");
     const std::string input = test_support::test_data("tiny.amc");
     const std::vector<mocapseg::Segment> segments = {segment(1, 1, 0), segment(2, 3, 1)};
-    const fs::path existing = dir / "tiny_seg02_label1_000002-000003.amc";
+    const fs::path existing = dir / "tiny_seg02_label-1_000002-000003.amc";
     { std::ofstream(existing) << "keep me"; }
-    CHECK_THROWS_WITH(mocapseg::split_motion_file(input, segments, dir.string()),
+    CHECK_THROWS_WITH(mocapseg::split_motion_file(input, split_of(segments), dir.string()),
                       Catch::Contains(existing.string() + ": already exists") && Catch::Contains("option 'force'"));
     CHECK(folder_listing(dir) == std::set<std::string>{existing.filename().string()});   // not even piece 1
     CHECK(slurp(existing) == "keep me");
 
     mocapseg::SplitOptions force;
     force.overwrite = true;
-    const auto written = mocapseg::split_motion_file(input, segments, dir.string(), force);
+    const auto written = mocapseg::split_motion_file(input, split_of(segments), dir.string(), force);
     CHECK(folder_listing(dir) == file_names(written));
     CHECK(slurp(existing).rfind("# tiny hand-written motion", 0) == 0);
 }
@@ -243,34 +295,34 @@ TEST_CASE("split of segments that do not fit the file writes nothing") {
     const std::string input = test_support::test_data("tiny.amc");
     SECTION("segments end before the file does") {
         const auto dir = cli_run::scratch("split-short");
-        CHECK_THROWS_WITH(mocapseg::split_motion_file(input, {segment(1, 1, 0)}, dir.string()),
+        CHECK_THROWS_WITH(mocapseg::split_motion_file(input, split_of({segment(1, 1, 0)}), dir.string()),
                           Catch::Contains("tiny.amc:9: cannot split: the file has more frames than the segments cover (1)"));
         CHECK(folder_listing(dir).empty());   // the finished first piece was a temporary file, and is gone
     }
     SECTION("segments go past the end of the file") {
         const auto dir = cli_run::scratch("split-long");
-        CHECK_THROWS_WITH(mocapseg::split_motion_file(input, {segment(1, 2, 0), segment(3, 5, 1)}, dir.string()),
+        CHECK_THROWS_WITH(mocapseg::split_motion_file(input, split_of({segment(1, 2, 0), segment(3, 5, 1)}), dir.string()),
                           Catch::Contains("tiny.amc: cannot split: the file has 3 frames, the segments cover 5"));
         CHECK(folder_listing(dir).empty());
     }
     SECTION("segments with a gap") {
         const auto dir = cli_run::scratch("split-gap");
-        CHECK_THROWS_WITH(mocapseg::split_motion_file(input, {segment(1, 1, 0), segment(3, 3, 1)}, dir.string()),
+        CHECK_THROWS_WITH(mocapseg::split_motion_file(input, split_of({segment(1, 1, 0), segment(3, 3, 1)}), dir.string()),
                           Catch::Contains("tiny.amc: cannot split: segment 2 covers frames 3-3") &&
                               Catch::Contains("starting at 2"));
         CHECK(folder_listing(dir).empty());
     }
     SECTION("no segments") {
-        CHECK_THROWS_WITH(mocapseg::split_motion_file(input, {}, "unused"), Catch::Contains("tiny.amc: cannot split: there are no segments"));
+        CHECK_THROWS_WITH(mocapseg::split_motion_file(input, split_of({}), "unused"), Catch::Contains("tiny.amc: cannot split: there are no segments"));
         CHECK_FALSE(fs::exists("unused"));
     }
     SECTION("not a motion file") {
-        CHECK_THROWS_WITH(mocapseg::split_motion_file(test_support::test_data("tiny.asf"), {segment(1, 1, 0)}, "unused"),
+        CHECK_THROWS_WITH(mocapseg::split_motion_file(test_support::test_data("tiny.asf"), split_of({segment(1, 1, 0)}), "unused"),
                           Catch::Contains("tiny.asf: cannot split: expected a .amc or .bvh file"));
     }
     SECTION("a BVH file without MOTION") {
         const auto dir = cli_run::scratch("split-no-motion");
-        CHECK_THROWS_WITH(mocapseg::split_motion_file(test_support::test_data("bad_no_motion.bvh"), {segment(1, 1, 0)}, dir.string()),
+        CHECK_THROWS_WITH(mocapseg::split_motion_file(test_support::test_data("bad_no_motion.bvh"), split_of({segment(1, 1, 0)}), dir.string()),
                           Catch::Contains("bad_no_motion.bvh:") && Catch::Contains("cannot split: no motion lines"));
         CHECK(folder_listing(dir).empty());
     }
@@ -283,11 +335,11 @@ TEST_CASE("mocapseg-cli --split writes one file per segment and refuses to overw
     const cli_run::Run first = cli_run::cli("--split " + folder + " " + sample);
     REQUIRE(first.status == 0);
     const auto result = nlohmann::json::parse(first.out);
-    std::set<std::string> expected;
-    for (std::size_t i = 0; i < result.at("segments").size(); ++i) {
-        const auto& s = result.at("segments")[i];
-        expected.insert(mocapseg::segment_file_name("sample.amc", i, segment(s.at("start_frame"), s.at("end_frame"), s.at("label"))));
-    }
+    mocapseg::Segmentation segmented;
+    for (const auto& s : result.at("segments"))
+        segmented.segments.push_back(segment(s.at("start_frame"), s.at("end_frame"), s.at("label"), s.at("behaviour")));
+    const std::vector<std::string> paths = mocapseg::split_paths("sample.amc", segmented, "");
+    std::set<std::string> expected = file_names(paths);
     const std::string first_piece = (dir / "pieces" / *expected.begin()).string();
     expected.insert("sample.asf");   // the skeleton, so that each piece segments as it is
     CHECK(folder_listing(dir / "pieces") == expected);
@@ -311,13 +363,51 @@ TEST_CASE("mocapseg-cli --split writes one file per segment and refuses to overw
     CHECK(cli_run::cli("--force " + sample).status == 2);   // --force needs --split
 }
 
+TEST_CASE("mocapseg-cli --split names each piece after its behaviour") {
+    // The sample is walk, jump, walk, punch, leg_kick, squat (5 s each, io/synthetic.hpp): behaviour
+    // ids by first appearance 0, 1, 0, 2, 3, 4, named here by the motion each one is.
+    const auto dir = cli_run::scratch("split-behaviours");
+    const fs::path names = dir / "names.txt";
+    { std::ofstream(names) << "B0 walk\nB1 jump\nB2 punch\nB3 leg_kick\nB4 squat\n"; }
+    const std::vector<std::string> sequence{"walk", "jump", "walk", "punch", "leg-kick", "squat"};
+    // A second input, the same motion under another trial name: with --shared-behaviours its
+    // pieces carry the same names.
+    fs::create_symlink(test_support::sample_data("sample.amc"), dir / "again.amc");
+    const cli_run::Run r = cli_run::cli("--split " + cli_run::quoted((dir / "pieces").string()) + " --shared-behaviours" +
+                                        " --behaviour-names " + cli_run::quoted(names.string()) + " --asf " +
+                                        cli_run::quoted(test_support::sample_data("sample.asf")) + " " +
+                                        cli_run::quoted(test_support::sample_data("sample.amc")) + " " +
+                                        cli_run::quoted((dir / "again.amc").string()));
+    REQUIRE(r.status == 0);
+    for (const std::string trial : {"sample", "again"}) {
+        INFO(trial);
+        std::vector<std::string> pieces;   // in name order
+        for (const std::string& file : folder_listing(dir / "pieces"))
+            if (file.rfind(trial + "_seg", 0) == 0) pieces.push_back(file);
+        REQUIRE(pieces.size() == sequence.size());
+        long next = 1;   // the pieces tile the recording's 3600 frames in order
+        for (std::size_t i = 0; i < pieces.size(); ++i) {
+            INFO(pieces[i]);
+            // <trial>_seg<NN>_<behaviour>_<first>-<last>.amc
+            const std::string rest = pieces[i].substr(trial.size() + 4);
+            CHECK(rest.substr(0, 3) == (i < 9 ? "0" : "") + std::to_string(i + 1) + "_");
+            const std::size_t frames_at = rest.rfind('_');
+            CHECK(rest.substr(3, frames_at - 3) == sequence[i]);
+            CHECK(std::stol(rest.substr(frames_at + 1, 6)) == next);
+            next = std::stol(rest.substr(frames_at + 8, 6)) + 1;
+            CHECK(rest.substr(rest.size() - 4) == ".amc");
+        }
+        CHECK(next == 3601);
+    }
+}
+
 TEST_CASE("AMC pieces get their skeleton beside them and segment as they are") {
     const std::string input = test_support::sample_data("sample.amc");
     const mocapseg::Segmentation r = mocapseg::segment_file(input, {});
     const auto dir = cli_run::scratch("split-skeleton");
     mocapseg::SplitOptions options;
     options.skeleton = test_support::sample_data("sample.asf");
-    const auto written = mocapseg::split_motion_file(input, r.segments, dir.string(), options);
+    const auto written = mocapseg::split_motion_file(input, r, dir.string(), options);
     REQUIRE(written.size() == r.segments.size() + 1);
     CHECK(written.back() == (dir / "sample.asf").string());
     CHECK(written.back() == mocapseg::split_skeleton_path(input, dir.string()));
@@ -328,10 +418,10 @@ TEST_CASE("AMC pieces get their skeleton beside them and segment as they are") {
     // The same skeleton already there is no conflict; another one is refused, and nothing is written.
     const auto same = cli_run::scratch("split-skeleton-same");
     fs::copy_file(options.skeleton, same / "sample.asf");
-    CHECK(mocapseg::split_motion_file(input, r.segments, same.string(), options).size() == written.size());
+    CHECK(mocapseg::split_motion_file(input, r, same.string(), options).size() == written.size());
     const auto other = cli_run::scratch("split-skeleton-other");
     { std::ofstream(other / "sample.asf") << "another skeleton"; }
-    CHECK_THROWS_WITH(mocapseg::split_motion_file(input, r.segments, other.string(), options),
+    CHECK_THROWS_WITH(mocapseg::split_motion_file(input, r, other.string(), options),
                       Catch::Contains("sample.asf: already exists and is another skeleton"));
     CHECK(folder_listing(other) == std::set<std::string>{"sample.asf"});
     CHECK(mocapseg::split_skeleton_path("/data/86_01.amc", "out") == (fs::path("out") / "86.asf").string());
@@ -352,10 +442,10 @@ TEST_CASE("issue 13.5: split refuses an input that changed after it was segmente
     const fs::path pieces = dir / "pieces";
     { std::ofstream(input, std::ios::binary | std::ios::trunc) << text; }
     fs::last_write_time(input, fs::last_write_time(input) + std::chrono::seconds(1));
-    CHECK_THROWS_WITH(mocapseg::split_motion_file(input.string(), segments, pieces.string(), as_read),
+    CHECK_THROWS_WITH(mocapseg::split_motion_file(input.string(), split_of(segments), pieces.string(), as_read),
                       input.string() + ": cannot split: the file changed after it was segmented; run again");
     CHECK_FALSE(fs::exists(pieces));
     // Unchanged since its stamp, it splits.
     as_read.expected = mocapseg::stamp_of(input.string());
-    CHECK(mocapseg::split_motion_file(input.string(), segments, pieces.string(), as_read).size() == 2);
+    CHECK(mocapseg::split_motion_file(input.string(), split_of(segments), pieces.string(), as_read).size() == 2);
 }

@@ -150,7 +150,8 @@ std::string json_error(const std::string& input, const std::string& error) {
     return entry.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
 }
 
-using Segments = std::vector<std::optional<std::vector<mocapseg::Segment>>>;
+// For --split, per input: its segments and their behaviours' names (what the pieces are named by).
+using Segments = std::vector<std::optional<mocapseg::Segmentation>>;
 
 // Standard input ("-") copied to stdin.amc or stdin.bvh in a private temporary folder: the readers
 // stream files, and reading stops at the first error either way. Removed when the command ends.
@@ -250,7 +251,9 @@ void SegmentCommand::add_to(CLI::App& app) {
         ->capture_default_str()->needs(report)->check(CLI::Range(1, 2000));
     app.add_option("--truth", truth_files_, "with --report: truth file(s) to draw and score against (as for eval)")
         ->needs(report)->allow_extra_args(false)->check(CLI::ExistingFile);
-    CLI::Option* split = app.add_option("--split", split_folder_, "also write each segment as its own motion file in DIR")
+    CLI::Option* split = app.add_option("--split", split_folder_,
+                                        "also write each segment as its own motion file in DIR, named "
+                                        "TRIAL_segNN_BEHAVIOUR_FIRST-LAST")
         ->type_name("DIR");
     app.add_flag("--force", force_, "with --split: replace existing files")->needs(split);
     app.add_flag("--shared-behaviours", shared_behaviours_,
@@ -366,7 +369,11 @@ int SegmentCommand::run() {
             out += mocapseg::to_text(s, files_[i]);
         }
         placed_any = true;
-        if (!split_folder_.empty()) segments[i] = s.segments;
+        if (!split_folder_.empty()) {
+            mocapseg::Segmentation& pieces = segments[i].emplace();
+            pieces.segments = s.segments;
+            pieces.behaviour_names = s.behaviour_names;
+        }
         if (!report_.empty()) first = std::move(d.segmentation);
         d = Done{};
     };

@@ -213,19 +213,51 @@ std::string zero_padded(long value, int digits) {
     return buffer;
 }
 
-}  // namespace
+// Bytes of a behaviour name in a piece's file name, at most: the whole name stays far below the
+// 255 bytes file systems allow.
+constexpr std::size_t max_name_part = 64;
 
-std::string segment_file_name(const std::string& input, std::size_t index, const Segment& segment) {
-    return trial_name(input) + "_seg" + zero_padded(static_cast<long>(index + 1), 2) + "_label" +
-           std::to_string(segment.label) + "_" + zero_padded(segment.start_frame, 6) + "-" +
-           zero_padded(segment.end_frame, 6) + fs::path(input).extension().string();
+// `name` as one field of a file name (segment_file_name): ASCII letters and digits and whole
+// non-ASCII UTF-8 characters kept, each run of anything else one '-', none at either end.
+std::string file_name_part(std::string_view name) {
+    std::string part;
+    bool gap = false;
+    for (std::size_t i = 0; i < name.size();) {
+        const char c = name[i];
+        const std::size_t length = text::printable_length(name.substr(i));
+        const bool ascii_alnum = (c >= '0' && c <= '9') || (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z');
+        const bool kept = length > 1 || (length == 1 && ascii_alnum);
+        if (!kept) {
+            gap = true;
+            i += std::max<std::size_t>(length, 1);
+            continue;
+        }
+        if (part.size() + (gap && !part.empty()) + length > max_name_part) break;
+        if (gap && !part.empty()) part += '-';
+        gap = false;
+        part.append(name.substr(i, length));
+        i += length;
+    }
+    return part;
 }
 
-std::vector<std::string> split_paths(const std::string& input, const std::vector<Segment>& segments,
+}  // namespace
+
+std::string segment_file_name(const std::string& input, const Segmentation& segmentation, std::size_t index) {
+    const Segment& segment = segmentation.segments.at(index);
+    std::string name = file_name_part(segment_name(segmentation, segment));
+    if (name.empty()) name = "B" + std::to_string(segment.behaviour);   // a given name of only punctuation
+    const int digits = std::max(2, static_cast<int>(std::to_string(segmentation.segments.size()).size()));
+    return trial_name(input) + "_seg" + zero_padded(static_cast<long>(index + 1), digits) + "_" + name + "_" +
+           zero_padded(segment.start_frame, 6) + "-" + zero_padded(segment.end_frame, 6) +
+           fs::path(input).extension().string();
+}
+
+std::vector<std::string> split_paths(const std::string& input, const Segmentation& segmentation,
                                      const std::string& directory) {
     std::vector<std::string> paths;
-    for (std::size_t i = 0; i < segments.size(); ++i)
-        paths.push_back((fs::path(directory) / segment_file_name(input, i, segments[i])).string());
+    for (std::size_t i = 0; i < segmentation.segments.size(); ++i)
+        paths.push_back((fs::path(directory) / segment_file_name(input, segmentation, i)).string());
     return paths;
 }
 
@@ -242,8 +274,9 @@ std::string split_skeleton_path(const std::string& input, const std::string& dir
     return (fs::path(directory) / (trial.substr(0, trial.find('_')) + ".asf")).string();
 }
 
-std::vector<AtomicFile> stage_split(const std::string& input, const std::vector<Segment>& segments,
+std::vector<AtomicFile> stage_split(const std::string& input, const Segmentation& segmentation,
                                     const std::string& directory, const SplitOptions& options) {
+    const std::vector<Segment>& segments = segmentation.segments;
     const MotionFormat format = format_of(input);
     const FileStamp before = stamp_of(input);
     if (!before.regular)
@@ -254,7 +287,7 @@ std::vector<AtomicFile> stage_split(const std::string& input, const std::vector<
     };
     require_unchanged(before);
     check_segments(input, segments);
-    const std::vector<std::string> paths = split_paths(input, segments, directory);
+    const std::vector<std::string> paths = split_paths(input, segmentation, directory);
     if (!options.overwrite) require_absent(paths);
     const bool copy_skeleton = format == MotionFormat::amc && !options.skeleton.empty();
     const std::string skeleton_copy = copy_skeleton ? split_skeleton_path(input, directory) : "";
@@ -289,12 +322,12 @@ std::vector<AtomicFile> stage_split(const std::string& input, const std::vector<
     return staged;
 }
 
-std::vector<std::string> split_motion_file(const std::string& input, const std::vector<Segment>& segments,
+std::vector<std::string> split_motion_file(const std::string& input, const Segmentation& segmentation,
                                            const std::string& directory, const SplitOptions& options) {
     OutputSet outputs;
-    for (AtomicFile& file : stage_split(input, segments, directory, options)) outputs.add(std::move(file));
+    for (AtomicFile& file : stage_split(input, segmentation, directory, options)) outputs.add(std::move(file));
     outputs.commit();
-    std::vector<std::string> paths = split_paths(input, segments, directory);
+    std::vector<std::string> paths = split_paths(input, segmentation, directory);
     if (format_of(input) == MotionFormat::amc && !options.skeleton.empty())
         paths.push_back(split_skeleton_path(input, directory));
     return paths;

@@ -4,8 +4,9 @@
 // so a behaviour can be opened on its own in any tool that reads AMC or BVH.
 //
 //   mocapseg::Segmentation s = mocapseg::segment_file("86_01.amc", options);
-//   auto written = mocapseg::split_motion_file("86_01.amc", s.segments, "pieces");
-//   // pieces/86_01_seg01_label0_000001-000550.amc, pieces/86_01_seg02_label1_000551-001155.amc, ...
+//   auto written = mocapseg::split_motion_file("86_01.amc", s, "pieces");
+//   // pieces/86_01_seg01_B0_000001-000615.amc, pieces/86_01_seg02_B1_000616-001140.amc, ...
+//   // (with s.behaviour_names = {"walk", "jump"}: 86_01_seg01_walk_..., 86_01_seg02_jump_...)
 //
 // An AMC piece is the input's header (every line before the first frame number) followed by the
 // segment's frame blocks, renumbered from 1; a BVH piece is the input's HIERARCHY and MOTION header
@@ -24,13 +25,19 @@
 
 namespace mocapseg {
 
-/// The file name of segment `index` (0-based) of `input`:
-/// "<trial>_seg<NN>_label<L>_<first>-<last><ext>", NN from 01, first and last frame zero-padded to
-/// 6 digits, ext the input's extension, e.g. "86_01_seg03_label2_000551-001155.amc".
-std::string segment_file_name(const std::string& input, std::size_t index, const Segment& segment);
+/// The file name of segment `index` (0-based) of `segmentation` of `input`:
+/// "<trial>_seg<NN>_<behaviour>_<first>-<last><ext>", e.g. "86_01_seg03_walk_001141-001950.amc".
+/// NN counts from 01 with as many digits as the last number needs (at least 2), so that the names
+/// sort in segment order; first and last frame are zero-padded to 6 digits; ext is the input's. The
+/// behaviour is the segment's name (segment_name: "B2", the name behaviour_names gives, or "label 2"
+/// for segments not grouped) made safe for any file system: ASCII letters and digits and non-ASCII
+/// UTF-8 characters are kept, every other run of characters (spaces, '_', '/', '.', controls,
+/// bytes that are not UTF-8) becomes one '-', none at either end, at most 64 bytes; a name with
+/// nothing left is "B<id>".
+std::string segment_file_name(const std::string& input, const Segmentation& segmentation, std::size_t index);
 
-/// The paths split_motion_file writes for `segments` of `input`, in segment order.
-std::vector<std::string> split_paths(const std::string& input, const std::vector<Segment>& segments,
+/// The paths split_motion_file writes for the segments of `input`, in segment order.
+std::vector<std::string> split_paths(const std::string& input, const Segmentation& segmentation,
                                      const std::string& directory);
 
 /// Throws mocapseg::Error naming the first of `paths` that already exists.
@@ -55,17 +62,18 @@ std::string split_skeleton_path(const std::string& input, const std::string& dir
 /// written), complete and synced, as uncommitted files in segment order, for the caller to commit
 /// together with its other outputs (OutputSet). Refuses inputs that are not regular files: a pipe
 /// cannot be read a second time.
-std::vector<AtomicFile> stage_split(const std::string& input, const std::vector<Segment>& segments,
+std::vector<AtomicFile> stage_split(const std::string& input, const Segmentation& segmentation,
                                     const std::string& directory, const SplitOptions& options = {});
 
-/// Writes each of `segments` of `input` (.amc or .bvh) to `directory` (created if missing) and
-/// returns the paths written (the pieces, then the skeleton copied, if any). The segments must be
-/// contiguous from frame 1 and cover the file's frames exactly. Unless `options.overwrite`, nothing
-/// is written when any target exists (a skeleton already there with the same bytes is no
-/// conflict). Every file goes to a temporary file first and all are renamed into place only when
-/// the whole input has been read, so a failure (malformed input, disk full) leaves nothing behind.
-/// Throws mocapseg::Error naming the file (and line) at fault.
-std::vector<std::string> split_motion_file(const std::string& input, const std::vector<Segment>& segments,
+/// Writes each segment of `segmentation` of `input` (.amc or .bvh) to `directory` (created if
+/// missing), named by segment_file_name, and returns the paths written (the pieces, then the
+/// skeleton copied, if any). The segments must be contiguous from frame 1 and cover the file's
+/// frames exactly. Unless `options.overwrite`, nothing is written when any target exists (a
+/// skeleton already there with the same bytes is no conflict). Every file goes to a temporary file
+/// first and all are renamed into place only when the whole input has been read, so a failure
+/// (malformed input, disk full) leaves nothing behind. Throws mocapseg::Error naming the file (and
+/// line) at fault.
+std::vector<std::string> split_motion_file(const std::string& input, const Segmentation& segmentation,
                                            const std::string& directory, const SplitOptions& options = {});
 
 }  // namespace mocapseg
