@@ -21,7 +21,10 @@ foreach(source ${MOCAPSEG_TEST_SOURCES})
     target_compile_definitions(${target} PRIVATE MOCAPSEG_CLI="$<TARGET_FILE:mocapseg-cli>")
     add_dependencies(${target} mocapseg-cli)
   endif()
-  catch_discover_tests(${target} TEST_PREFIX "${stage}: ")
+  # --warn NoTests: a test whose name ctest cannot hand back whole (CMake's lists split a name at a
+  # ';' and join it with the next at an unbalanced ']') matches nothing, and must fail rather than
+  # pass having run nothing. Test names therefore avoid ';', '[' and ']'.
+  catch_discover_tests(${target} TEST_PREFIX "${stage}: " EXTRA_ARGS --warn NoTests)
 endforeach()
 
 # The Blender add-on's parsing and frame mapping, tested with plain Python on a result made by the CLI

@@ -387,7 +387,7 @@ TEST_CASE("CMU 86_09.amc has 4794 frames") {
     CHECK(frame.number == 4794);
 }
 
-TEST_CASE("convert_only still reads every frame and the chosen bones exactly; max_frames bounds the count") {
+TEST_CASE("convert_only still reads every frame and the chosen bones exactly, max_frames bounds the count") {
     const Skeleton skeleton = mocapseg::read_asf(test_support::sample_data("sample.asf"));
     const int femur = skeleton.find("rfemur");
     REQUIRE(femur > 0);

@@ -67,7 +67,7 @@ TEST_CASE("the search finds the least penalised cost of every allowed segmentati
     }
 }
 
-TEST_CASE("blocks of alike clips are cut at their edges; a uniform kernel is not cut") {
+TEST_CASE("blocks of alike clips are cut at their edges, a uniform kernel is not cut") {
     // Clips 0-9, 10-24 and 25-39 alike inside (1) and unlike across (0.1).
     const auto block = [](Eigen::Index i) { return i < 10 ? 0 : i < 25 ? 1 : 2; };
     const mocapseg::KernelBand k =

@@ -559,7 +559,7 @@ TEST_CASE("issue 13.2: a failing run leaves no output behind, whatever fails") {
     CHECK_FALSE(fs::exists(dir / "o.json"));
 }
 
-TEST_CASE("issue 13.3: -o over an existing file keeps its permissions; a new file gets the umask's") {
+TEST_CASE("issue 13.3: -o over an existing file keeps its permissions, a new file gets the umask's") {
     const fs::path dir = scratch("modes");
     const fs::path target = dir / "private.json";
     spit(target, "old\n");
@@ -578,7 +578,7 @@ TEST_CASE("issue 13.3: -o over an existing file keeps its permissions; a new fil
     CHECK(fs::status(fresh).permissions() == (fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read));
 }
 
-TEST_CASE("issue 13.4: every terminating signal removes the temporary files; a file size limit fails cleanly") {
+TEST_CASE("issue 13.4: every terminating signal removes the temporary files, a file size limit fails cleanly") {
     const fs::path dir = scratch("more-signals");
     const fs::path target = dir / "result.json";
     const std::vector<std::string> inputs = linked_samples(dir, 12);
@@ -789,7 +789,7 @@ std::vector<std::vector<std::string>> parse_csv(const std::string& text) {
 
 }  // namespace
 
-TEST_CASE("issue 13.13: batch CSV quotes the input column (RFC 4180); text output escapes control characters") {
+TEST_CASE("issue 13.13: batch CSV quotes the input column (RFC 4180), text output escapes control characters") {
     const fs::path dir = scratch("names");
     const std::vector<std::string> names{"x,\"q\".amc", "new\nline.amc", "plain.amc"};
     std::vector<std::string> args{"--format", "csv", "--asf", sample_asf()};

@@ -150,7 +150,7 @@ TEST_CASE("a clip without variance has an empty basis") {
     }
 }
 
-TEST_CASE("variance_kept outside (0, 1] is an error") {
+TEST_CASE("variance_kept outside 0 < v <= 1 is an error") {
     const Eigen::MatrixXd frames = random_clip(15, 56, 5);
     REQUIRE_THROWS_WITH(mocapseg::clip_pca(frames, 0.0), Catch::Contains("variance_kept") && Catch::Contains("found 0"));
     REQUIRE_THROWS_WITH(mocapseg::clip_pca(frames, 1.5), Catch::Contains("variance_kept") && Catch::Contains("found 1.5"));

@@ -79,7 +79,7 @@ TEST_CASE("every count from 0 to rows - 1 gives that many cuts covering every ro
     }
 }
 
-TEST_CASE("the count the runs already have returns them unchanged; impossible counts are errors") {
+TEST_CASE("the count the runs already have returns them unchanged, impossible counts are errors") {
     const auto given = runs_at({0, 12, 30, 77}, 90);
     const auto same = mocapseg::with_cut_count(three_blocks(), given, centres(), 3, 5);
     CHECK(starts_of(same) == starts_of(given));

@@ -49,7 +49,7 @@ TEST_CASE("only a clear change of posture moves a cut: the pose change against t
     CHECK(mocapseg::place_cuts(clips_of(still), {17}, {6, 2, 0.0}) == std::vector<Eigen::Index>{17});
 }
 
-TEST_CASE("two cuts that find the same change become one; the result is sorted") {
+TEST_CASE("two cuts that find the same change become one, the result is sorted") {
     // Poses 0, 1, 2 on clips 0-9, 10-19, 20-29. Cuts 8 and 12 both move to the change at 10 (worked
     // out by hand: each clip goes to the side whose reference pose is nearer), 22 moves to 20.
     Eigen::MatrixXd poses = Eigen::MatrixXd::Zero(30, 1);

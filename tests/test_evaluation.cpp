@@ -240,7 +240,7 @@ TEST_CASE("a nearest-interval tie goes to the interval listed first", "[evaluati
     CHECK(m.accuracy == Approx(0.8));
 }
 
-TEST_CASE("out-of-order triples give the interval [min, max]", "[evaluation]") {
+TEST_CASE("out-of-order triples give the interval from their min to their max", "[evaluation]") {
     const TruthCut jump{3881, 3840, 4000, "jump"};
     CHECK(jump.first() == 3840);
     CHECK(jump.last() == 4000);
@@ -253,7 +253,7 @@ TEST_CASE("out-of-order triples give the interval [min, max]", "[evaluation]") {
     CHECK(m.accuracy == Approx(1.0));
 }
 
-TEST_CASE("cut metrics are NaN without known truth cuts; frame counts must agree", "[evaluation]") {
+TEST_CASE("cut metrics are NaN without known truth cuts, frame counts must agree", "[evaluation]") {
     TrialTruth labels_only;
     labels_only.frames = 1000;
     labels_only.segments = {{"walk", 1, 1000}};

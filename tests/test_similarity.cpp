@@ -82,7 +82,7 @@ TEST_CASE("orthogonal subspaces have similarity 0") {
     CHECK(mocapseg::clip_similarity(a, b) == 0.0);
 }
 
-TEST_CASE("similarity is symmetric and in [0, 1] on random bases") {
+TEST_CASE("similarity is symmetric and between 0 and 1 on random bases") {
     for (unsigned i = 1; i <= 30; ++i) {
         const mocapseg::ClipBasis a = random_basis(i, 0.5 + 0.015 * i);
         const mocapseg::ClipBasis b = random_basis(100 + i, 0.95 - 0.01 * i);
