@@ -76,21 +76,8 @@ std::uintmax_t synthetic_bytes_per_frame() {
 
 }  // namespace
 
-TempDir::TempDir(const std::string& parent) {
-    std::string pattern = (fs::path(parent) / "mocapseg-bench-XXXXXX").string();
-    if (!mkdtemp(pattern.data())) throw mocapseg::Error(parent, "cannot create a temporary directory");
-    path_ = pattern;
-}
-
-TempDir::~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-}
-
-std::uintmax_t TempDir::available_bytes() const { return fs::space(path_).available; }
-
-MotionWriter::MotionWriter(const std::string& cmu_dir, const TempDir& dir) : dir_(dir) {
-    asf_ = (fs::path(dir.path()) / "skeleton.asf").string();
+MotionWriter::MotionWriter(const std::string& cmu_dir, const mocapseg::TemporaryFolder& dir) : dir_(dir) {
+    asf_ = (dir.path() / "skeleton.asf").string();
     if (!has_cmu_data(cmu_dir)) {
         write_text(asf_, mocapseg::synthetic_asf());
         return;
@@ -116,7 +103,7 @@ std::uintmax_t MotionWriter::estimated_bytes(long frames) const {
 
 MotionFile MotionWriter::write(const std::string& name, long frames) const {
     MotionFile file;
-    file.amc = (fs::path(dir_.path()) / (name + ".amc")).string();
+    file.amc = (dir_.path() / (name + ".amc")).string();
     file.asf = asf_;
     file.frames = frames;
     {

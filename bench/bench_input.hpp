@@ -3,27 +3,13 @@
 // Inputs of mocapseg-bench: AMC files of a chosen length written to a temporary directory, made of
 // real CMU frames (86_01 then 86_09, cycled and renumbered) when the data is there, else of the
 // project's synthetic motion.
+#include "mocapseg/outputs/atomic_file.hpp"
+
 #include <cstdint>
 #include <string>
 #include <vector>
 
 namespace bench {
-
-/// A fresh directory under `parent`, removed with everything in it when this goes away.
-class TempDir {
-public:
-    explicit TempDir(const std::string& parent);
-    ~TempDir();
-    TempDir(const TempDir&) = delete;
-    TempDir& operator=(const TempDir&) = delete;
-
-    const std::string& path() const { return path_; }
-    /// Bytes free on the directory's file system.
-    std::uintmax_t available_bytes() const;
-
-private:
-    std::string path_;
-};
 
 struct MotionFile {
     std::string amc;
@@ -37,7 +23,7 @@ class MotionWriter {
 public:
     /// Real frames when `cmu_dir` holds 86.asf, 86_01.amc and 86_09.amc; synthetic ones otherwise
     /// (then `cmu_dir` may be empty). The skeleton is written to `dir` once.
-    MotionWriter(const std::string& cmu_dir, const TempDir& dir);
+    MotionWriter(const std::string& cmu_dir, const mocapseg::TemporaryFolder& dir);
 
     bool real() const { return !bodies_.empty(); }
     std::string description() const;
@@ -47,7 +33,7 @@ public:
     MotionFile write(const std::string& name, long frames) const;
 
 private:
-    const TempDir& dir_;
+    const mocapseg::TemporaryFolder& dir_;
     std::string asf_;
     std::string header_;                // the first trial's header lines (comments and keywords)
     std::vector<std::string> bodies_;   // each real frame's bone lines, in playing order

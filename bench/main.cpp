@@ -302,14 +302,15 @@ struct SweepRow {
     }
 };
 
-std::vector<SweepRow> run_sweep(const bench::MotionWriter& writer, const bench::TempDir& dir,
+std::vector<SweepRow> run_sweep(const bench::MotionWriter& writer, const mocapseg::TemporaryFolder& dir,
                                 const std::vector<long>& sizes, int runs) {
     std::vector<SweepRow> rows;
     for (const long frames : sizes) {
         const std::uintmax_t needed = writer.estimated_bytes(frames) + (std::uintmax_t{64} << 20);
-        if (dir.available_bytes() < needed) {
+        const std::uintmax_t available = std::filesystem::space(dir.path()).available;
+        if (available < needed) {
             std::cerr << "skipping " << frames << " frames: needs about " << needed / (1 << 20) << " MB in "
-                      << dir.path() << ", " << dir.available_bytes() / (1 << 20) << " MB free\n";
+                      << dir.path().string() << ", " << available / (1 << 20) << " MB free\n";
             continue;
         }
         std::cerr << "scaling: " << frames << " frames ...\n";
@@ -379,7 +380,7 @@ int main(int argc, char** argv) {
             return 0;
         }
         const double load_before = load_average();
-        const bench::TempDir dir(temp_parent);
+        const mocapseg::TemporaryFolder dir("mocapseg-bench-", temp_parent);
         const bench::MotionWriter writer(cmu_dir, dir);
         const bench::MotionFile case_file = writer.write("case", kCaseFrames);
         const mocapseg::Options options;

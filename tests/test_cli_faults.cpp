@@ -345,6 +345,38 @@ TEST_CASE("a --split run stopped while writing pieces: SIGTERM removes the tempo
     }
 }
 
+TEST_CASE("a run stopped while it copies standard input: SIGTERM removes the copy and its folder") {
+    // The CLI's temporary folder goes to TMPDIR, here a folder of the test's own; standard input is a
+    // pipe that this test keeps open after a first frame, so the CLI is still copying it.
+    const fs::path tmp = scratch("stdin-stopped");
+    int pipe_ends[2];
+    REQUIRE(::pipe(pipe_ends) == 0);
+    const Child child = start_cli({"--input-format", "amc", "--asf", sample_asf(), "-"}, [&] {
+        ::setenv("TMPDIR", tmp.c_str(), 1);
+        ::dup2(pipe_ends[0], 0);
+        ::close(pipe_ends[0]);
+        ::close(pipe_ends[1]);
+    });
+    ::close(pipe_ends[0]);
+    const std::string first = ":FULLY-SPECIFIED\n:DEGREES\n1\n";
+    REQUIRE(::write(pipe_ends[1], first.data(), first.size()) == static_cast<ssize_t>(first.size()));
+    // Wait (at most 20 s) until the copy exists, then stop the run.
+    bool copying = false;
+    for (const Clock::time_point until = Clock::now() + std::chrono::seconds(20); !copying && Clock::now() < until;) {
+        std::error_code ignored;
+        for (const auto& entry : fs::directory_iterator(tmp, ignored))
+            copying = copying || (entry.path().filename().string().rfind("mocapseg-stdin-", 0) == 0 &&
+                                  fs::exists(entry.path() / "stdin.amc", ignored));
+        if (!copying) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    CHECK(copying);
+    ::kill(child.pid, SIGTERM);
+    const Run r = wait_for(child);
+    ::close(pipe_ends[1]);
+    CHECK(r.signal == SIGTERM);
+    CHECK(fs::is_empty(tmp));
+}
+
 TEST_CASE("a batch of good and bad files: the good ones give results, exit 1, one line per bad one") {
     const fs::path dir = scratch("batch");
     const fs::path good = dir / "good.amc";

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <fstream>
 #include <map>
 #include <set>
 
@@ -264,6 +265,28 @@ TEST_CASE("AtomicFile: invisible until committed, gone when abandoned") {
     mocapseg::write_file_atomically(target, "replaced");
     CHECK(cli_run::slurp(target) == "replaced");
     CHECK(folder_listing(dir) == std::set<std::string>{"out.txt"});
+}
+
+TEST_CASE("TemporaryFolder: a private folder in its parent, removed with its contents") {
+    const auto dir = cli_run::scratch("temporary-folder");
+    fs::path made;
+    {
+        const mocapseg::TemporaryFolder folder("run-", dir);
+        made = folder.path();
+        CHECK(made.parent_path() == dir);
+        CHECK(made.filename().string().rfind("run-", 0) == 0);
+        CHECK(made.filename().string().size() == 4 + 6);
+        CHECK((fs::status(made).permissions() & (fs::perms::group_all | fs::perms::others_all)) == fs::perms::none);
+        fs::create_directories(made / "inner");
+        std::ofstream(made / "inner" / "file.txt") << "content";
+        const mocapseg::TemporaryFolder other("run-", dir);   // the same prefix, another folder
+        CHECK(other.path() != made);
+        CHECK(folder_listing(dir).size() == 2);
+    }
+    CHECK_FALSE(fs::exists(made));
+    CHECK(folder_listing(dir).empty());
+    const fs::path missing = dir / "no" / "such";
+    CHECK_THROWS_WITH(mocapseg::TemporaryFolder("run-", missing), Catch::Contains(missing.string() + ": cannot make a temporary folder"));
 }
 
 TEST_CASE("mocapseg-cli --format eaf and --format labels") {

@@ -154,26 +154,18 @@ std::string json_error(const std::string& input, const std::string& error) {
 using Segments = std::vector<std::optional<mocapseg::Segmentation>>;
 
 // Standard input ("-") copied to stdin.amc or stdin.bvh in a private temporary folder: the readers
-// stream files, and reading stops at the first error either way. Removed when the command ends.
+// stream files, and reading stops at the first error either way. Removed when the command ends or a
+// signal ends it.
 class StdinCopy {
 public:
-    explicit StdinCopy(const std::string& format) {
-        std::string folder = (fs::temp_directory_path() / "mocapseg-stdin-XXXXXX").string();
-        if (!mkdtemp(folder.data())) throw mocapseg::Error("<stdin>", "cannot make a temporary folder to read it into");
-        folder_ = folder;
-        path_ = (folder_ / ("stdin." + format)).string();
+    explicit StdinCopy(const std::string& format) : folder_("mocapseg-stdin-") {
+        path_ = (folder_.path() / ("stdin." + format)).string();
         std::ofstream out(path_, std::ios::binary);
         std::vector<char> buffer(1 << 20);
         while (std::cin.read(buffer.data(), static_cast<std::streamsize>(buffer.size())) || std::cin.gcount() > 0)
             out.write(buffer.data(), std::cin.gcount());
         if (!out || std::cin.bad()) throw mocapseg::Error("<stdin>", "cannot copy it to " + path_);
     }
-    ~StdinCopy() {
-        std::error_code ec;
-        fs::remove_all(folder_, ec);
-    }
-    StdinCopy(const StdinCopy&) = delete;
-    StdinCopy& operator=(const StdinCopy&) = delete;
 
     const std::string& path() const { return path_; }
     /// `message` naming standard input where it names the copy.
@@ -183,7 +175,7 @@ public:
     }
 
 private:
-    fs::path folder_;
+    mocapseg::TemporaryFolder folder_;   // removed with the copy, also when a signal ends the run
     std::string path_;
 };
 

@@ -5,6 +5,7 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <mutex>
@@ -66,11 +67,13 @@ namespace {
 // Large enough that a piece-by-piece writer makes few system calls.
 constexpr std::size_t atomic_file_buffer = std::size_t{1} << 20;
 
-// The temporary files of live AtomicFiles, for remove_uncommitted_files(). Never destroyed, so that
-// a thread that stops the program during static destruction still finds it.
+// The temporary files of live AtomicFiles and the live TemporaryFolders, for
+// remove_uncommitted_files(). Never destroyed, so that a thread that stops the program during static
+// destruction still finds it.
 struct TemporaryFiles {
     std::mutex mutex;
     std::set<std::string> paths;
+    std::set<std::string> folders;
 };
 
 TemporaryFiles& temporary_files() {
@@ -88,6 +91,29 @@ void remove_uncommitted_files() noexcept {
     files.mutex.lock();
     for (const std::string& temp : files.paths) ::unlink(temp.c_str());
     files.paths.clear();
+    for (const std::string& folder : files.folders) {
+        std::error_code ignored;
+        std::filesystem::remove_all(folder, ignored);
+    }
+    files.folders.clear();
+}
+
+TemporaryFolder::TemporaryFolder(const std::string& prefix, const std::filesystem::path& parent) {
+    const std::filesystem::path folder = parent.empty() ? std::filesystem::temp_directory_path() : parent;
+    std::string pattern = (folder / (prefix + "XXXXXX")).string();
+    TemporaryFiles& files = temporary_files();
+    const std::lock_guard<std::mutex> lock(files.mutex);  // so no folder exists unregistered
+    if (!::mkdtemp(pattern.data())) throw Error(folder.string(), system_error("cannot make a temporary folder"));
+    files.folders.insert(pattern);
+    path_ = pattern;
+}
+
+TemporaryFolder::~TemporaryFolder() {
+    TemporaryFiles& files = temporary_files();
+    const std::lock_guard<std::mutex> lock(files.mutex);  // removed and forgotten together
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+    files.folders.erase(path_.string());
 }
 
 AtomicFile::AtomicFile(const std::string& path) : path_(path) {

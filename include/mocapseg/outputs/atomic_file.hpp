@@ -8,6 +8,9 @@
 //   mocapseg::AtomicFile out("piece.amc");      // piece by piece, in bounded memory
 //   out.write(header); out.write(frame_block); ...
 //   out.commit();
+//
+//   mocapseg::TemporaryFolder scratch("mocapseg-stdin-");   // private, removed when done
+#include <filesystem>
 #include <string>
 #include <string_view>
 
@@ -17,11 +20,12 @@ namespace mocapseg {
 /// either absent/unchanged or complete. Throws mocapseg::Error naming `path` on any failure.
 void write_file_atomically(const std::string& path, const std::string& content);
 
-/// Deletes the temporary file of every AtomicFile that is neither committed nor destroyed: for a
-/// program told to stop (SIGTERM) that exits without running their destructors. The program must
-/// end right after it: from then on every AtomicFile waits, for good, before it creates, renames or
-/// removes a temporary file, so that none is made or committed while the program ends. Thread-safe;
-/// call it from an ordinary thread (e.g. one waiting in sigwait), not from a signal handler.
+/// Deletes the temporary file of every AtomicFile that is neither committed nor destroyed, and every
+/// live TemporaryFolder with its contents: for a program told to stop (SIGTERM) that exits without
+/// running their destructors. The program must end right after it: from then on every AtomicFile and
+/// TemporaryFolder waits, for good, before it creates, renames or removes anything, so that nothing is
+/// made or committed while the program ends. Thread-safe; call it from an ordinary thread (e.g. one
+/// waiting in sigwait), not from a signal handler.
 void remove_uncommitted_files() noexcept;
 
 /// write_file_atomically for content produced piece by piece (bounded memory): a temporary file
@@ -56,6 +60,22 @@ private:
     std::string temp_;
     int fd_ = -1;
     std::string buffer_;
+};
+
+/// A private folder in `parent` (default: the system's temporary directory, TMPDIR), named `prefix`
+/// + 6 random characters, removed with its contents when destroyed or by remove_uncommitted_files().
+/// Throws mocapseg::Error naming `parent` if it cannot be made.
+class TemporaryFolder {
+public:
+    explicit TemporaryFolder(const std::string& prefix, const std::filesystem::path& parent = {});
+    ~TemporaryFolder();
+    TemporaryFolder(const TemporaryFolder&) = delete;
+    TemporaryFolder& operator=(const TemporaryFolder&) = delete;
+
+    const std::filesystem::path& path() const { return path_; }
+
+private:
+    std::filesystem::path path_;
 };
 
 }  // namespace mocapseg
