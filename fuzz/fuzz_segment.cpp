@@ -1,12 +1,15 @@
 // SPDX-License-Identifier: MIT
 // The whole pipeline as the CLI runs it (segment_file: read, features, clips, graph, embedding,
 // k-means, filters). The first two bytes choose the format and small options so that short inputs
-// reach every stage; the rest is the motion file (AMC against data/sample.asf, or BVH). The outcome
+// reach every stage, the input's size the method and the placement's separation; the rest is the
+// motion file (AMC against data/sample.asf, or BVH). The outcome
 // is a result that satisfies every invariant of fuzz/invariants.hpp, or a mocapseg::Error.
 #include "fuzz_support.hpp"
 #include "invariants.hpp"
 
 #include <mocapseg/pipeline/segmenter.hpp>
+
+#include <array>
 
 namespace {
 
@@ -15,7 +18,7 @@ struct Choice {
     mocapseg::Options options;
 };
 
-Choice choose(std::uint8_t format_byte, std::uint8_t options_byte, bool paper) {
+Choice choose(std::uint8_t format_byte, std::uint8_t options_byte, bool paper, std::size_t gate) {
     Choice c;
     c.bvh = (format_byte & 1) != 0;
     mocapseg::Options& o = c.options;
@@ -34,6 +37,7 @@ Choice choose(std::uint8_t format_byte, std::uint8_t options_byte, bool paper) {
     o.change_points.max_segment = 4 * o.filters.mode_window * o.kernel.clip_duration;
     o.change_points.penalty = 0.05 * o.graph.sigma;
     o.score.window = o.filters.min_segment * o.kernel.clip_duration;
+    o.placement.separation = std::array<double, 4>{0.0, 3.0, 9.0, 1e6}[gate & 3];   // every cut moves ... none
     return c;
 }
 
@@ -41,7 +45,7 @@ Choice choose(std::uint8_t format_byte, std::uint8_t options_byte, bool paper) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     if (size < 2) return 0;
-    const Choice choice = choose(data[0], data[1], (size & 1) != 0);   // odd sizes: the paper's method
+    const Choice choice = choose(data[0], data[1], (size & 1) != 0, size >> 1);   // odd sizes: the paper's method
     const std::string path = fuzz::named_file(choice.bvh ? ".bvh" : ".amc", data + 2, size - 2);
     mocapseg::InputOptions input;
     input.asf = MOCAPSEG_SAMPLE_ASF;

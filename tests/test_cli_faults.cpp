@@ -845,6 +845,15 @@ TEST_CASE("issue 13.13: batch CSV quotes the input column (RFC 4180), text outpu
     CHECK(inputs == std::set<std::string>{(dir / names[0]).string(), (dir / names[1]).string(), (dir / names[2]).string()});
     CHECK(csv.out.find("\"" + dir.string() + "/x,\"\"q\"\".amc\",1,") != std::string::npos);
     CHECK(csv.out.find((dir / "plain.amc").string() + ",1,") != std::string::npos);   // unquoted when it needs none
+    // A file that fails keeps its row, its name quoted the same way.
+    const std::string gone = (dir / "gone,\"q\".amc").string();
+    const Run failed = cli({"--format", "csv", "--asf", sample_asf(), gone, (dir / "plain.amc").string()});
+    CHECK(failed.status == 1);
+    const auto failed_rows = parse_csv(failed.out);
+    REQUIRE(failed_rows.size() > 2);
+    CHECK(failed_rows[1].size() == 8);
+    CHECK(failed_rows[1].front() == gone);
+    CHECK_FALSE(failed_rows[1].back().empty());
 
     const fs::path escape = dir / "red\x1B[31m.amc";
     fs::create_symlink(sample_amc(), escape);

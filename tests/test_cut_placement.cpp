@@ -22,7 +22,7 @@ TEST_CASE("a cut moves to where the pose changes, within its window") {
     CHECK(mocapseg::place_cuts(means, {10}, {8, 2}) == std::vector<Eigen::Index>{13});
     CHECK(mocapseg::place_cuts(means, {16}, {8, 2}) == std::vector<Eigen::Index>{13});
     // Out of reach: the cut moves as far as its window lets it, toward the change (separation 0: the
-    // side after it holds both poses, 7.7 times less apart than spread, which the default 9 would not move).
+    // side after it holds both poses, so the change is only 7.7 times their variance, below the default 9).
     CHECK(mocapseg::place_cuts(means, {5}, {3, 1, 0.0}) == std::vector<Eigen::Index>{8});
     CHECK(mocapseg::place_cuts(means, {5}, {3, 1}) == std::vector<Eigen::Index>{5});
     // Window 0 leaves cuts alone.
@@ -44,6 +44,12 @@ TEST_CASE("only a clear change of posture moves a cut: the pose change against t
     for (Eigen::Index i = 0; i < 40; ++i) poses.row(i) << (i % 2 ? 10.0 : -10.0), (i < 20 ? 0.0 : 0.1);
     CHECK(mocapseg::place_cuts(clips_of(poses), {17}, {6, 2, 2.5}) == std::vector<Eigen::Index>{20});
     CHECK(mocapseg::place_cuts(clips_of(poses), {17}, {6, 2, 4.5}) == std::vector<Eigen::Index>{17});
+    // A side of one clip (here the guard leaves clip 0 alone before the cut at 3) has no spread to
+    // weigh the change against: the cut stays, unless separation 0 asks every cut to move.
+    Eigen::MatrixXd step = Eigen::MatrixXd::Zero(40, 1);
+    step.bottomRows(35).setOnes();   // the pose changes at clip 5
+    CHECK(mocapseg::place_cuts(clips_of(step), {3}, {4, 2, 1.0}) == std::vector<Eigen::Index>{3});
+    CHECK(mocapseg::place_cuts(clips_of(step), {3}, {4, 2, 0.0}) == std::vector<Eigen::Index>{5});
     // Sides that do not differ at all never move a cut, whatever the separation asked for.
     const Eigen::MatrixXd still = Eigen::MatrixXd::Ones(40, 2);
     CHECK(mocapseg::place_cuts(clips_of(still), {17}, {6, 2, 0.0}) == std::vector<Eigen::Index>{17});

@@ -107,6 +107,9 @@ mocapseg::Options random_options(Random& random) {
         o.change_points.max_segment = random.uniform(0.01, 10.0);
         o.placement.window = random.uniform(0.0, 2.0);
         o.placement.guard = random.uniform(0.0, 1.0);
+        // Every cut moves, a random gate, or none moves.
+        const int gate = random.between(0, 2);
+        o.placement.separation = gate == 0 ? 0.0 : gate == 1 ? random.uniform(0.0, 40.0) : 1e6;
         o.score.window = random.uniform(0.01, 3.0);
         o.score.floor = random.uniform(0.0, 0.5);
     } else {

@@ -195,6 +195,16 @@ TEST_CASE("behaviour names are made safe for file names") {
     for (int i = 0; i < 40; ++i) accents += "\u00e9";
     CHECK(name_of(accents) == accents.substr(0, 64));
     CHECK(name_of("x" + accents) == "x" + accents.substr(0, 62));   // cut between characters, not inside one
+    // Unicode spaces and invisible format characters are gaps too: no-break space, zero-width space,
+    // right-to-left override, ideographic space, byte-order mark.
+    CHECK(name_of("a\u00a0b\u200bc\u202ed\u3000e\ufefff") == "a-b-c-d-e-f");
+}
+
+TEST_CASE("a piece's file name stays within the 255 bytes of one name, the behaviour shortened first") {
+    const std::string trial(200, 't');   // a long input name: 200 + "_seg01_" + "_000001-000002.amc"
+    const std::string file = mocapseg::segment_file_name(trial + ".amc", split_of({segment(1, 2, 0, 0)}, {std::string(100, 'w')}), 0);
+    CHECK(file == trial + "_seg01_" + std::string(255 - 200 - 7 - 18, 'w') + "_000001-000002.amc");
+    CHECK(file.size() == 255);
 }
 
 TEST_CASE("pieces of more than 99 segments are numbered so that they sort in order") {
@@ -335,11 +345,15 @@ TEST_CASE("mocapseg-cli --split writes one file per segment and refuses to overw
     const cli_run::Run first = cli_run::cli("--split " + folder + " " + sample);
     REQUIRE(first.status == 0);
     const auto result = nlohmann::json::parse(first.out);
-    mocapseg::Segmentation segmented;
-    for (const auto& s : result.at("segments"))
-        segmented.segments.push_back(segment(s.at("start_frame"), s.at("end_frame"), s.at("label"), s.at("behaviour")));
-    const std::vector<std::string> paths = mocapseg::split_paths("sample.amc", segmented, "");
-    std::set<std::string> expected = file_names(paths);
+    std::set<std::string> expected;   // sample_seg<NN>_B<id>_<first>-<last>.amc, from the JSON's segments
+    int number = 0;
+    for (const auto& s : result.at("segments")) {
+        char name[96];
+        std::snprintf(name, sizeof name, "sample_seg%02d_B%d_%06ld-%06ld.amc", ++number, s.at("behaviour").get<int>(),
+                      s.at("start_frame").get<long>(), s.at("end_frame").get<long>());
+        expected.insert(name);
+    }
+    REQUIRE(expected.size() == 6);
     const std::string first_piece = (dir / "pieces" / *expected.begin()).string();
     expected.insert("sample.asf");   // the skeleton, so that each piece segments as it is
     CHECK(folder_listing(dir / "pieces") == expected);
@@ -370,9 +384,26 @@ TEST_CASE("mocapseg-cli --split names each piece after its behaviour") {
     const fs::path names = dir / "names.txt";
     { std::ofstream(names) << "B0 walk\nB1 jump\nB2 punch\nB3 leg_kick\nB4 squat\n"; }
     const std::vector<std::string> sequence{"walk", "jump", "walk", "punch", "leg-kick", "squat"};
-    // A second input, the same motion under another trial name: with --shared-behaviours its
-    // pieces carry the same names.
-    fs::create_symlink(test_support::sample_data("sample.amc"), dir / "again.amc");
+    // A second input, the same motion rotated to start at the punch (frame 1801), frames renumbered:
+    // alone its ids would start again at B0 (its punch would be called "walk"); with
+    // --shared-behaviours each motion keeps its name.
+    {
+        std::ifstream in(test_support::sample_data("sample.amc"));
+        std::string header, line;
+        std::vector<std::string> frames;
+        while (std::getline(in, line)) {
+            const bool number = !line.empty() && line.find_first_not_of("0123456789") == std::string::npos;
+            if (number) frames.emplace_back();
+            if (frames.empty()) header += line + "\n";
+            else if (!number) frames.back() += line + "\n";
+        }
+        REQUIRE(frames.size() == 3600);
+        std::rotate(frames.begin(), frames.begin() + 1800, frames.end());
+        std::ofstream out(dir / "again.amc");
+        out << header;
+        for (std::size_t f = 0; f < frames.size(); ++f) out << f + 1 << "\n" << frames[f];
+    }
+    const std::vector<std::string> rotated{"punch", "leg-kick", "squat", "walk", "jump", "walk"};
     const cli_run::Run r = cli_run::cli("--split " + cli_run::quoted((dir / "pieces").string()) + " --shared-behaviours" +
                                         " --behaviour-names " + cli_run::quoted(names.string()) + " --asf " +
                                         cli_run::quoted(test_support::sample_data("sample.asf")) + " " +
@@ -381,10 +412,11 @@ TEST_CASE("mocapseg-cli --split names each piece after its behaviour") {
     REQUIRE(r.status == 0);
     for (const std::string trial : {"sample", "again"}) {
         INFO(trial);
+        const std::vector<std::string>& motions = trial == "sample" ? sequence : rotated;
         std::vector<std::string> pieces;   // in name order
         for (const std::string& file : folder_listing(dir / "pieces"))
             if (file.rfind(trial + "_seg", 0) == 0) pieces.push_back(file);
-        REQUIRE(pieces.size() == sequence.size());
+        REQUIRE(pieces.size() == motions.size());
         long next = 1;   // the pieces tile the recording's 3600 frames in order
         for (std::size_t i = 0; i < pieces.size(); ++i) {
             INFO(pieces[i]);
@@ -392,7 +424,7 @@ TEST_CASE("mocapseg-cli --split names each piece after its behaviour") {
             const std::string rest = pieces[i].substr(trial.size() + 4);
             CHECK(rest.substr(0, 3) == (i < 9 ? "0" : "") + std::to_string(i + 1) + "_");
             const std::size_t frames_at = rest.rfind('_');
-            CHECK(rest.substr(3, frames_at - 3) == sequence[i]);
+            CHECK(rest.substr(3, frames_at - 3) == motions[i]);
             CHECK(std::stol(rest.substr(frames_at + 1, 6)) == next);
             next = std::stol(rest.substr(frames_at + 8, 6)) + 1;
             CHECK(rest.substr(rest.size() - 4) == ".amc");

@@ -140,7 +140,7 @@ std::string csv_error_row(const std::string& input, const std::string& error, bo
     const std::string columns = csv.substr(0, csv.find('\n'));   // the columns of a result's rows
     std::string quoted = "\"";
     for (const char c : error) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
-    return (header ? "input," + columns + ",error\n" : "") + input + "," +
+    return (header ? "input," + columns + ",error\n" : "") + csv_field(input) + "," +
            std::string(static_cast<std::size_t>(std::count(columns.begin(), columns.end(), ',') + 1), ',') + quoted + "\"\n";
 }
 

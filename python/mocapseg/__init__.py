@@ -298,24 +298,31 @@ def group_behaviours(results: Sequence[Result], **options: Any) -> None:
 
     Each result is grouped on its own when it is made; this regroups them together, in place, so
     that equal names mean alike motion across the whole batch (a session's takes, two subjects doing
-    the same exercises). Segments of one recording that were told apart stay apart. Options are the
-    ``behaviour_*`` keywords of :func:`segment` (default: those of the first result)::
+    the same exercises). Options are the ``behaviour_*`` keywords of :func:`segment` (default: those
+    of the first result); they are stored in every result's ``options``, so ``to_json()`` reports what
+    was used. With the options each result was made with, segments of one recording that were told
+    apart stay apart::
 
         >>> a, b = mocapseg.segment("13_29.amc"), mocapseg.segment("14_14.amc")
         >>> mocapseg.group_behaviours([a, b])
         >>> a.behaviours, b.behaviours        # "B0" in both is the same exercise
 
-    Raises :class:`Error` if a result has no behaviour summaries (``Segmenter.predict(n_cuts=...)``
-    results have none) and ``ValueError`` if a result is given twice.
+    Raises ``TypeError`` for an option that is not a behaviour setting, ``ValueError`` if a result
+    is given twice, and :class:`Error` for a bad value.
     """
     results = list(results)
+    others = sorted(k for k in options if not k.startswith("behaviour_"))
+    if others:
+        raise TypeError(f"group_behaviours: only behaviour_* options regroup, not {', '.join(others)}")
     if len({id(r) for r in results}) != len(results):
         raise ValueError("group_behaviours: a result is given twice")
     if not results:
         return
-    merged = {**results[0].options, **options}
-    _core.group_behaviours([r._s for r in results], merged)
+    used = {k: v for k, v in results[0].options.items() if k.startswith("behaviour_")}
+    used.update(options)
+    _core.group_behaviours([r._s for r in results], used)
     for r in results:
+        r.options.update(used)
         r._read_segments()
 
 

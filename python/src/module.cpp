@@ -377,9 +377,8 @@ NB_MODULE(_core, m) {
     }, "segmentation"_a, "truth_path"_a, "trial"_a = nb::none(), "tolerance_s"_a = 0.5);
 
     m.def("group_behaviours", [](std::vector<mocapseg::Segmentation*> batch, nb::dict options) {
-        const mocapseg::Options o = options_from(options);
-        nb::gil_scoped_release release;
-        mocapseg::group_behaviours(batch, o.behaviours);
+        // With the GIL held: the segmentations belong to live Results that other threads may read.
+        mocapseg::group_behaviours(batch, options_from(options).behaviours);
     }, "batch"_a, "options"_a,
        "Regroups the segments of several segmentations in place into one behaviour space (the CLI's --shared-behaviours).");
 

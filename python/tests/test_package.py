@@ -195,6 +195,13 @@ def test_group_behaviours_names_one_motion_alike_in_two_recordings():
     assert [s["behaviour"] for s in json.loads(b.to_json())["segments"]] == b.segments["behaviour"].tolist()
     with pytest.raises(ValueError, match="given twice"):
         mocapseg.group_behaviours([a, a])
+    with pytest.raises(TypeError, match="penalty_s"):
+        mocapseg.group_behaviours([a, b], penalty_s=2.0)
+    # The options used take effect and are what the results report: a cross threshold of 0 merges
+    # only segments of exactly the same frames, not all five motions.
+    mocapseg.group_behaviours([a, b], behaviour_cross_threshold=0.0)
+    assert json.loads(b.to_json())["parameters"]["behaviour_cross_threshold"] == 0.0
+    assert sum(x == y for x, y in names().values()) < 5
 
 
 def _covering(result, start, end):

@@ -3,6 +3,7 @@
 
 #include "mocapseg/error.hpp"
 
+#include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -84,18 +85,21 @@ TemporaryFiles& temporary_files() {
 }  // namespace
 
 void remove_uncommitted_files() noexcept {
+    static std::atomic<bool> done{false};
+    if (done.exchange(true)) return;   // a second call would lock the mutex its thread holds
     TemporaryFiles& files = temporary_files();
     // Never unlocked: the program ends next, and until it does, no other thread may create a
     // temporary file (it would be left behind) or rename one that is gone (an error, and an exit
     // status other than the signal's). They wait for the end instead.
     files.mutex.lock();
     for (const std::string& temp : files.paths) ::unlink(temp.c_str());
-    files.paths.clear();
     for (const std::string& folder : files.folders) {
-        std::error_code ignored;
-        std::filesystem::remove_all(folder, ignored);
+        try {   // remove_all may allocate; the signal's exit status must not become an abort
+            std::error_code ignored;
+            std::filesystem::remove_all(folder, ignored);
+        } catch (...) {
+        }
     }
-    files.folders.clear();
 }
 
 TemporaryFolder::TemporaryFolder(const std::string& prefix, const std::filesystem::path& parent) {
@@ -111,9 +115,12 @@ TemporaryFolder::TemporaryFolder(const std::string& prefix, const std::filesyste
 TemporaryFolder::~TemporaryFolder() {
     TemporaryFiles& files = temporary_files();
     const std::lock_guard<std::mutex> lock(files.mutex);  // removed and forgotten together
-    std::error_code ignored;
-    std::filesystem::remove_all(path_, ignored);
-    files.folders.erase(path_.string());
+    try {   // remove_all and the path's string may allocate; a destructor must not throw
+        std::error_code ignored;
+        std::filesystem::remove_all(path_, ignored);
+        files.folders.erase(path_.string());
+    } catch (...) {
+    }
 }
 
 AtomicFile::AtomicFile(const std::string& path) : path_(path) {

@@ -213,26 +213,39 @@ std::string zero_padded(long value, int digits) {
     return buffer;
 }
 
-// Bytes of a behaviour name in a piece's file name, at most: the whole name stays far below the
-// 255 bytes file systems allow.
+// Bytes of a behaviour name in a piece's file name, at most; less when the rest of the name leaves
+// less of the 255 bytes file systems allow in one name.
 constexpr std::size_t max_name_part = 64;
+constexpr std::size_t max_file_name = 255;
 
-// `name` as one field of a file name (segment_file_name): ASCII letters and digits and whole
-// non-ASCII UTF-8 characters kept, each run of anything else one '-', none at either end.
-std::string file_name_part(std::string_view name) {
+// Whether the UTF-8 character `c` (2 to 4 bytes, valid) is a space or an invisible format character
+// (no-break and other Unicode spaces, zero-width characters, direction marks and overrides, the
+// byte-order mark): in a file name these only hide what the name says.
+bool unicode_gap(std::string_view c) {
+    const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(c[i]); };
+    char32_t code = c.size() == 2 ? (byte(0) & 0x1Fu) : c.size() == 3 ? (byte(0) & 0x0Fu) : (byte(0) & 0x07u);
+    for (std::size_t i = 1; i < c.size(); ++i) code = (code << 6) | (byte(i) & 0x3Fu);
+    return code == 0xA0 || code == 0xAD || code == 0x1680 || code == 0x180E || (code >= 0x2000 && code <= 0x200F) ||
+           (code >= 0x2028 && code <= 0x202F) || (code >= 0x205F && code <= 0x206F) || code == 0x3000 || code == 0xFEFF;
+}
+
+// `name` as one field of a file name (segment_file_name), at most `budget` bytes: ASCII letters and
+// digits and whole non-ASCII UTF-8 characters other than spaces kept, each run of anything else one
+// '-', none at either end.
+std::string file_name_part(std::string_view name, std::size_t budget) {
     std::string part;
     bool gap = false;
     for (std::size_t i = 0; i < name.size();) {
         const char c = name[i];
         const std::size_t length = text::printable_length(name.substr(i));
         const bool ascii_alnum = (c >= '0' && c <= '9') || (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z');
-        const bool kept = length > 1 || (length == 1 && ascii_alnum);
+        const bool kept = (length > 1 && !unicode_gap(name.substr(i, length))) || (length == 1 && ascii_alnum);
         if (!kept) {
             gap = true;
             i += std::max<std::size_t>(length, 1);
             continue;
         }
-        if (part.size() + (gap && !part.empty()) + length > max_name_part) break;
+        if (part.size() + (gap && !part.empty()) + length > budget) break;
         if (gap && !part.empty()) part += '-';
         gap = false;
         part.append(name.substr(i, length));
@@ -245,12 +258,15 @@ std::string file_name_part(std::string_view name) {
 
 std::string segment_file_name(const std::string& input, const Segmentation& segmentation, std::size_t index) {
     const Segment& segment = segmentation.segments.at(index);
-    std::string name = file_name_part(segment_name(segmentation, segment));
-    if (name.empty()) name = "B" + std::to_string(segment.behaviour);   // a given name of only punctuation
     const int digits = std::max(2, static_cast<int>(std::to_string(segmentation.segments.size()).size()));
-    return trial_name(input) + "_seg" + zero_padded(static_cast<long>(index + 1), digits) + "_" + name + "_" +
-           zero_padded(segment.start_frame, 6) + "-" + zero_padded(segment.end_frame, 6) +
-           fs::path(input).extension().string();
+    const std::string before = trial_name(input) + "_seg" + zero_padded(static_cast<long>(index + 1), digits) + "_";
+    const std::string after = "_" + zero_padded(segment.start_frame, 6) + "-" + zero_padded(segment.end_frame, 6) +
+                              fs::path(input).extension().string();
+    const std::size_t rest = before.size() + after.size();
+    std::string name = file_name_part(segment_name(segmentation, segment),
+                                      std::min(max_name_part, rest < max_file_name ? max_file_name - rest : 0));
+    if (name.empty()) name = "B" + std::to_string(segment.behaviour);   // a given name of only punctuation
+    return before + name + after;
 }
 
 std::vector<std::string> split_paths(const std::string& input, const Segmentation& segmentation,

@@ -7,13 +7,15 @@
 namespace mocapseg {
 namespace {
 
-// Frame-weighted mean of the standardised clip means over clips [first, last), and the summed
-// frame-weighted variance of those clip means around it.
+// One side of a cut: the frame-weighted mean of its standardised clip means, and their summed
+// frame-weighted variance around it.
 struct SidePose {
     Eigen::VectorXd mean;
-    double spread = 0;
+    double variance = 0;
+    Eigen::Index clips = 0;
 };
 
+// Clip `clip`'s mean pose, each feature divided by its scale.
 Eigen::VectorXd standardised(const ClipMeans& means, const Eigen::VectorXd& scale, Eigen::Index clip) {
     Eigen::VectorXd x(means.dimension());
     for (int d = 0; d < means.dimension(); ++d) x[d] = means.sum(clip)[d] / scale[d] / std::max(1, means.frames(clip));
@@ -21,7 +23,7 @@ Eigen::VectorXd standardised(const ClipMeans& means, const Eigen::VectorXd& scal
 }
 
 SidePose side_pose(const ClipMeans& means, const Eigen::VectorXd& scale, Eigen::Index first, Eigen::Index last) {
-    SidePose side{Eigen::VectorXd::Zero(means.dimension()), 0.0};
+    SidePose side{Eigen::VectorXd::Zero(means.dimension()), 0.0, last - first};
     double frames = 0, squares = 0;
     for (Eigen::Index i = first; i < last; ++i) {
         const Eigen::VectorXd x = standardised(means, scale, i);
@@ -31,7 +33,7 @@ SidePose side_pose(const ClipMeans& means, const Eigen::VectorXd& scale, Eigen::
     }
     frames = std::max(1.0, frames);
     side.mean /= frames;
-    side.spread = std::max(0.0, squares / frames - side.mean.squaredNorm());
+    side.variance = std::max(0.0, squares / frames - side.mean.squaredNorm());
     return side;
 }
 
@@ -70,8 +72,12 @@ std::vector<Eigen::Index> place_cuts(const ClipMeans& means, const std::vector<E
         }
         const SidePose left = side_pose(means, scale, a, std::max(a + 1, c - settings.guard));
         const SidePose right = side_pose(means, scale, std::min(b - 1, c + settings.guard), b);
+        // A side of one clip has no spread to weigh the change against, so it is no evidence either
+        // (unless separation 0 asks every cut to move).
         const double change = (left.mean - right.mean).squaredNorm();
-        if (!(change > 0) || change < settings.separation * 0.5 * (left.spread + right.spread)) {
+        const bool measurable = left.clips >= 2 && right.clips >= 2;
+        if (!(change > 0) || (settings.separation > 0 && (!measurable || change < settings.separation * 0.5 *
+                                                                           (left.variance + right.variance)))) {
             placed.push_back(c);   // no clear change of posture: the search's cut stands
             continue;
         }

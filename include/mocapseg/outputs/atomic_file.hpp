@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 // Output files that no reader ever sees half-written: content goes to a temporary file beside the
-// target, which is renamed over it only when complete.
+// target, which is renamed over it only when complete. And private scratch folders, which, like those
+// temporary files, a program stopped by a signal removes on its way out.
 //
 //   mocapseg::write_file_atomically("86_01.json", json);
 //
@@ -24,8 +25,9 @@ void write_file_atomically(const std::string& path, const std::string& content);
 /// live TemporaryFolder with its contents: for a program told to stop (SIGTERM) that exits without
 /// running their destructors. The program must end right after it: from then on every AtomicFile and
 /// TemporaryFolder waits, for good, before it creates, renames or removes anything, so that nothing is
-/// made or committed while the program ends. Thread-safe; call it from an ordinary thread (e.g. one
-/// waiting in sigwait), not from a signal handler.
+/// made or committed while the program ends. Thread-safe and done once (later calls return at once);
+/// call it from an ordinary thread that owns no AtomicFile or TemporaryFolder (e.g. one waiting in
+/// sigwait), not from a signal handler.
 void remove_uncommitted_files() noexcept;
 
 /// write_file_atomically for content produced piece by piece (bounded memory): a temporary file
@@ -64,7 +66,8 @@ private:
 
 /// A private folder in `parent` (default: the system's temporary directory, TMPDIR), named `prefix`
 /// + 6 random characters, removed with its contents when destroyed or by remove_uncommitted_files().
-/// Throws mocapseg::Error naming `parent` if it cannot be made.
+/// Throws mocapseg::Error naming the parent if it cannot be made there (std::filesystem's error if
+/// TMPDIR names no folder).
 class TemporaryFolder {
 public:
     explicit TemporaryFolder(const std::string& prefix, const std::filesystem::path& parent = {});

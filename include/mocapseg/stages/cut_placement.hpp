@@ -17,11 +17,12 @@
 //
 // Only a change of posture moves a cut: the squared distance between the two reference poses must
 // be at least `separation` times the mean spread of the clips around them (the summed variance of
-// each side's clip means, averaged over the two sides). Where the kind of movement changes but the
+// each side's clip means, averaged over the two sides; a side of a single clip, which has no spread,
+// never moves a cut unless `separation` is 0). Where the kind of movement changes but the
 // pose does not clearly (one exercise to the next, walk to punch), the clip means wander inside each
 // side as much as they differ between them, and the search's own cut, which sees the movement too,
 // is as good or better: on the four development recordings moving every cut cost 0.004 of mean A
-// (the two exercise routines 0.008 and 0.013). Their cuts separate by 0.6 to 6.7, sit to stand by 37,
+// against moving none (the two exercise routines 0.008 and 0.013). Their cuts separate by 0.6 to 6.7, sit to stand by 37,
 // and moving that one keeps it inside the human tolerance when the clip length changes. The default
 // 9 asks for a change of three standard deviations.
 #include "mocapseg/detail/option_field.hpp"
@@ -37,7 +38,7 @@ namespace mocapseg {
 struct PlacementOptions {
     double window = 1.0;   // s: how far a cut may move either way
     double guard = 0.5;    // s: around the cut, left out of the reference poses
-    double separation = 9; // squared pose change, in units of the sides' spread, that lets a cut move
+    double separation = 9; // squared pose change, in units of the sides' variance, that lets a cut move
 
     template <class Self, class Visit>
     static void fields(Self& self, Visit&& visit) {
