@@ -185,7 +185,7 @@ TEST_CASE("the CLI names options by their flags where the library names them by 
     CHECK(no_skeleton.err.find("name one with --asf") != std::string::npos);
 }
 
-TEST_CASE("the joint list is one argument, comma- or space-separated, spread over arguments, a usage error says so") {
+TEST_CASE("the joint list is one argument, comma- or space-separated: spread over arguments it is a usage error that says so") {
     const Run comma = cli("--joints lfemur,rfemur,ltibia,rtibia " + sample());
     CHECK(comma.status == 0);
     const Run quoted = cli("--joints 'lfemur rfemur, ltibia rtibia' " + sample());

@@ -8,8 +8,9 @@
 //    its penalty (the paper's: its sigma) is highest, ties to the middle of the grid.
 // 2. Sensitivity: each default of the kernel method x0.75 and x1.25 on its own; mean F1 at 0.5 s may
 //    fall by at most 0.05.
-// Prints both tables and the in-sample one; exits 1 if a target of issue 11 is missed (leave-one-out
-// mean A >= 0.95 and F1 >= 0.90, sensitivity drop <= 0.05), 0 otherwise, 77 (skipped) without data.
+// Prints the in-sample, the three leave-one-out and the sensitivity tables; exits 1 if a target of
+// issue 11 is missed (leave-one-out mean A >= 0.95 and F1 >= 0.90, sensitivity drop <= 0.05), 0
+// otherwise, 77 (skipped) without data.
 #include <mocapseg/eval/metrics.hpp>
 #include <mocapseg/eval/truth.hpp>
 #include <mocapseg/features/motion_source.hpp>

@@ -175,7 +175,7 @@ class Result:
         return json.loads(self.to_json())
 
     def to_csv(self) -> str:
-        """``start_frame,end_frame,start_s,end_s,label``, one row per segment."""
+        """``start_frame,end_frame,start_s,end_s,label,behaviour``, one row per segment (behaviour -1: not grouped)."""
         return self._s.to_csv()
 
     def to_dataframe(self):

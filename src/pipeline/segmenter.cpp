@@ -243,7 +243,7 @@ Segmentation Fit::segment(const long* cuts, Observer* observer_or_null) const {
             s.summaries.push_back(summariser_->summarise(segment.start_frame, segment.end_frame, fps_, options_.behaviours.trim_s));
         group_behaviours({&s}, options_.behaviours);
     }
-    // A cut the method made keeps its score; a placed one, and every cut of the paper's method, has none.
+    // A cut the method made keeps its score; one with_cut_count added, and every cut of the paper's method, has none.
     std::vector<Eigen::Index> own;   // the kernel method's cuts, in clips
     for (const LabelRun& run : label_runs(labels_))
         if (run.first > 0) own.push_back(run.first);

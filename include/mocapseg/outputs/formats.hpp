@@ -18,7 +18,7 @@ namespace mocapseg {
 std::string to_json(const Segmentation& segmentation, const std::vector<Parameter>& parameters, const std::string& input,
                     const StageTimes* timing = nullptr);
 
-/// One CSV row per segment: start_frame,end_frame,start_s,end_s,label (with a header line).
+/// One CSV row per segment: start_frame,end_frame,start_s,end_s,label,behaviour (-1: not grouped), with a header line.
 std::string to_csv(const Segmentation& segmentation);
 
 /// A short readable summary: one line per segment.

@@ -5,7 +5,7 @@
 //
 //   mocapseg::Segmentation s = mocapseg::segment_file("86_01.amc", options);
 //   auto written = mocapseg::split_motion_file("86_01.amc", s, "pieces");
-//   // pieces/86_01_seg01_B0_000001-000615.amc, pieces/86_01_seg02_B1_000616-001140.amc, ...
+//   // pieces/86_01_seg01_B0_000001-000585.amc, pieces/86_01_seg02_B1_000586-001185.amc, ...
 //   // (with s.behaviour_names = {"walk", "jump"}: 86_01_seg01_walk_..., 86_01_seg02_jump_...)
 //
 // An AMC piece is the input's header (every line before the first frame number) followed by the
@@ -26,7 +26,7 @@
 namespace mocapseg {
 
 /// The file name of segment `index` (0-based) of `segmentation` of `input`:
-/// "<trial>_seg<NN>_<behaviour>_<first>-<last><ext>", e.g. "86_01_seg03_walk_001141-001950.amc".
+/// "<trial>_seg<NN>_<behaviour>_<first>-<last><ext>", e.g. "86_01_seg03_walk_001186-001950.amc".
 /// NN counts from 01 with as many digits as the last number needs (at least 2), so that the names
 /// sort in segment order; first and last frame are zero-padded to 6 digits; ext is the input's. The
 /// behaviour is the segment's name (segment_name: "B2", the name behaviour_names gives, or "label 2"
