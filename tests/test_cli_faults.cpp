@@ -377,6 +377,37 @@ TEST_CASE("a run stopped while it copies standard input: SIGTERM removes the cop
     CHECK(fs::is_empty(tmp));
 }
 
+TEST_CASE("binary standard input is refused at its first NUL, not copied to the end") {
+    // Two header lines, then zeros through a pipe, up to 1 GiB (as `cat /dev/zero | mocapseg-cli -`
+    // would, forever): the CLI must stop reading at once, so the writer soon finds the pipe closed.
+    const fs::path tmp = scratch("stdin-binary");
+    int pipe_ends[2];
+    REQUIRE(::pipe(pipe_ends) == 0);
+    const Child child = start_cli({"--input-format", "amc", "--asf", sample_asf(), "-"}, [&] {
+        ::setenv("TMPDIR", tmp.c_str(), 1);
+        ::dup2(pipe_ends[0], 0);
+        ::close(pipe_ends[0]);
+        ::close(pipe_ends[1]);
+    });
+    ::close(pipe_ends[0]);
+    const auto previous = std::signal(SIGPIPE, SIG_IGN);   // a closed pipe is then EPIPE, not death
+    std::string block = ":FULLY-SPECIFIED\n:DEGREES\n";
+    std::size_t written = 0;
+    for (; written < (std::size_t{1} << 30); block.assign(std::size_t{1} << 20, '\0')) {
+        const ssize_t n = ::write(pipe_ends[1], block.data(), block.size());
+        if (n <= 0) break;
+        written += static_cast<std::size_t>(n);
+    }
+    ::close(pipe_ends[1]);
+    std::signal(SIGPIPE, previous);
+    const Run r = wait_for(child);
+    CHECK(written < (std::size_t{64} << 20));
+    CHECK(r.status == 1);
+    CHECK(r.err == "mocapseg-cli: <stdin>:3: expected text, found a NUL byte (binary data?)\n");
+    CHECK(r.out.empty());
+    CHECK(fs::is_empty(tmp));
+}
+
 TEST_CASE("a batch of good and bad files: the good ones give results, exit 1, one line per bad one") {
     const fs::path dir = scratch("batch");
     const fs::path good = dir / "good.amc";
