@@ -24,6 +24,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <fcntl.h>
@@ -115,6 +116,21 @@ Child start_cli(const std::vector<std::string>& args, const std::function<void()
         ::_exit(127);
     }
     return child;
+}
+
+// Starts mocapseg-cli with TMPDIR set to `tmp` and standard input the read end of a pipe; returns the
+// child and the pipe's write end, which the caller writes to and closes.
+std::pair<Child, int> start_cli_on_pipe(const std::vector<std::string>& args, const fs::path& tmp) {
+    int pipe_ends[2];
+    REQUIRE(::pipe(pipe_ends) == 0);
+    const Child child = start_cli(args, [&] {
+        ::setenv("TMPDIR", tmp.c_str(), 1);
+        ::dup2(pipe_ends[0], 0);
+        ::close(pipe_ends[0]);
+        ::close(pipe_ends[1]);
+    });
+    ::close(pipe_ends[0]);
+    return {child, pipe_ends[1]};
 }
 
 Run wait_for(const Child& child) {
@@ -349,17 +365,9 @@ TEST_CASE("a run stopped while it copies standard input: SIGTERM removes the cop
     // The CLI's temporary folder goes to TMPDIR, here a folder of the test's own; standard input is a
     // pipe that this test keeps open after a first frame, so the CLI is still copying it.
     const fs::path tmp = scratch("stdin-stopped");
-    int pipe_ends[2];
-    REQUIRE(::pipe(pipe_ends) == 0);
-    const Child child = start_cli({"--input-format", "amc", "--asf", sample_asf(), "-"}, [&] {
-        ::setenv("TMPDIR", tmp.c_str(), 1);
-        ::dup2(pipe_ends[0], 0);
-        ::close(pipe_ends[0]);
-        ::close(pipe_ends[1]);
-    });
-    ::close(pipe_ends[0]);
+    const auto [child, input] = start_cli_on_pipe({"--input-format", "amc", "--asf", sample_asf(), "-"}, tmp);
     const std::string first = ":FULLY-SPECIFIED\n:DEGREES\n1\n";
-    REQUIRE(::write(pipe_ends[1], first.data(), first.size()) == static_cast<ssize_t>(first.size()));
+    REQUIRE(::write(input, first.data(), first.size()) == static_cast<ssize_t>(first.size()));
     // Wait (at most 20 s) until the copy exists, then stop the run.
     bool copying = false;
     for (const Clock::time_point until = Clock::now() + std::chrono::seconds(20); !copying && Clock::now() < until;) {
@@ -372,7 +380,7 @@ TEST_CASE("a run stopped while it copies standard input: SIGTERM removes the cop
     CHECK(copying);
     ::kill(child.pid, SIGTERM);
     const Run r = wait_for(child);
-    ::close(pipe_ends[1]);
+    ::close(input);
     CHECK(r.signal == SIGTERM);
     CHECK(fs::is_empty(tmp));
 }
@@ -381,24 +389,16 @@ TEST_CASE("binary standard input is refused at its first NUL, not copied to the 
     // Two header lines, then zeros through a pipe, up to 1 GiB (as `cat /dev/zero | mocapseg-cli -`
     // would, forever): the CLI must stop reading at once, so the writer soon finds the pipe closed.
     const fs::path tmp = scratch("stdin-binary");
-    int pipe_ends[2];
-    REQUIRE(::pipe(pipe_ends) == 0);
-    const Child child = start_cli({"--input-format", "amc", "--asf", sample_asf(), "-"}, [&] {
-        ::setenv("TMPDIR", tmp.c_str(), 1);
-        ::dup2(pipe_ends[0], 0);
-        ::close(pipe_ends[0]);
-        ::close(pipe_ends[1]);
-    });
-    ::close(pipe_ends[0]);
+    const auto [child, input] = start_cli_on_pipe({"--input-format", "amc", "--asf", sample_asf(), "-"}, tmp);
     const auto previous = std::signal(SIGPIPE, SIG_IGN);   // a closed pipe is then EPIPE, not death
     std::string block = ":FULLY-SPECIFIED\n:DEGREES\n";
     std::size_t written = 0;
     for (; written < (std::size_t{1} << 30); block.assign(std::size_t{1} << 20, '\0')) {
-        const ssize_t n = ::write(pipe_ends[1], block.data(), block.size());
+        const ssize_t n = ::write(input, block.data(), block.size());
         if (n <= 0) break;
         written += static_cast<std::size_t>(n);
     }
-    ::close(pipe_ends[1]);
+    ::close(input);
     std::signal(SIGPIPE, previous);
     const Run r = wait_for(child);
     CHECK(written < (std::size_t{64} << 20));
