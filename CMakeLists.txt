@@ -24,6 +24,12 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Spectra 1.0 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
+# FBX, glTF/GLB and Collada animation through the Open Asset Import Library (Debian libassimp-dev).
+find_package(assimp QUIET)
+option(MOCAPSEG_WITH_ASSIMP "Read FBX, glTF/GLB and Collada animation through Assimp" ${assimp_FOUND})
+if(MOCAPSEG_WITH_ASSIMP AND NOT assimp_FOUND)
+  message(FATAL_ERROR "MOCAPSEG_WITH_ASSIMP is ON but Assimp was not found (apt install libassimp-dev)")
+endif()
 
 set(MOCAPSEG_WARNINGS -Wall -Wextra -Wpedantic)
 if(MOCAPSEG_SANITIZE)
@@ -36,6 +42,12 @@ endif()
 file(GLOB_RECURSE MOCAPSEG_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 file(GLOB_RECURSE MOCAPSEG_HEADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/include/mocapseg/*.hpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/*.hpp)
+# The scene reader is either Assimp's or the one that says how to get it.
+if(MOCAPSEG_WITH_ASSIMP)
+  list(FILTER MOCAPSEG_SOURCES EXCLUDE REGEX "/src/io/scene_without_assimp\\.cpp$")
+else()
+  list(FILTER MOCAPSEG_SOURCES EXCLUDE REGEX "/src/io/scene_assimp\\.cpp$")
+endif()
 
 add_library(mocapseg ${MOCAPSEG_SOURCES} ${MOCAPSEG_HEADERS})
 add_library(mocapseg::mocapseg ALIAS mocapseg)
@@ -47,6 +59,10 @@ target_include_directories(mocapseg PUBLIC
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # Spectra and nlohmann_json are header-only and used only inside src/, so consumers never need them.
 target_link_libraries(mocapseg PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:Spectra::Spectra> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+if(MOCAPSEG_WITH_ASSIMP)
+  # Private: consumers never see an Assimp header (a static mocapseg still needs Assimp to link).
+  target_link_libraries(mocapseg PRIVATE assimp::assimp)
+endif()
 set_target_properties(mocapseg PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 
 if(MOCAPSEG_BUILD_APPS)
@@ -78,6 +94,19 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/mocapsegConfigVersi
   COMPATIBILITY SameMajorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mocapsegConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/mocapsegConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mocapseg)
+# Both say whether this build reads FBX/glTF/Collada: MOCAPSEG_WITH_ASSIMP in the CMake package,
+# `with_assimp` in the pkg-config file; a static library then needs Assimp to link, a shared one not.
+set(MOCAPSEG_PC_WITH_ASSIMP no)
+set(MOCAPSEG_PC_REQUIRES "eigen3 >= 3.3")
+set(MOCAPSEG_PC_REQUIRES_PRIVATE "")
+if(MOCAPSEG_WITH_ASSIMP)
+  set(MOCAPSEG_PC_WITH_ASSIMP yes)
+  if(BUILD_SHARED_LIBS)
+    set(MOCAPSEG_PC_REQUIRES_PRIVATE assimp)
+  else()
+    string(APPEND MOCAPSEG_PC_REQUIRES ", assimp")
+  endif()
+endif()
 # pkg-config (mocapseg.pc beside the CMake package), relocatable: the prefix is found from the file.
 file(RELATIVE_PATH MOCAPSEG_PC_PREFIX ${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig ${CMAKE_INSTALL_PREFIX})
 configure_file(cmake/mocapseg.pc.in ${CMAKE_CURRENT_BINARY_DIR}/mocapseg.pc @ONLY)

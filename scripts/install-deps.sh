@@ -5,7 +5,7 @@
 set -euo pipefail
 
 packages=(cmake make g++ libeigen3-dev libspectra-dev libcli11-dev nlohmann-json3-dev catch2 clang libclang-rt-14-dev python3-pytest
-          help2man pkg-config python3-venv python3-dev)
+          help2man pkg-config python3-venv python3-dev libassimp-dev)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -4,6 +4,9 @@ include(Catch)
 
 # One test file per stage (test_<stage>.cpp), each its own executable test-<stage>, all run by ctest.
 file(GLOB MOCAPSEG_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+if(NOT MOCAPSEG_WITH_ASSIMP)   # what a build without Assimp says instead is tested in test_motion_source
+  list(FILTER MOCAPSEG_TEST_SOURCES EXCLUDE REGEX "/test_scene\\.cpp$")
+endif()
 foreach(source ${MOCAPSEG_TEST_SOURCES})
   get_filename_component(stage ${source} NAME_WE)
   string(REPLACE "test_" "test-" target ${stage})

@@ -68,6 +68,21 @@ private:
     int jobs_ = 0;
 };
 
+/// `mocapseg-cli convert --to bvh`: a motion file as BVH.
+class ConvertCommand {
+public:
+    void add_to(CLI::App& app);
+    bool selected() const;
+    int run();
+
+private:
+    CLI::App* command_ = nullptr;
+    std::string to_;
+    mocapseg::InputOptions input_;
+    std::string input_file_;
+    std::string output_;
+};
+
 /// Registers the segmentation options shared by the commands that run the pipeline.
 void add_pipeline_options(CLI::App& app, mocapseg::Options& options, mocapseg::InputOptions& input);
 

@@ -17,12 +17,14 @@
 int main(int argc, char** argv) {
     cli::remove_partial_outputs_on_termination();
     // Named, so usage lines say mocapseg-cli rather than the path it was started by.
-    CLI::App app{"mocapseg-cli: cut motion-capture recordings (ASF/AMC, BVH) into distinct behaviours", "mocapseg-cli"};
+    CLI::App app{"mocapseg-cli: cut motion-capture recordings (ASF/AMC, BVH, FBX, glTF, Collada) into distinct behaviours", "mocapseg-cli"};
     app.set_version_flag("--version", "mocapseg-cli 0.1.0");
     cli::SegmentCommand segment;
     segment.add_to(app);
     cli::EvalCommand eval;
     eval.add_to(app);
+    cli::ConvertCommand convert;
+    convert.add_to(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -37,6 +39,7 @@ int main(int argc, char** argv) {
     }
     try {
         if (eval.selected()) return eval.run();
+        if (convert.selected()) return convert.run();
         return segment.run();
     } catch (const cli::UsageError& e) {
         std::cerr << "mocapseg-cli: " << e.what() << " (run with --help for usage)\n";

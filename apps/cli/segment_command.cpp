@@ -41,7 +41,9 @@ void add_pipeline_options(CLI::App& app, mocapseg::Options& o, mocapseg::InputOp
         const std::string rule = *field.rule ? std::string(" (") + field.rule + ")" : "";
         app.add_option(std::string("--") + field.flag, value, field.help + rule)->capture_default_str();
     });
-    app.add_option("--fps", input.fps, "frame rate override (AMC default 120, BVH from Frame Time)")->check(CLI::Range(1e-6, 1e6));
+    app.add_option("--fps", input.fps, "frame rate override (AMC default 120, BVH from Frame Time); FBX/glTF/Collada are sampled at it")
+        ->check(CLI::Range(1e-6, 1e6));
+    app.add_option("--animation", input.animation, "the animation of an FBX/glTF/Collada scene, NAME or INDEX (default: the only one)");
     app.add_option("--asf", input.asf, "ASF skeleton for AMC input (default: SS.asf beside SS_TT.amc)");
     app.add_option("--joint-map", input.joint_map, "BVH joint map file: lines 'feature_joint bvh_joint'");
     // One argument (a list spread over several would swallow the input files after it), split at
@@ -238,7 +240,7 @@ void stage_splits(const std::vector<std::string>& files, const Segments& segment
 
 void SegmentCommand::add_to(CLI::App& app) {
     add_pipeline_options(app, options_, input_);
-    app.add_option("files", files_, "motion files (.amc or .bvh); - reads standard input (with --input-format)");
+    app.add_option("files", files_, "motion files (.amc, .bvh, .fbx, .gltf, .glb, .dae); - reads standard input (with --input-format)");
     app.add_option("--input-format", input_format_, "the format of standard input (-)")->check(CLI::IsMember({"amc", "bvh"}));
     app.add_option("--format", format_, "output format (eaf: ELAN annotation document, labels: Audacity label track)")
         ->capture_default_str()->check(CLI::IsMember({"json", "csv", "text", "eaf", "labels"}));

@@ -9,10 +9,13 @@
 #include "mocapseg/io/asf.hpp"
 #include "mocapseg/io/behaviour_names.hpp"
 #include "mocapseg/io/bvh.hpp"
+#include "mocapseg/io/bvh_export.hpp"
 #include "mocapseg/io/motion_format.hpp"
+#include "mocapseg/io/scene.hpp"
 #include "mocapseg/io/skeleton.hpp"
 #include "mocapseg/io/synthetic.hpp"
 
+#include "mocapseg/features/convert.hpp"
 #include "mocapseg/features/extractor.hpp"
 #include "mocapseg/features/joint_map.hpp"
 #include "mocapseg/features/motion_source.hpp"

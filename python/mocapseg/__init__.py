@@ -33,7 +33,7 @@ from ._core import Error, Motion
 
 __all__ = [
     "Error", "Motion", "Result", "Segmenter", "Skeleton", "Channels", "OPTIONS", "read", "read_asf",
-    "read_amc", "read_bvh", "segment", "group_behaviours", "evaluate",
+    "read_amc", "read_bvh", "read_scene", "convert", "segment", "group_behaviours", "evaluate",
 ]
 __version__ = "0.1.0"
 
@@ -57,8 +57,9 @@ def _joints(joints: Union[None, str, Sequence[str]]) -> Optional[List[str]]:
 
 
 def read(path: PathLike, asf: Optional[PathLike] = None, *, joint_map: Optional[PathLike] = None,
-         joints: Union[None, str, Sequence[str]] = None, fps: Optional[float] = None) -> Motion:
-    """Reads a motion file (.amc or .bvh) into per-frame features.
+         joints: Union[None, str, Sequence[str]] = None, fps: Optional[float] = None,
+         animation: Union[None, str, int] = None) -> Motion:
+    """Reads a motion file (.amc, .bvh, or an FBX/glTF/GLB/Collada scene) into per-frame features.
 
     Returns a :class:`Motion`: ``.features`` (frames x 4·joints float64, unit quaternions w, x, y, z
     per joint, a view of the C++ buffer, no copy), ``.fps``, ``.frames``, ``.joints``.
@@ -66,9 +67,33 @@ def read(path: PathLike, asf: Optional[PathLike] = None, *, joint_map: Optional[
     asf: the skeleton of an AMC file (default: ``SS.asf`` beside ``SS_TT.amc``, else the only .asf in
     its folder). joint_map: a BVH joint map file (lines ``feature_joint bvh_joint``). joints: the
     feature joints (default: the paper's 14, :func:`mocapseg._core.default_joints`). fps: overrides
-    the file's rate (AMC: 120, BVH: 1 / Frame Time). Raises :class:`Error` naming file and line.
+    the file's rate (AMC: 120, BVH: 1 / Frame Time); a scene is sampled at it instead of its keys' rate.
+    animation: a scene's animation, its name or index in :func:`read_scene` (default: the only one).
+    A scene's joints go through the same joint maps as a BVH file's. Raises :class:`Error` naming file
+    and line.
     """
-    return _core.read(os.fspath(path), _path(asf), _path(joint_map), _joints(joints), fps)
+    return _core.read(os.fspath(path), _path(asf), _path(joint_map), _joints(joints), fps, _animation(animation))
+
+
+def read_scene(path: PathLike) -> List[Dict[str, Any]]:
+    """The animations of an FBX, glTF/GLB or Collada file: one dict each, with ``index``, ``name``,
+    ``duration`` (seconds), ``channels`` (nodes moved), ``keys`` (rotation keys of the busiest node)
+    and ``key_rate`` (keys per second when uniform, else 0)."""
+    return _core.read_scene(os.fspath(path))
+
+
+def convert(path: PathLike, output: PathLike, *, to: str = "bvh", asf: Optional[PathLike] = None,
+            animation: Union[None, str, int] = None, fps: Optional[float] = None) -> None:
+    """Writes the motion at ``path`` -- an AMC (skeleton ``asf``, else found beside it) or a scene's
+    ``animation`` -- as the BVH file ``output``, atomically (as ``mocapseg-cli convert --to bvh``).
+    fps: an AMC's frame rate (default 120), or the rate to sample a scene at."""
+    if to != "bvh":
+        raise Error(f"convert: expected to='bvh', found {to!r}")
+    _core.convert_to_bvh(os.fspath(path), os.fspath(output), _path(asf), _animation(animation), fps)
+
+
+def _animation(animation: Union[None, str, int]) -> Optional[str]:
+    return None if animation is None else str(animation)
 
 
 @dataclass(frozen=True)
@@ -199,11 +224,12 @@ def _rows(X: Any) -> np.ndarray:
     return rows
 
 
-def _fit(X_or_path: Any, fps: Optional[float], options: Dict[str, Any], asf, joint_map, joints):
+def _fit(X_or_path: Any, fps: Optional[float], options: Dict[str, Any], asf, joint_map, joints, animation=None):
     """(fit, input name) for a path, a Motion or an array."""
     if isinstance(X_or_path, (str, os.PathLike)):
         path = os.fspath(X_or_path)
-        return _core.fit_file(path, options, _path(asf), _path(joint_map), _joints(joints), fps), path
+        return (_core.fit_file(path, options, _path(asf), _path(joint_map), _joints(joints), fps, _animation(animation)),
+                path)
     if isinstance(X_or_path, Motion):
         X_or_path, fps, name = X_or_path.features, fps or X_or_path.fps, X_or_path.path
     else:
@@ -213,8 +239,8 @@ def _fit(X_or_path: Any, fps: Optional[float], options: Dict[str, Any], asf, joi
 
 def segment(X_or_path: Any, fps: Optional[float] = None, *, asf: Optional[PathLike] = None,
             joint_map: Optional[PathLike] = None, joints: Union[None, str, Sequence[str]] = None,
-            **options: Any) -> Result:
-    return Result(_fit(X_or_path, fps, options, asf, joint_map, joints)[0].segment(), options,
+            animation: Union[None, str, int] = None, **options: Any) -> Result:
+    return Result(_fit(X_or_path, fps, options, asf, joint_map, joints, animation)[0].segment(), options,
                   _input_name(X_or_path))
 
 
@@ -224,11 +250,12 @@ def _input_name(X_or_path: Any) -> Optional[str]:
     return X_or_path.path if isinstance(X_or_path, Motion) else None
 
 
-segment.__doc__ = f"""Segments a motion file (.amc or .bvh), a :class:`Motion`, or an array of
+segment.__doc__ = f"""Segments a motion file (.amc, .bvh, .fbx, .gltf, .glb, .dae), a :class:`Motion`, or an array of
 frames x features (any float array; C-contiguous float64 is read in place, without a copy).
 
 fps: the frame rate (files: from the file, AMC 120; arrays: 120 unless given); it only sets the
-times in seconds, the options count clips of k frames. asf, joint_map, joints: as for :func:`read`.
+times in seconds, the options count clips of k frames. asf, joint_map, joints, animation: as for
+:func:`read`.
 Options (keywords, the same names as the C++ Options fields and the CLI flags):
 
 {_OPTIONS_DOC}

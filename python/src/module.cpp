@@ -84,8 +84,10 @@ mocapseg::Options options_from(nb::dict given) {
 }
 
 mocapseg::InputOptions input_from(std::optional<std::string> asf, std::optional<std::string> joint_map,
-                                  std::optional<std::vector<std::string>> joints, std::optional<double> fps) {
+                                  std::optional<std::vector<std::string>> joints, std::optional<double> fps,
+                                  std::optional<std::string> animation = std::nullopt) {
     mocapseg::InputOptions input;
+    if (animation) input.animation = *animation;
     if (asf) input.asf = *asf;
     if (joint_map) input.joint_map = *joint_map;
     if (joints) input.joints = *joints;
@@ -229,11 +231,41 @@ NB_MODULE(_core, m) {
         });
 
     m.def("read", [](const std::string& path, std::optional<std::string> asf, std::optional<std::string> joint_map,
-                     std::optional<std::vector<std::string>> joints, std::optional<double> fps) {
-        const mocapseg::InputOptions input = input_from(asf, joint_map, joints, fps);
+                     std::optional<std::vector<std::string>> joints, std::optional<double> fps,
+                     std::optional<std::string> animation) {
+        const mocapseg::InputOptions input = input_from(asf, joint_map, joints, fps, animation);
         nb::gil_scoped_release release;
         return read_motion(path, input);
-    }, "path"_a, "asf"_a = nb::none(), "joint_map"_a = nb::none(), "joints"_a = nb::none(), "fps"_a = nb::none());
+    }, "path"_a, "asf"_a = nb::none(), "joint_map"_a = nb::none(), "joints"_a = nb::none(), "fps"_a = nb::none(),
+       "animation"_a = nb::none());
+
+    m.def("read_scene", [](const std::string& path) {
+        std::vector<mocapseg::SceneAnimation> animations;
+        {
+            nb::gil_scoped_release release;
+            animations = mocapseg::read_scene(path);
+        }
+        nb::list list;
+        for (const mocapseg::SceneAnimation& a : animations) {
+            nb::dict entry;
+            entry["index"] = a.index;
+            entry["name"] = a.name;
+            entry["duration"] = a.duration;
+            entry["channels"] = a.channels;
+            entry["keys"] = a.keys;
+            entry["key_rate"] = a.key_rate;
+            list.append(entry);
+        }
+        return list;
+    }, "path"_a, "The animations of an FBX/glTF/Collada scene, as dicts.");
+
+    m.def("convert_to_bvh", [](const std::string& path, const std::string& output, std::optional<std::string> asf,
+                               std::optional<std::string> animation, std::optional<double> fps) {
+        const mocapseg::InputOptions input = input_from(asf, std::nullopt, std::nullopt, fps, animation);
+        nb::gil_scoped_release release;
+        mocapseg::write_file_atomically(output, mocapseg::convert_to_bvh(path, input));
+    }, "path"_a, "output"_a, "asf"_a = nb::none(), "animation"_a = nb::none(), "fps"_a = nb::none(),
+       "Writes the motion at `path` (AMC or a scene) as the BVH file `output`, atomically.");
 
     m.def("read_asf", [](const std::string& path) {
         mocapseg::Skeleton skeleton;
@@ -346,13 +378,13 @@ NB_MODULE(_core, m) {
 
     m.def("fit_file", [](const std::string& path, nb::dict options, std::optional<std::string> asf,
                          std::optional<std::string> joint_map, std::optional<std::vector<std::string>> joints,
-                         std::optional<double> fps) {
+                         std::optional<double> fps, std::optional<std::string> animation) {
         const mocapseg::Options o = options_from(options);
-        const mocapseg::InputOptions input = input_from(asf, joint_map, joints, fps);
+        const mocapseg::InputOptions input = input_from(asf, joint_map, joints, fps, animation);
         nb::gil_scoped_release release;
         return mocapseg::fit_file(path, o, input);
     }, "path"_a, "options"_a, "asf"_a = nb::none(), "joint_map"_a = nb::none(), "joints"_a = nb::none(),
-       "fps"_a = nb::none());
+       "fps"_a = nb::none(), "animation"_a = nb::none());
 
     m.def("rows_address", [](Rows rows) { return reinterpret_cast<std::uintptr_t>(rows.data()); }, "rows"_a.noconvert(),
           "The address fit_rows reads `rows` at (for tests: equal to rows.ctypes.data means no copy).");

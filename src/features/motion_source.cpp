@@ -6,6 +6,7 @@
 #include "mocapseg/io/asf.hpp"
 #include "mocapseg/io/bvh.hpp"
 #include "mocapseg/io/motion_format.hpp"
+#include "mocapseg/io/scene.hpp"
 #include "detail/paths.hpp"
 
 #include <algorithm>
@@ -58,6 +59,8 @@ struct MotionSource::Impl {
     bool amc_frame_pending = false;     // amc_frames[0], read early to learn which bones it carries
     std::optional<BvhReader> bvh;
     std::vector<std::vector<double>> bvh_values = std::vector<std::vector<double>>(kBatchFrames);
+    std::optional<BvhMotion> scene;     // a scene, sampled whole: Assimp loads it whole anyway
+    Eigen::Index scene_row = 0;
     std::optional<FeatureExtractor> features;
     std::vector<double> batch;          // feature rows of the current batch, back to back
     std::size_t batch_rows = 0;
@@ -71,10 +74,17 @@ struct MotionSource::Impl {
             amc_frame_pending = false;
             return more;
         }
+        if (scene) {
+            if (scene_row == scene->values.rows()) return false;
+            const Eigen::RowVectorXd row = scene->values.row(scene_row++);
+            bvh_values[slot].assign(row.data(), row.data() + row.size());
+            return true;
+        }
         return bvh->next(bvh_values[slot]);
     }
 
     const double* values(std::size_t slot) const { return amc ? amc_frames[slot].values.data() : bvh_values[slot].data(); }
+    const BvhHierarchy& hierarchy() const { return scene ? scene->hierarchy : bvh->hierarchy(); }
 
     // Reads up to a batch of frames and computes their features; false when none is left.
     bool read_batch() {
@@ -97,6 +107,8 @@ MotionSource::MotionSource(const std::string& path, const InputOptions& options)
     m.path = path;
     const auto start = std::chrono::steady_clock::now();
     const std::optional<MotionFormat> format = motion_format(path);
+    if (format != MotionFormat::scene && !options.animation.empty())
+        throw OptionError(path, "option 'animation' chooses a scene's animation (FBX, glTF, Collada), and this file has one motion");
     if (format == MotionFormat::amc) {
         const std::string asf = options.asf.empty() ? find_skeleton(path) : options.asf;
         m.skeleton = read_asf(asf);
@@ -108,14 +120,21 @@ MotionSource::MotionSource(const std::string& path, const InputOptions& options)
         for (const std::string& joint : options.joints) feature_bones.push_back(m.skeleton->find(joint));
         m.amc->convert_only(feature_bones);
         m.fps = amc_default_fps;
-    } else if (format == MotionFormat::bvh) {
-        m.bvh.emplace(path);
-        const BvhJointMap map = options.joint_map.empty() ? builtin_bvh_joint_map(m.bvh->hierarchy(), path)
+    } else if (format == MotionFormat::bvh || format == MotionFormat::scene) {
+        if (format == MotionFormat::bvh) {
+            m.bvh.emplace(path);
+            m.fps = bvh_frame_rate(m.bvh->frame_time());
+        } else {
+            m.scene = read_scene_motion(path, {options.animation, options.fps});
+            m.fps = bvh_frame_rate(m.scene->frame_time);
+        }
+        // A scene's joints go through the same joint maps and features as a BVH file's.
+        const BvhJointMap map = options.joint_map.empty() ? builtin_bvh_joint_map(m.hierarchy(), path)
                                                           : read_bvh_joint_map(options.joint_map);
-        m.features = FeatureExtractor::for_bvh(m.bvh->hierarchy(), map, options.joints, path);
-        m.fps = bvh_frame_rate(m.bvh->frame_time());
+        m.features = FeatureExtractor::for_bvh(m.hierarchy(), map, options.joints, path);
     } else {
-        throw Error(path, "unknown motion file type '" + detail::lowercase_extension(path) + "': expected .amc or .bvh");
+        throw Error(path, "unknown motion file type '" + detail::lowercase_extension(path) +
+                              "': expected .amc, .bvh, .fbx, .gltf, .glb or .dae");
     }
     if (options.fps > 0.0) m.fps = options.fps;
     m.read_seconds = seconds_since(start);
@@ -131,6 +150,7 @@ const std::string& MotionSource::path() const { return impl_->path; }
 long MotionSource::max_frames() const {
     const Impl& m = *impl_;
     if (m.amc) return static_cast<long>(m.amc->max_frames());
+    if (m.scene) return static_cast<long>(m.scene->values.rows());
     // Each value of a motion line takes at least a digit and a separator.
     std::error_code error;
     const std::uintmax_t file_bytes = fs::file_size(m.path, error);

@@ -24,7 +24,10 @@ namespace {
 namespace fs = std::filesystem;
 
 MotionFormat format_of(const std::string& input) {
-    if (const std::optional<MotionFormat> format = motion_format(input)) return *format;
+    const std::optional<MotionFormat> format = motion_format(input);
+    if (format == MotionFormat::scene)
+        throw Error(input, "cannot split a scene file (FBX, glTF, Collada): convert it to BVH first (mocapseg-cli convert --to bvh)");
+    if (format) return *format;
     throw Error(input, "cannot split: expected a .amc or .bvh file, found extension " +
                            text::in_quotes(detail::lowercase_extension(input)));
 }

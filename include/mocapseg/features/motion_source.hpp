@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// Motion files as a stream of feature rows: opens an AMC (with its ASF skeleton) or a BVH file,
-// chosen by extension, and hands forward one feature row per frame without holding the motion.
+// Motion files as a stream of feature rows: opens an AMC (with its ASF skeleton), a BVH file or a
+// scene (FBX, glTF/GLB, Collada: mocapseg/io/scene.hpp), chosen by extension, and hands forward one
+// feature row per frame; AMC and BVH without holding the motion, a scene once Assimp has sampled it.
 //
 //   mocapseg::MotionSource source("86_01.amc");        // finds 86.asf beside it
 //   Eigen::VectorXd row(source.dimension());
@@ -18,7 +19,9 @@ namespace mocapseg {
 struct InputOptions {
     std::string asf;                                   // skeleton for an AMC; empty: find_skeleton()
     std::string joint_map;                             // BVH joint map file; empty: the built-in maps
-    double fps = 0.0;                                  // > 0 overrides the file's rate (AMC: 120, BVH: 1 / Frame Time)
+    double fps = 0.0;                                  // > 0 overrides the file's rate (AMC: 120, BVH: 1 / Frame Time);
+                                                       // a scene is sampled at this rate instead of its keys'
+    std::string animation;                             // a scene's animation, NAME or INDEX; empty: the only one
     std::vector<std::string> joints = default_joints();
 };
 

@@ -8,9 +8,11 @@
 
 namespace mocapseg {
 
-enum class MotionFormat { amc, bvh };
+/// scene: an FBX, glTF/GLB or Collada file (or another Assimp reads), see mocapseg/io/scene.hpp.
+enum class MotionFormat { amc, bvh, scene };
 
-/// MotionFormat::amc for ".amc", MotionFormat::bvh for ".bvh" (any case); nullopt for anything else.
+/// MotionFormat::amc for ".amc", MotionFormat::bvh for ".bvh", MotionFormat::scene for ".fbx", ".gltf",
+/// ".glb", ".dae" and the other scene extensions (any case); nullopt for anything else.
 std::optional<MotionFormat> motion_format(const std::string& path);
 
 }  // namespace mocapseg

@@ -1,0 +1,93 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Reader for the files animators exchange -- FBX, glTF/GLB, Collada (.dae) and whatever else the Open
+// Asset Import Library imports with a node animation -- as BVH-like motion: one joint per animated
+// node, each joint's rotation sampled at the animation's frame rate, handed on to the same joint maps
+// and features as a BVH file.
+//
+//   for (const mocapseg::SceneAnimation& a : mocapseg::read_scene("walk.fbx"))
+//       std::cout << a.index << " " << a.name << " " << a.duration << " s\n";
+//   mocapseg::BvhMotion motion = mocapseg::read_scene_motion("walk.fbx", {"Take 001", 0.0});
+//   // motion.hierarchy: joints named as the file's nodes ("mixamorig:LeftArm"), 3 rotation channels
+//   // each (Zrotation Xrotation Yrotation, degrees); motion.values: frames x channels
+//
+// What is read. Of the chosen animation (option 'animation': its name or index; by default the only
+// one), the rotation keys of each node: the keys at their times, slerp between them (Assimp's rotation
+// keys are quaternions, interpolated spherically), before the first key and after the last as the
+// channel's pre/post state says (its rest rotation by default). Position and scaling keys, meshes,
+// cameras and morph targets are not read. The frame rate is the keys' own (the animation's uniform key
+// interval); option 'fps' samples at another rate instead, which also reads animations whose keys are
+// not uniform. The skeleton is every node an animation channel rotates, with the nodes between them.
+//
+// Why units and axes cannot change a cut. Each joint's feature is its rotation relative to its rest
+// pose (the node's own transform), rest^-1 * local(t), expressed in the skeleton's frame: conjugated
+// by the joint's rest orientation G relative to the node above the skeleton, q = G (rest^-1 local) G^-1.
+// - Units are lengths: a scale (FBX's centimetres, glTF's metres) changes translations and scale
+//   factors, and only the rotation part of each transform is read.
+// - An axis convention (Y-up, Z-up, a left-handed source) is a fixed rotation C of the whole scene.
+//   Exporters put it above the skeleton (in the armature or root node), and there it cancels: G is
+//   taken from the node above the skeleton down, so C is in neither G nor the joints' local
+//   rotations. (A tool that bakes C into the skeleton's root joint instead gives q' = C q C^-1: each
+//   rotation's angle, the feature w, is unchanged and its axis turned by C, so distances between
+//   poses are kept, but the cut placement's per-component scaling may then move a cut by a frame.)
+// So an FBX made from a BVH reads as that BVH's rotations (q = R for a BVH joint R, whose rest pose
+// is aligned with its parent), and the same motion exported in cm/Y-up and m/Z-up gives the same
+// features to rounding, hence the same cuts (tests/test_scene_blender.py checks both).
+//
+// Bounds. Assimp loads a whole scene before anything can be sampled. Measured (Assimp 5.2, Blender 5.0
+// exports of the 31-joint CMU skeleton, peak resident memory of mocapseg-cli segmenting the file,
+// 0.64 and 2.54 minute takes): FBX 13 MiB of file and 62 MB of memory per minute of 120 fps motion
+// (plus 15 MB), GLB 9 MiB and 30 MB per minute: memory is about 5 times the file's size. A file
+// larger than max_scene_file_bytes (512 MiB: some 39 minutes of such FBX, 2.7 GB of memory) is
+// refused before loading; an import still running after max_scene_import_seconds is abandoned at
+// Assimp's next progress report; an animation longer than max_scene_frames at the sampling rate is
+// refused. Each is one mocapseg::Error naming the file, so a batch fails that file alone.
+#include "mocapseg/io/bvh.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace mocapseg {
+
+/// Files larger than this are refused before Assimp loads them (see Bounds above).
+constexpr std::uintmax_t max_scene_file_bytes = std::uintmax_t{512} << 20;
+/// Imports running longer than this (seconds) are abandoned at Assimp's next progress report.
+constexpr double max_scene_import_seconds = 120.0;
+/// Animations longer than this many frames at the sampling rate are refused (24 hours at 120 fps).
+constexpr long max_scene_frames = 24L * 3600 * 120;
+
+/// One animation of a scene, as read_scene() lists them.
+struct SceneAnimation {
+    int index = 0;
+    std::string name;
+    double duration = 0.0;       // seconds, from the first key to the last
+    int channels = 0;            // nodes the animation moves
+    long keys = 0;               // rotation keys of the channel with the most
+    double key_rate = 0.0;       // keys per second when the keys are uniform, else 0
+};
+
+/// What to read of a scene: option 'animation' (a name, or an index into read_scene(); empty: the
+/// only one) and option 'fps' (> 0: sample at this rate instead of the keys' own).
+struct SceneOptions {
+    std::string animation;
+    double fps = 0.0;
+};
+
+/// True when this build reads scenes (MOCAPSEG_WITH_ASSIMP); otherwise the functions below throw
+/// mocapseg::Error saying how to build with Assimp.
+bool scene_reader_available();
+
+/// True for the extensions read through Assimp: .fbx, .gltf, .glb, .dae, and any other Assimp imports.
+bool is_scene_extension(const std::string& lowercase_extension);
+
+/// The scene's animations. Throws mocapseg::Error naming the file for a file Assimp cannot read.
+std::vector<SceneAnimation> read_scene(const std::string& path);
+
+/// The chosen animation sampled as BVH motion. Throws mocapseg::OptionError listing the animations
+/// when option 'animation' is needed or names none; mocapseg::Error for a scene without animation,
+/// without a skeleton, with non-uniform keys (and no 'fps'), with joints animated only by
+/// translation, or a file that is corrupt, truncated or too large.
+BvhMotion read_scene_motion(const std::string& path, const SceneOptions& options = {});
+
+}  // namespace mocapseg

@@ -1,0 +1,491 @@
+// SPDX-License-Identifier: MIT
+// The scene reader over Assimp (see mocapseg/io/scene.hpp for what is read and why).
+#include "mocapseg/io/scene.hpp"
+
+#include "mocapseg/detail/format.hpp"
+#include "mocapseg/error.hpp"
+#include "detail/euler.hpp"
+#include "detail/text_scan.hpp"
+
+#include <assimp/Importer.hpp>
+#include <assimp/ProgressHandler.hpp>
+#include <assimp/config.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <new>
+#include <optional>
+#include <set>
+
+namespace mocapseg {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+// Abandons an import at Assimp's next progress report once the time is up.
+class ImportDeadline : public Assimp::ProgressHandler {
+public:
+    explicit ImportDeadline(double seconds)
+        : end_(Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds))) {}
+    bool Update(float) override {
+        if (Clock::now() > end_) expired_ = true;
+        return !expired_;
+    }
+    bool expired() const { return expired_; }
+
+private:
+    Clock::time_point end_;
+    bool expired_ = false;
+};
+
+std::string megabytes(std::uintmax_t bytes) { return detail::fixed(static_cast<double>(bytes) / (1 << 20), 1) + " MiB"; }
+
+// The imported scene; the importer owns it.
+class LoadedScene {
+public:
+    explicit LoadedScene(const std::string& path) {
+        std::error_code error;
+        const fs::file_status status = fs::status(path, error);
+        if (error || !fs::exists(status)) throw Error(path, "cannot open: no such file");
+        if (!fs::is_regular_file(status)) throw Error(path, "cannot read: not a regular file");
+        const std::uintmax_t bytes = fs::file_size(path, error);
+        if (error) throw Error(path, "cannot read its size: " + error.message());
+        if (bytes == 0) throw Error(path, "empty file, expected an FBX, glTF or Collada scene");
+        if (bytes > max_scene_file_bytes)
+            throw Error(path, "the file is " + megabytes(bytes) + ", more than the " + megabytes(max_scene_file_bytes) +
+                                  " read through Assimp, which loads a whole scene at once (about 5 times its size in memory)");
+        // Pivot helper nodes ($AssimpFbx$_PreRotation ...) folded into each joint: one node per joint.
+        importer_.SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, false);
+        auto* deadline = new ImportDeadline(max_scene_import_seconds);   // the importer owns and deletes it
+        importer_.SetProgressHandler(deadline);
+        try {
+            scene_ = importer_.ReadFile(path, aiProcess_ValidateDataStructure);
+        } catch (const std::bad_alloc&) {
+            throw Error(path, "out of memory importing the scene");
+        }
+        if (deadline->expired())
+            throw Error(path, "the import took longer than " + detail::shortest(max_scene_import_seconds) + " s and was abandoned");
+        if (!scene_) {
+            std::string why = importer_.GetErrorString();
+            if (why.empty()) why = "no reason given";
+            throw Error(path, "Assimp cannot read this file (corrupt, truncated or not a scene): " + text::shown(why));
+        }
+    }
+    LoadedScene(const LoadedScene&) = delete;
+    LoadedScene& operator=(const LoadedScene&) = delete;
+
+    const aiScene& scene() const { return *scene_; }
+
+private:
+    Assimp::Importer importer_;
+    const aiScene* scene_ = nullptr;
+};
+
+std::string name_of(const aiString& name) { return std::string(name.C_Str(), name.length); }
+
+double ticks_per_second(const aiAnimation& animation) { return animation.mTicksPerSecond > 0.0 ? animation.mTicksPerSecond : 0.0; }
+
+// First and last key time (ticks) over all channels' rotation and position keys.
+std::pair<double, double> key_span(const aiAnimation& animation) {
+    double first = HUGE_VAL, last = -HUGE_VAL;
+    for (unsigned c = 0; c < animation.mNumChannels; ++c) {
+        const aiNodeAnim& channel = *animation.mChannels[c];
+        if (channel.mNumRotationKeys > 0) {
+            first = std::min(first, channel.mRotationKeys[0].mTime);
+            last = std::max(last, channel.mRotationKeys[channel.mNumRotationKeys - 1].mTime);
+        }
+        if (channel.mNumPositionKeys > 0) {
+            first = std::min(first, channel.mPositionKeys[0].mTime);
+            last = std::max(last, channel.mPositionKeys[channel.mNumPositionKeys - 1].mTime);
+        }
+    }
+    if (first > last) return {0.0, 0.0};
+    return {first, last};
+}
+
+long most_rotation_keys(const aiAnimation& animation) {
+    long most = 0;
+    for (unsigned c = 0; c < animation.mNumChannels; ++c) most = std::max<long>(most, animation.mChannels[c]->mNumRotationKeys);
+    return most;
+}
+
+// The keys' rate when every rotation key interval is a whole number of the shortest (within 1% of
+// it: glTF stores times as 32-bit floats), in keys per second; nullopt with a description otherwise.
+struct KeyRate {
+    double rate = 0.0;
+    std::string irregular;   // why there is none
+};
+
+KeyRate key_rate(const aiAnimation& animation) {
+    const double tps = ticks_per_second(animation);
+    if (tps <= 0.0) return {0.0, "the animation does not say how many ticks make a second"};
+    double shortest = HUGE_VAL;
+    const aiNodeAnim* densest = nullptr;
+    for (unsigned c = 0; c < animation.mNumChannels; ++c) {
+        const aiNodeAnim& channel = *animation.mChannels[c];
+        for (unsigned k = 1; k < channel.mNumRotationKeys; ++k) {
+            const double step = channel.mRotationKeys[k].mTime - channel.mRotationKeys[k - 1].mTime;
+            if (step > 0.0 && step < shortest) shortest = step;
+        }
+        if (!densest || channel.mNumRotationKeys > densest->mNumRotationKeys) densest = &channel;
+    }
+    if (!densest || densest->mNumRotationKeys < 2 || !(shortest < HUGE_VAL))
+        return {0.0, "no channel has two rotation keys to take a frame rate from"};
+    for (unsigned c = 0; c < animation.mNumChannels; ++c) {
+        const aiNodeAnim& channel = *animation.mChannels[c];
+        for (unsigned k = 1; k < channel.mNumRotationKeys; ++k) {
+            const double step = channel.mRotationKeys[k].mTime - channel.mRotationKeys[k - 1].mTime;
+            const double multiple = step / shortest;
+            if (std::abs(multiple - std::round(multiple)) > 0.01)
+                return {0.0, "the rotation keys are not uniform: node " + text::in_quotes(name_of(channel.mNodeName)) +
+                                 " has keys " + detail::shortest(step / tps) + " s apart (keys " + std::to_string(k - 1) + " and " +
+                                 std::to_string(k) + "), not a whole number of the shortest interval, " +
+                                 detail::shortest(shortest / tps) + " s"};
+        }
+    }
+    // Averaged over the densest channel when it is keyed every interval, which cancels float rounding.
+    const aiQuatKey* keys = densest->mRotationKeys;
+    const unsigned n = densest->mNumRotationKeys;
+    const double span = keys[n - 1].mTime - keys[0].mTime;
+    double interval = shortest;
+    if (std::abs(span / shortest - (n - 1)) < 0.01 * (n - 1)) interval = span / (n - 1);
+    double rate = tps / interval;
+    // 120 fps stored as float milliseconds reads 119.99998: a rate within 1e-4 of a whole number is it.
+    if (std::abs(rate - std::round(rate)) < 1e-4 * rate) rate = std::round(rate);
+    return {rate, {}};
+}
+
+std::vector<SceneAnimation> list_animations(const aiScene& scene) {
+    std::vector<SceneAnimation> list;
+    for (unsigned a = 0; a < scene.mNumAnimations; ++a) {
+        const aiAnimation& animation = *scene.mAnimations[a];
+        SceneAnimation entry;
+        entry.index = static_cast<int>(a);
+        entry.name = name_of(animation.mName);
+        const auto [first, last] = key_span(animation);
+        const double tps = ticks_per_second(animation);
+        entry.duration = tps > 0.0 ? (last - first) / tps : 0.0;
+        entry.channels = static_cast<int>(animation.mNumChannels);
+        entry.keys = most_rotation_keys(animation);
+        entry.key_rate = key_rate(animation).rate;
+        list.push_back(entry);
+    }
+    return list;
+}
+
+std::string listing(const std::vector<SceneAnimation>& animations) {
+    std::string text;
+    for (const SceneAnimation& a : animations)
+        text += (text.empty() ? "" : "; ") + std::to_string(a.index) + " " + text::in_quotes(a.name) + " (" +
+                detail::fixed(a.duration, 2) + " s, " + std::to_string(a.keys) + " keys)";
+    return text;
+}
+
+const aiAnimation& choose_animation(const aiScene& scene, const std::string& path, const std::string& wanted) {
+    if (scene.mNumAnimations == 0)
+        throw Error(path, "no animation: the scene has no node animation to read (mocapseg reads skeletal animation; "
+                          "mesh and morph animations are not read)");
+    const std::vector<SceneAnimation> animations = list_animations(scene);
+    if (wanted.empty()) {
+        if (animations.size() == 1) return *scene.mAnimations[0];
+        throw OptionError(path, std::to_string(animations.size()) + " animations: choose one with option 'animation' (NAME or INDEX): " +
+                                    listing(animations));
+    }
+    for (const SceneAnimation& a : animations)
+        if (a.name == wanted) return *scene.mAnimations[a.index];
+    const std::optional<long> index = text::to_long(wanted);
+    if (index && *index >= 0 && *index < static_cast<long>(animations.size())) return *scene.mAnimations[*index];
+    throw OptionError(path, "no animation " + text::in_quotes(wanted) + " (option 'animation' takes a NAME or INDEX): " +
+                                listing(animations));
+}
+
+Eigen::Quaterniond to_eigen(const aiQuaternion& q) { return Eigen::Quaterniond(q.w, q.x, q.y, q.z); }
+
+Eigen::Quaterniond rest_rotation(const aiNode& node) {
+    aiVector3D scaling, position;
+    aiQuaternion rotation;
+    node.mTransformation.Decompose(scaling, rotation, position);
+    Eigen::Quaterniond q = to_eigen(rotation);
+    if (!std::isfinite(q.squaredNorm()) || q.squaredNorm() < 1e-12) return Eigen::Quaterniond::Identity();
+    return q.normalized();
+}
+
+Eigen::Vector3d rest_offset(const aiNode& node) {
+    return {node.mTransformation.a4, node.mTransformation.b4, node.mTransformation.c4};
+}
+
+// One joint of the sampled skeleton.
+struct Joint {
+    const aiNode* node = nullptr;
+    int parent = -1;
+    const aiNodeAnim* channel = nullptr;     // null: held at its rest pose
+    Eigen::Quaterniond rest_inverse;         // of the node's own rotation
+    Eigen::Quaterniond frame;                // G: rest orientation relative to the node above the skeleton
+    std::vector<Eigen::Quaterniond> keys;    // the channel's rotation keys, checked and normalised
+    std::vector<double> times;               // their times in ticks
+    std::size_t cursor = 0;                  // key before the last sampled time
+};
+
+bool has_varying_position(const aiNodeAnim& channel) {
+    for (unsigned k = 1; k < channel.mNumPositionKeys; ++k)
+        if (!(channel.mPositionKeys[k].mValue == channel.mPositionKeys[0].mValue)) return true;
+    return false;
+}
+
+bool has_varying_rotation(const aiNodeAnim& channel) {
+    for (unsigned k = 1; k < channel.mNumRotationKeys; ++k) {
+        const Eigen::Quaterniond a = to_eigen(channel.mRotationKeys[0].mValue), b = to_eigen(channel.mRotationKeys[k].mValue);
+        if (std::abs(std::abs(a.normalized().dot(b.normalized())) - 1.0) > 1e-12) return true;
+    }
+    return false;
+}
+
+// The nodes of the skeleton in depth-first order, parents before children.
+class SkeletonBuilder {
+public:
+    SkeletonBuilder(const aiScene& scene, const aiAnimation& animation, const std::string& path) : path_(path) {
+        for (unsigned c = 0; c < animation.mNumChannels; ++c) {
+            const aiNodeAnim* channel = animation.mChannels[c];
+            const aiNode* node = scene.mRootNode ? scene.mRootNode->FindNode(channel->mNodeName) : nullptr;
+            if (!node) continue;   // a channel of a node the scene lacks moves nothing
+            channels_[node] = channel;
+        }
+        if (channels_.empty())
+            throw Error(path, "no skeleton: animation " + text::in_quotes(name_of(animation.mName)) + " moves no node of the scene");
+        top_ = skeleton_top();
+    }
+
+    std::vector<Joint> joints() {
+        std::vector<Joint> joints;
+        add(*top_, -1, Eigen::Quaterniond::Identity(), joints);
+        int animated = 0;
+        for (const Joint& joint : joints) animated += joint.channel != nullptr;
+        if (joints.size() < 2 || animated < 2)
+            throw Error(path_, "no skeleton: the animation moves only node " + text::in_quotes(name_of(top_->mName)) +
+                                   ", expected a hierarchy of animated joints");
+        return joints;
+    }
+
+private:
+    static int depth(const aiNode* node) {
+        int d = 0;
+        for (; node->mParent; node = node->mParent) ++d;
+        return d;
+    }
+
+    static const aiNode* common_ancestor(const aiNode* a, const aiNode* b) {
+        int da = depth(a), db = depth(b);
+        for (; da > db; --da) a = a->mParent;
+        for (; db > da; --db) b = b->mParent;
+        while (a != b) a = a->mParent, b = b->mParent;
+        return a;
+    }
+
+    // The node below which the skeleton hangs: the common ancestor of the nodes whose rotation the
+    // animation changes (an armature object keyed at a constant pose is not part of it), less one
+    // level when that ancestor is itself such a joint; its own transform, where exporters put the
+    // axis convention and unit scale, is never read.
+    const aiNode* skeleton_top() const {
+        const aiNode* ancestor = nullptr;
+        for (const auto& [node, channel] : channels_)
+            if (has_varying_rotation(*channel)) ancestor = ancestor ? common_ancestor(ancestor, node) : node;
+        if (!ancestor)
+            for (const auto& [node, channel] : channels_) ancestor = ancestor ? common_ancestor(ancestor, node) : node;
+        const auto found = channels_.find(ancestor);
+        if (found != channels_.end() && has_varying_rotation(*found->second) && ancestor->mParent) return ancestor->mParent;
+        return ancestor;
+    }
+
+    bool leads_to_channel(const aiNode& node) const {
+        if (channels_.count(&node)) return true;
+        for (unsigned i = 0; i < node.mNumChildren; ++i)
+            if (leads_to_channel(*node.mChildren[i])) return true;
+        return false;
+    }
+
+    void add(const aiNode& node, int parent, const Eigen::Quaterniond& parent_frame, std::vector<Joint>& joints) const {
+        Joint joint;
+        joint.node = &node;
+        joint.parent = parent;
+        const Eigen::Quaterniond rest = rest_rotation(node);
+        joint.rest_inverse = rest.conjugate();
+        joint.frame = parent < 0 ? Eigen::Quaterniond::Identity() : (parent_frame * rest).normalized();
+        const auto found = channels_.find(&node);
+        if (found != channels_.end()) joint.channel = found->second;
+        const int index = static_cast<int>(joints.size());
+        const Eigen::Quaterniond frame = joint.frame;
+        // The top node's own rotation is the scene's convention, not a joint's: children start from identity.
+        const Eigen::Quaterniond children_frame = parent < 0 ? Eigen::Quaterniond::Identity() : frame;
+        joints.push_back(std::move(joint));
+        for (unsigned i = 0; i < node.mNumChildren; ++i)
+            if (leads_to_channel(*node.mChildren[i])) add(*node.mChildren[i], index, children_frame, joints);
+    }
+
+    std::string path_;
+    std::map<const aiNode*, const aiNodeAnim*> channels_;
+    const aiNode* top_ = nullptr;
+};
+
+// Refuses an animation that moves joints but rotates none (marker or point-cloud rigs): importers
+// give every channel its rest rotation as a key, so constant rotations are what "no rotation" reads as.
+void require_rotation(const std::vector<Joint>& joints, const aiAnimation& animation, const std::string& path) {
+    std::vector<std::string> moved;
+    for (const Joint& joint : joints) {
+        if (!joint.channel) continue;
+        if (has_varying_rotation(*joint.channel)) return;
+        if (has_varying_position(*joint.channel)) moved.push_back(text::in_quotes(name_of(joint.node->mName)));
+    }
+    if (moved.empty()) return;   // a held pose: constant features, which the pipeline reports as such
+    std::string names;
+    for (std::size_t i = 0; i < moved.size() && i < 3; ++i) names += (i ? ", " : "") + moved[i];
+    throw Error(path, "animation " + text::in_quotes(name_of(animation.mName)) + " moves its joints only by translation (" +
+                          std::to_string(moved.size()) + " joints, e.g. " + names + ", and no rotation): mocapseg reads joint "
+                          "rotations; bake the motion onto a rotating skeleton before exporting");
+}
+
+// Checks a joint's rotation keys (finite, non-zero, times increasing) and keeps them normalised.
+void load_keys(Joint& joint, const std::string& path) {
+    const aiNodeAnim& channel = *joint.channel;
+    const std::string node = text::in_quotes(name_of(channel.mNodeName));
+    joint.keys.reserve(channel.mNumRotationKeys);
+    joint.times.reserve(channel.mNumRotationKeys);
+    for (unsigned k = 0; k < channel.mNumRotationKeys; ++k) {
+        const aiQuatKey& key = channel.mRotationKeys[k];
+        const Eigen::Quaterniond q = to_eigen(key.mValue);
+        const double norm = q.squaredNorm();
+        if (!std::isfinite(key.mTime) || !std::isfinite(norm) || norm < 1e-12)
+            throw Error(path, "joint " + node + ": rotation key " + std::to_string(k) +
+                                  " is not a rotation (expected a finite time and a non-zero quaternion)");
+        if (k > 0 && !(key.mTime > joint.times.back()))
+            throw Error(path, "joint " + node + ": rotation key " + std::to_string(k) + " at tick " + detail::shortest(key.mTime) +
+                                  " does not follow key " + std::to_string(k - 1) + " at tick " + detail::shortest(joint.times.back()) +
+                                  " (expected increasing times)");
+        joint.keys.push_back(q.normalized());
+        joint.times.push_back(key.mTime);
+    }
+}
+
+// The joint's local rotation at `tick`: the keys' slerp, and outside them what the channel's
+// pre/post state says (its rest rotation by default, else the nearest key, or a repeat).
+Eigen::Quaterniond local_rotation(Joint& joint, double tick) {
+    const std::vector<double>& times = joint.times;
+    const aiNodeAnim& channel = *joint.channel;
+    if (times.size() > 1 && (tick < times.front() || tick > times.back())) {
+        const aiAnimBehaviour state = tick < times.front() ? channel.mPreState : channel.mPostState;
+        if (state == aiAnimBehaviour_DEFAULT) return joint.rest_inverse.conjugate();
+        if (state == aiAnimBehaviour_REPEAT) {
+            const double span = times.back() - times.front();
+            tick = times.front() + std::fmod(std::fmod(tick - times.front(), span) + span, span);
+            joint.cursor = 0;
+        }
+    }
+    if (tick <= times.front()) return joint.keys.front();
+    if (tick >= times.back()) return joint.keys.back();
+    if (times[joint.cursor] > tick) joint.cursor = 0;
+    while (joint.cursor + 2 < times.size() && times[joint.cursor + 1] <= tick) ++joint.cursor;
+    const std::size_t k = joint.cursor;
+    const double factor = (tick - times[k]) / (times[k + 1] - times[k]);
+    return joint.keys[k].slerp(factor, joint.keys[k + 1]);
+}
+
+// A joint's channels "Zrotation Xrotation Yrotation": R = Rz Rx Ry, y applied first.
+constexpr detail::EulerOrder joint_rotation_order{1, 0, 2};
+
+BvhMotion sample(const aiScene& scene, const std::string& path, const SceneOptions& options) {
+    const aiAnimation& animation = choose_animation(scene, path, options.animation);
+    std::vector<Joint> joints = SkeletonBuilder(scene, animation, path).joints();
+    require_rotation(joints, animation, path);
+    bool any_rotation = false;
+    for (Joint& joint : joints)
+        if (joint.channel) {
+            load_keys(joint, path);
+            any_rotation = any_rotation || !joint.keys.empty();
+        }
+    if (!any_rotation)
+        throw Error(path, "animation " + text::in_quotes(name_of(animation.mName)) + " has no rotation keys: mocapseg reads joint rotations");
+
+    const double tps = ticks_per_second(animation);
+    double fps = options.fps;
+    if (fps <= 0.0) {
+        const KeyRate rate = key_rate(animation);
+        if (rate.rate <= 0.0) throw Error(path, rate.irregular + "; sample it at a frame rate with option 'fps'");
+        fps = rate.rate;
+    } else if (tps <= 0.0) {
+        throw Error(path, "the animation does not say how many ticks make a second, so its keys have no times");
+    }
+    const auto [first, last] = key_span(animation);
+    const double frames_exact = (last - first) / tps * fps;
+    if (!(frames_exact < static_cast<double>(max_scene_frames)))
+        throw Error(path, "the animation is " + detail::shortest((last - first) / tps) + " s long, more than " +
+                              std::to_string(max_scene_frames) + " frames at " + detail::shortest(fps) + " fps");
+    // glTF's float seconds put the last of 4579 keys at 4577.9995 frames: a hundredth of a frame is rounding.
+    const long frames = static_cast<long>(std::floor(frames_exact + 0.01)) + 1;
+
+    BvhMotion motion;
+    motion.frame_time = 1.0 / fps;
+    for (const Joint& joint : joints) {
+        BvhJoint bvh;
+        bvh.name = name_of(joint.node->mName);
+        bvh.parent = joint.parent;
+        bvh.offset = rest_offset(*joint.node);
+        bvh.channels = {BvhChannel::Zrotation, BvhChannel::Xrotation, BvhChannel::Yrotation};
+        bvh.first_channel = motion.hierarchy.channel_count;
+        motion.hierarchy.channel_count += 3;
+        motion.hierarchy.joints.push_back(std::move(bvh));
+    }
+    motion.values.resize(frames, motion.hierarchy.channel_count);
+    std::vector<std::array<double, 3>> previous(joints.size(), std::array<double, 3>{0.0, 0.0, 0.0});
+    for (long f = 0; f < frames; ++f) {
+        const double tick = first + static_cast<double>(f) / fps * tps;
+        for (std::size_t j = 0; j < joints.size(); ++j) {
+            Joint& joint = joints[j];
+            Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+            if (!joint.keys.empty()) q = joint.frame * (joint.rest_inverse * local_rotation(joint, tick)) * joint.frame.conjugate();
+            previous[j] = detail::euler_angles(q, joint_rotation_order, previous[j]);
+            for (int i = 0; i < 3; ++i)   // listed last-applied first
+                motion.values(f, static_cast<Eigen::Index>(3 * j) + i) = previous[j][static_cast<std::size_t>(2 - i)] * (180.0 / M_PI);
+        }
+    }
+    return motion;
+}
+
+}  // namespace
+
+bool scene_reader_available() { return true; }
+
+bool is_scene_extension(const std::string& lowercase_extension) {
+    static const std::set<std::string> known{".fbx", ".gltf", ".glb", ".dae"};
+    if (known.count(lowercase_extension)) return true;
+    // Assimp's other formats with node animation (.x, .md5anim, .smd, .b3d ...), but never the ones
+    // mocapseg reads itself: Assimp's own BVH reader would bypass the BVH checks.
+    if (lowercase_extension.size() < 2 || lowercase_extension == ".bvh" || lowercase_extension == ".amc" ||
+        lowercase_extension == ".asf")
+        return false;
+    static const Assimp::Importer importer;
+    return importer.IsExtensionSupported(lowercase_extension);
+}
+
+std::vector<SceneAnimation> read_scene(const std::string& path) {
+    const LoadedScene loaded(path);
+    return list_animations(loaded.scene());
+}
+
+BvhMotion read_scene_motion(const std::string& path, const SceneOptions& options) {
+    const LoadedScene loaded(path);
+    try {
+        return sample(loaded.scene(), path, options);
+    } catch (const std::bad_alloc&) {
+        throw Error(path, "out of memory sampling the animation");
+    }
+}
+
+}  // namespace mocapseg
