@@ -24,6 +24,9 @@ get_filename_component(MOCAPSEG_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/.. ABSOLUTE)
 set(FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g -O1)
 
 file(GLOB_RECURSE MOCAPSEG_SOURCES CONFIGURE_DEPENDS ${MOCAPSEG_ROOT}/src/*.cpp)
+# The harnesses fuzz mocapseg's own parsers; Assimp's (FBX, glTF, Collada) are Assimp's to fuzz, and an
+# uninstrumented library's crash would only be noise here, so the scene reader is the one without it.
+list(FILTER MOCAPSEG_SOURCES EXCLUDE REGEX "/src/io/scene_assimp\\.cpp$")
 add_library(mocapseg_fuzz_library OBJECT ${MOCAPSEG_SOURCES})
 target_compile_options(mocapseg_fuzz_library PRIVATE ${FUZZ_FLAGS})
 target_include_directories(mocapseg_fuzz_library PUBLIC ${MOCAPSEG_ROOT}/include PRIVATE ${MOCAPSEG_ROOT}/src)

@@ -45,6 +45,20 @@ if(TARGET mocapseg-cli)
             ${PROJECT_SOURCE_DIR}/tools/blender/test_mocapseg_markers.py)
 endif()
 
+# FBX and glTF made by Blender (bpy from PyPI, installed by scripts/blender-venv.sh into the build tree)
+# from the development recordings: the files are made in <build>/scene-files; the test skips, saying
+# why, where Blender cannot be installed or the recordings are absent.
+if(TARGET mocapseg-cli AND MOCAPSEG_WITH_ASSIMP)
+  set(MOCAPSEG_SCENE_TEST "blender: FBX and glTF made by Blender give the BVH's cuts (pytest)")
+  add_test(NAME ${MOCAPSEG_SCENE_TEST}
+    COMMAND ${CMAKE_COMMAND} -E env MOCAPSEG_CLI=$<TARGET_FILE:mocapseg-cli>
+            MOCAPSEG_SCENE_DIR=${PROJECT_BINARY_DIR}/scene-files
+            MOCAPSEG_PYTHON_PACKAGE=${PROJECT_BINARY_DIR}/python
+            ${Python3_EXECUTABLE} -B -m pytest -q -rs -p no:cacheprovider
+            ${PROJECT_SOURCE_DIR}/tools/blender/test_scene_files.py)
+  set_tests_properties(${MOCAPSEG_SCENE_TEST} PROPERTIES TIMEOUT 1800)
+endif()
+
 # `make validate` (scripts/validate.sh): leave-one-recording-out and sensitivity tables on the
 # development recordings. Labelled "validate" so that `make test` (ctest -LE validate) leaves it out.
 add_executable(mocapseg-validate validate.cpp)

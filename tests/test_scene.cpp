@@ -402,6 +402,18 @@ TEST_CASE("a corrupt, truncated or too large scene file is one error naming it")
     CHECK_THAT(error_of((dir / "absent.glb").string()), Catch::Contains("no such file"));
 }
 
+TEST_CASE("an import that takes longer than its time limit fails that file alone") {
+    const Chain chain;
+    const std::string path = chain.gltf(Quaternion::Identity(), 1.0).write("slow");
+    mocapseg::SceneOptions hurried;
+    hurried.import_seconds = 1e-9;
+    CHECK_THAT(error_of(path, hurried), Catch::Contains("Assimp took longer than 1e-09 s"));
+    hurried.import_seconds = -1;
+    CHECK_THROWS_AS(mocapseg::read_scene_motion(path, hurried), mocapseg::OptionError);
+    // The abandoned import runs on by itself; the next read of the file is whole.
+    CHECK(mocapseg::read_scene_motion(path).values.rows() == 4);
+}
+
 TEST_CASE("rotation keys out of time order are refused") {
     const std::string path = turning("backwards", {0.0, 0.2, 0.1}, {0, 10, 20}, {0.0, 0.1, 0.2}, {0, 10, 20});
     CHECK_THAT(error_of(path, {"", 10.0}), Catch::Contains("expected increasing times"));

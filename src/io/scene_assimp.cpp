@@ -17,42 +17,51 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <future>
 #include <map>
+#include <memory>
 #include <new>
 #include <optional>
 #include <set>
+#include <thread>
 
 namespace mocapseg {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
 
-// Abandons an import at Assimp's next progress report once the time is up.
-class ImportDeadline : public Assimp::ProgressHandler {
+// Asks an abandoned import to stop at Assimp's next progress report (Assimp reports between steps).
+class StopRequest : public Assimp::ProgressHandler {
 public:
-    explicit ImportDeadline(double seconds)
-        : end_(Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds))) {}
-    bool Update(float) override {
-        if (Clock::now() > end_) expired_ = true;
-        return !expired_;
-    }
-    bool expired() const { return expired_; }
+    bool Update(float) override { return !stop_; }
+    void stop() { stop_ = true; }
 
 private:
-    Clock::time_point end_;
-    bool expired_ = false;
+    std::atomic<bool> stop_{false};
 };
 
 std::string megabytes(std::uintmax_t bytes) { return detail::fixed(static_cast<double>(bytes) / (1 << 20), 1) + " MiB"; }
 
-// The imported scene; the importer owns it.
+// One import, shared by the caller and the thread that runs it.
+struct Import {
+    Assimp::Importer importer;
+    StopRequest* stop = new StopRequest;   // the importer owns and deletes it
+    const aiScene* scene = nullptr;
+    std::string error;
+};
+
+// The imported scene. Assimp runs on a thread of its own, so that a file it takes too long over (a
+// hostile one may make it loop) fails alone: the caller stops waiting at the deadline and the import,
+// asked to stop, runs on detached until it ends or the program does.
 class LoadedScene {
 public:
-    explicit LoadedScene(const std::string& path) {
+    LoadedScene(const std::string& path, double seconds) {
+        if (!(seconds > 0.0) || !std::isfinite(seconds))
+            throw OptionError(path, "the import time limit must be a number of seconds > 0, found " + detail::shortest(seconds));
         std::error_code error;
         const fs::file_status status = fs::status(path, error);
         if (error || !fs::exists(status)) throw Error(path, "cannot open: no such file");
@@ -63,31 +72,37 @@ public:
         if (bytes > max_scene_file_bytes)
             throw Error(path, "the file is " + megabytes(bytes) + ", more than the " + megabytes(max_scene_file_bytes) +
                                   " read through Assimp, which loads a whole scene at once (about 5 times its size in memory)");
+        import_ = std::make_shared<Import>();
         // Pivot helper nodes ($AssimpFbx$_PreRotation ...) folded into each joint: one node per joint.
-        importer_.SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, false);
-        auto* deadline = new ImportDeadline(max_scene_import_seconds);   // the importer owns and deletes it
-        importer_.SetProgressHandler(deadline);
-        try {
-            scene_ = importer_.ReadFile(path, aiProcess_ValidateDataStructure);
-        } catch (const std::bad_alloc&) {
-            throw Error(path, "out of memory importing the scene");
+        import_->importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, false);
+        import_->importer.SetProgressHandler(import_->stop);
+        std::promise<void> done;
+        std::future<void> finished = done.get_future();
+        std::thread([import = import_, path, done = std::move(done)]() mutable {
+            try {
+                import->scene = import->importer.ReadFile(path, aiProcess_ValidateDataStructure);
+                if (!import->scene) import->error = import->importer.GetErrorString();
+            } catch (const std::bad_alloc&) {
+                import->error = "out of memory importing the scene";
+            } catch (const std::exception& e) {
+                import->error = e.what();
+            }
+            done.set_value();
+        }).detach();
+        if (finished.wait_for(std::chrono::duration<double>(seconds)) != std::future_status::ready) {
+            import_->stop->stop();
+            throw Error(path, "Assimp took longer than " + detail::shortest(seconds) + " s to import the file, which was abandoned");
         }
-        if (deadline->expired())
-            throw Error(path, "the import took longer than " + detail::shortest(max_scene_import_seconds) + " s and was abandoned");
-        if (!scene_) {
-            std::string why = importer_.GetErrorString();
-            if (why.empty()) why = "no reason given";
+        if (!import_->scene) {
+            const std::string why = import_->error.empty() ? "no reason given" : import_->error;
             throw Error(path, "Assimp cannot read this file (corrupt, truncated or not a scene): " + text::shown(why));
         }
     }
-    LoadedScene(const LoadedScene&) = delete;
-    LoadedScene& operator=(const LoadedScene&) = delete;
 
-    const aiScene& scene() const { return *scene_; }
+    const aiScene& scene() const { return *import_->scene; }
 
 private:
-    Assimp::Importer importer_;
-    const aiScene* scene_ = nullptr;
+    std::shared_ptr<Import> import_;
 };
 
 std::string name_of(const aiString& name) { return std::string(name.C_Str(), name.length); }
@@ -374,12 +389,13 @@ void load_keys(Joint& joint, const std::string& path) {
     }
 }
 
-// The joint's local rotation at `tick`: the keys' slerp, and outside them what the channel's
-// pre/post state says (its rest rotation by default, else the nearest key, or a repeat).
-Eigen::Quaterniond local_rotation(Joint& joint, double tick) {
+// The joint's local rotation at `tick`: the keys' slerp, and more than `slack` ticks outside them
+// what the channel's pre/post state says (its rest rotation by default, else the nearest key, or a
+// repeat); within the slack, float times (glTF) are rounding and the nearest key holds.
+Eigen::Quaterniond local_rotation(Joint& joint, double tick, double slack) {
     const std::vector<double>& times = joint.times;
     const aiNodeAnim& channel = *joint.channel;
-    if (times.size() > 1 && (tick < times.front() || tick > times.back())) {
+    if (times.size() > 1 && (tick < times.front() - slack || tick > times.back() + slack)) {
         const aiAnimBehaviour state = tick < times.front() ? channel.mPreState : channel.mPostState;
         if (state == aiAnimBehaviour_DEFAULT) return joint.rest_inverse.conjugate();
         if (state == aiAnimBehaviour_REPEAT) {
@@ -444,12 +460,13 @@ BvhMotion sample(const aiScene& scene, const std::string& path, const SceneOptio
     }
     motion.values.resize(frames, motion.hierarchy.channel_count);
     std::vector<std::array<double, 3>> previous(joints.size(), std::array<double, 3>{0.0, 0.0, 0.0});
+    const double slack = 0.01 * tps / fps;   // a hundredth of a frame, in ticks
     for (long f = 0; f < frames; ++f) {
-        const double tick = first + static_cast<double>(f) / fps * tps;
+        const double tick = std::min(first + static_cast<double>(f) / fps * tps, last);
         for (std::size_t j = 0; j < joints.size(); ++j) {
             Joint& joint = joints[j];
             Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
-            if (!joint.keys.empty()) q = joint.frame * (joint.rest_inverse * local_rotation(joint, tick)) * joint.frame.conjugate();
+            if (!joint.keys.empty()) q = joint.frame * (joint.rest_inverse * local_rotation(joint, tick, slack)) * joint.frame.conjugate();
             previous[j] = detail::euler_angles(q, joint_rotation_order, previous[j]);
             for (int i = 0; i < 3; ++i)   // listed last-applied first
                 motion.values(f, static_cast<Eigen::Index>(3 * j) + i) = previous[j][static_cast<std::size_t>(2 - i)] * (180.0 / M_PI);
@@ -475,12 +492,12 @@ bool is_scene_extension(const std::string& lowercase_extension) {
 }
 
 std::vector<SceneAnimation> read_scene(const std::string& path) {
-    const LoadedScene loaded(path);
+    const LoadedScene loaded(path, max_scene_import_seconds);
     return list_animations(loaded.scene());
 }
 
 BvhMotion read_scene_motion(const std::string& path, const SceneOptions& options) {
-    const LoadedScene loaded(path);
+    const LoadedScene loaded(path, options.import_seconds);
     try {
         return sample(loaded.scene(), path, options);
     } catch (const std::bad_alloc&) {

@@ -30,18 +30,24 @@
 //   rotations. (A tool that bakes C into the skeleton's root joint instead gives q' = C q C^-1: each
 //   rotation's angle, the feature w, is unchanged and its axis turned by C, so distances between
 //   poses are kept, but the cut placement's per-component scaling may then move a cut by a frame.)
-// So an FBX made from a BVH reads as that BVH's rotations (q = R for a BVH joint R, whose rest pose
-// is aligned with its parent), and the same motion exported in cm/Y-up and m/Z-up gives the same
-// features to rounding, hence the same cuts (tests/test_scene_blender.py checks both).
+// So the same motion exported in cm/Y-up and m/Z-up gives the same features to rounding, hence the
+// same cuts. What "rest" is depends on the exporter: a glTF node's transform is its rest pose, so a
+// glTF made from a BVH reads as that BVH's rotations (q = R for a BVH joint R, whose rest pose is
+// aligned with its parent; to 5e-5, glTF's float precision); Blender writes an FBX bone's transform
+// as the pose of the frame it exported at, so such an FBX reads as rotations from its first pose,
+// whose cuts still fell within a frame of the BVH's on all four development recordings
+// (tools/blender/test_scene_files.py checks these).
 //
 // Bounds. Assimp loads a whole scene before anything can be sampled. Measured (Assimp 5.2, Blender 5.0
 // exports of the 31-joint CMU skeleton, peak resident memory of mocapseg-cli segmenting the file,
 // 0.64 and 2.54 minute takes): FBX 13 MiB of file and 62 MB of memory per minute of 120 fps motion
 // (plus 15 MB), GLB 9 MiB and 30 MB per minute: memory is about 5 times the file's size. A file
 // larger than max_scene_file_bytes (512 MiB: some 39 minutes of such FBX, 2.7 GB of memory) is
-// refused before loading; an import still running after max_scene_import_seconds is abandoned at
-// Assimp's next progress report; an animation longer than max_scene_frames at the sampling rate is
-// refused. Each is one mocapseg::Error naming the file, so a batch fails that file alone.
+// refused before loading. Assimp imports on a thread of its own: one still running after
+// max_scene_import_seconds fails the file (Assimp cannot be interrupted, so the import is asked to
+// stop at its next progress report and otherwise runs on, detached, until it ends or the program
+// does). An animation longer than max_scene_frames at the sampling rate is refused. Each is one
+// mocapseg::Error naming the file, so a batch fails that file alone and goes on.
 #include "mocapseg/io/bvh.hpp"
 
 #include <cstdint>
@@ -52,7 +58,7 @@ namespace mocapseg {
 
 /// Files larger than this are refused before Assimp loads them (see Bounds above).
 constexpr std::uintmax_t max_scene_file_bytes = std::uintmax_t{512} << 20;
-/// Imports running longer than this (seconds) are abandoned at Assimp's next progress report.
+/// Imports running longer than this (seconds) fail; the import, asked to stop, runs on detached.
 constexpr double max_scene_import_seconds = 120.0;
 /// Animations longer than this many frames at the sampling rate are refused (24 hours at 120 fps).
 constexpr long max_scene_frames = 24L * 3600 * 120;
@@ -72,6 +78,7 @@ struct SceneAnimation {
 struct SceneOptions {
     std::string animation;
     double fps = 0.0;
+    double import_seconds = max_scene_import_seconds;   // how long Assimp may take to import the file
 };
 
 /// True when this build reads scenes (MOCAPSEG_WITH_ASSIMP); otherwise the functions below throw
