@@ -48,7 +48,9 @@ endif()
 # FBX and glTF made by Blender (bpy from PyPI, installed by scripts/blender-venv.sh into the build tree)
 # from the development recordings: the files are made in <build>/scene-files; the test skips, saying
 # why, where Blender cannot be installed or the recordings are absent.
-if(TARGET mocapseg-cli AND MOCAPSEG_WITH_ASSIMP)
+# Not in the sanitizer build (make sanitize): its test_scene runs the reader under ASan, and making
+# the Blender files twice would double the CI time they take.
+if(TARGET mocapseg-cli AND MOCAPSEG_WITH_ASSIMP AND NOT MOCAPSEG_SANITIZE)
   set(MOCAPSEG_SCENE_TEST "blender: FBX and glTF made by Blender give the BVH's cuts (pytest)")
   add_test(NAME ${MOCAPSEG_SCENE_TEST}
     COMMAND ${CMAKE_COMMAND} -E env MOCAPSEG_CLI=$<TARGET_FILE:mocapseg-cli>

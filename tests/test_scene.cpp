@@ -265,6 +265,10 @@ TEST_CASE("scene files are recognised by extension, in any case") {
     CHECK(mocapseg::motion_format("walk.gltf") == mocapseg::MotionFormat::scene);
     CHECK(mocapseg::motion_format("walk.glb") == mocapseg::MotionFormat::scene);
     CHECK(mocapseg::motion_format("walk.dae") == mocapseg::MotionFormat::scene);
+    CHECK(mocapseg::motion_format("walk.md5anim") == mocapseg::MotionFormat::scene);
+    // Assimp claims these too, but they carry no skeletal animation (and .xml is also ELAN's).
+    CHECK_FALSE(mocapseg::motion_format("walk.xml"));
+    CHECK_FALSE(mocapseg::motion_format("walk.raw"));
     CHECK(mocapseg::motion_format("walk.bvh") == mocapseg::MotionFormat::bvh);
     CHECK_FALSE(mocapseg::motion_format("walk.txt"));
 }

@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: MIT
 """Cut motion-capture recordings into their distinct behaviours.
 
-mocapseg reads CMU ASF/AMC and BVH files (or takes your own frames x features array), builds the
+mocapseg reads CMU ASF/AMC and BVH files, FBX, glTF/GLB and Collada animation (through Assimp:
+:func:`read_scene` lists a file's animations), or takes your own frames x features array, builds the
 spectral clustering of Hu, Sun, Zhu and Wei ("Motion capture data segmentation based on spectral
 clustering") and reports where one behaviour ends and the next begins::
 

@@ -1,10 +1,25 @@
 // SPDX-License-Identifier: MIT
 #include "mocapseg/io/motion_format.hpp"
 
-#include "mocapseg/io/scene.hpp"
 #include "detail/paths.hpp"
 
+#include <array>
+#include <string_view>
+
 namespace mocapseg {
+namespace {
+
+// The formats read through Assimp: those with node (skeletal) animation. Not every extension Assimp
+// claims (it claims .xml and .raw), and never .bvh, whose reader is mocapseg's own.
+bool is_scene_extension(std::string_view ext) {
+    static constexpr std::array<std::string_view, 13> scenes{".fbx", ".gltf", ".glb", ".dae", ".zae", ".x", ".md5anim",
+                                                             ".smd", ".b3d", ".ms3d", ".iqm", ".ogex", ".lws"};
+    for (const std::string_view scene : scenes)
+        if (ext == scene) return true;
+    return false;
+}
+
+}  // namespace
 
 std::optional<MotionFormat> motion_format(const std::string& path) {
     const std::string ext = detail::lowercase_extension(path);

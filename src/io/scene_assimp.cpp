@@ -26,7 +26,6 @@
 #include <memory>
 #include <new>
 #include <optional>
-#include <set>
 #include <thread>
 
 namespace mocapseg {
@@ -478,18 +477,6 @@ BvhMotion sample(const aiScene& scene, const std::string& path, const SceneOptio
 }  // namespace
 
 bool scene_reader_available() { return true; }
-
-bool is_scene_extension(const std::string& lowercase_extension) {
-    static const std::set<std::string> known{".fbx", ".gltf", ".glb", ".dae"};
-    if (known.count(lowercase_extension)) return true;
-    // Assimp's other formats with node animation (.x, .md5anim, .smd, .b3d ...), but never the ones
-    // mocapseg reads itself: Assimp's own BVH reader would bypass the BVH checks.
-    if (lowercase_extension.size() < 2 || lowercase_extension == ".bvh" || lowercase_extension == ".amc" ||
-        lowercase_extension == ".asf")
-        return false;
-    static const Assimp::Importer importer;
-    return importer.IsExtensionSupported(lowercase_extension);
-}
 
 std::vector<SceneAnimation> read_scene(const std::string& path) {
     const LoadedScene loaded(path, max_scene_import_seconds);

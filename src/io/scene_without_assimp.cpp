@@ -16,11 +16,6 @@ namespace {
 
 bool scene_reader_available() { return false; }
 
-bool is_scene_extension(const std::string& lowercase_extension) {
-    return lowercase_extension == ".fbx" || lowercase_extension == ".gltf" || lowercase_extension == ".glb" ||
-           lowercase_extension == ".dae";
-}
-
 std::vector<SceneAnimation> read_scene(const std::string& path) { unavailable(path); }
 
 BvhMotion read_scene_motion(const std::string& path, const SceneOptions&) { unavailable(path); }

@@ -94,7 +94,13 @@ def scene_files():
     for name, folder in RECORDINGS.items():
         amc, bvh = DATA / folder / f"{name}.amc", out / f"{name}.bvh"
         if not up_to_date(bvh, [amc, pathlib.Path(tool)]):
-            subprocess.run([tool, "convert", "--to", "bvh", str(amc), "-o", str(bvh)], check=True)
+            # A rebuilt CLI that writes the same BVH leaves it, and so the Blender files, as they are.
+            fresh = out / f"{name}.new.bvh"
+            subprocess.run([tool, "convert", "--to", "bvh", str(amc), "-o", str(fresh)], check=True)
+            if bvh.exists() and bvh.read_bytes() == fresh.read_bytes():
+                fresh.unlink()
+            else:
+                fresh.replace(bvh)
         if not up_to_date(out / f"{name}.30fps.bvh", [bvh]):
             every_fourth_frame(bvh, out / f"{name}.30fps.bvh")
         sources = [bvh, HERE / "make_scene_files.py"]

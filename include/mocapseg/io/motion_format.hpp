@@ -12,7 +12,8 @@ namespace mocapseg {
 enum class MotionFormat { amc, bvh, scene };
 
 /// MotionFormat::amc for ".amc", MotionFormat::bvh for ".bvh", MotionFormat::scene for ".fbx", ".gltf",
-/// ".glb", ".dae" and the other scene extensions (any case); nullopt for anything else.
+/// ".glb", ".dae", ".zae", ".x", ".md5anim", ".smd", ".b3d", ".ms3d", ".iqm", ".ogex" and ".lws" (any case);
+/// nullopt for anything else.
 std::optional<MotionFormat> motion_format(const std::string& path);
 
 }  // namespace mocapseg

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// Reader for the files animators exchange -- FBX, glTF/GLB, Collada (.dae) and whatever else the Open
-// Asset Import Library imports with a node animation -- as BVH-like motion: one joint per animated
+// Reader for the files animators exchange -- FBX, glTF/GLB, Collada (.dae, .zae) and the other formats
+// with node animation the Open Asset Import Library imports (.x, .md5anim, .smd, .b3d, .ms3d, .iqm,
+// .ogex, .lws; see mocapseg/io/motion_format.hpp) -- as BVH-like motion: one joint per animated
 // node, each joint's rotation sampled at the animation's frame rate, handed on to the same joint maps
 // and features as a BVH file.
 //
@@ -84,9 +85,6 @@ struct SceneOptions {
 /// True when this build reads scenes (MOCAPSEG_WITH_ASSIMP); otherwise the functions below throw
 /// mocapseg::Error saying how to build with Assimp.
 bool scene_reader_available();
-
-/// True for the extensions read through Assimp: .fbx, .gltf, .glb, .dae, and any other Assimp imports.
-bool is_scene_extension(const std::string& lowercase_extension);
 
 /// The scene's animations. Throws mocapseg::Error naming the file for a file Assimp cannot read.
 std::vector<SceneAnimation> read_scene(const std::string& path);
