@@ -407,15 +407,21 @@ TEST_CASE("a corrupt, truncated or too large scene file is one error naming it")
 }
 
 TEST_CASE("an import that takes longer than its time limit fails that file alone") {
-    const Chain chain;
-    const std::string path = chain.gltf(Quaternion::Identity(), 1.0).write("slow");
+    // Large enough (some 16 MB) that Assimp cannot import it before the caller starts waiting, even
+    // when the caller is descheduled for a while on a busy machine.
+    std::vector<double> times, angles;
+    for (int k = 0; k < 300000; ++k) {
+        times.push_back(k / 1000.0);
+        angles.push_back(k * 0.001);
+    }
+    const std::string path = turning("slow", times, angles, {0.0, 1.0}, {0, 10});
     mocapseg::SceneOptions hurried;
     hurried.import_seconds = 1e-9;
     CHECK_THAT(error_of(path, hurried), Catch::Contains("Assimp took longer than 1e-09 s"));
     hurried.import_seconds = -1;
     CHECK_THROWS_AS(mocapseg::read_scene_motion(path, hurried), mocapseg::OptionError);
     // The abandoned import runs on by itself; the next read of the file is whole.
-    CHECK(mocapseg::read_scene_motion(path).values.rows() == 4);
+    CHECK(mocapseg::read_scene_motion(path).values.rows() == 300000);
 }
 
 TEST_CASE("rotation keys out of time order are refused") {

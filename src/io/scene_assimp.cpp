@@ -154,24 +154,27 @@ KeyRate key_rate(const aiAnimation& animation) {
     }
     if (!densest || densest->mNumRotationKeys < 2 || !(shortest < HUGE_VAL))
         return {0.0, "no channel has two rotation keys to take a frame rate from"};
-    for (unsigned c = 0; c < animation.mNumChannels; ++c) {
-        const aiNodeAnim& channel = *animation.mChannels[c];
-        for (unsigned k = 1; k < channel.mNumRotationKeys; ++k) {
-            const double step = channel.mRotationKeys[k].mTime - channel.mRotationKeys[k - 1].mTime;
-            const double multiple = step / shortest;
-            if (std::abs(multiple - std::round(multiple)) > 0.01)
-                return {0.0, "the rotation keys are not uniform: node " + text::in_quotes(name_of(channel.mNodeName)) +
-                                 " has keys " + detail::shortest(step / tps) + " s apart (keys " + std::to_string(k - 1) + " and " +
-                                 std::to_string(k) + "), not a whole number of the shortest interval, " +
-                                 detail::shortest(shortest / tps) + " s"};
-        }
-    }
-    // Averaged over the densest channel when it is keyed every interval, which cancels float rounding.
+    // Times stored as 32-bit floats (glTF) are off by up to a few units of their last place, which
+    // at an hour is 3% of a 120 fps frame: that much is rounding, not unevenness.
+    const double slack = 4.0 * std::ldexp(std::max(std::abs(key_span(animation).first), std::abs(key_span(animation).second)), -23);
+    // The interval: averaged over the densest channel when it is keyed every interval (which cancels
+    // the rounding), else the shortest.
     const aiQuatKey* keys = densest->mRotationKeys;
     const unsigned n = densest->mNumRotationKeys;
     const double span = keys[n - 1].mTime - keys[0].mTime;
     double interval = shortest;
-    if (std::abs(span / shortest - (n - 1)) < 0.01 * (n - 1)) interval = span / (n - 1);
+    if (std::abs(span / (n - 1) - shortest) <= 0.01 * shortest + slack) interval = span / (n - 1);
+    for (unsigned c = 0; c < animation.mNumChannels; ++c) {
+        const aiNodeAnim& channel = *animation.mChannels[c];
+        for (unsigned k = 1; k < channel.mNumRotationKeys; ++k) {
+            const double step = channel.mRotationKeys[k].mTime - channel.mRotationKeys[k - 1].mTime;
+            if (std::abs(step - std::round(step / interval) * interval) > 0.01 * interval + slack)
+                return {0.0, "the rotation keys are not uniform: node " + text::in_quotes(name_of(channel.mNodeName)) +
+                                 " has keys " + detail::shortest(step / tps) + " s apart (keys " + std::to_string(k - 1) + " and " +
+                                 std::to_string(k) + "), not a whole number of the key interval, " +
+                                 detail::shortest(interval / tps) + " s"};
+        }
+    }
     double rate = tps / interval;
     // 120 fps stored as float milliseconds reads 119.99998: a rate within 1e-4 of a whole number is it.
     if (std::abs(rate - std::round(rate)) < 1e-4 * rate) rate = std::round(rate);
