@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -80,17 +81,23 @@ T from_bytes(const std::uint8_t* bytes) {
 
 void check_options(const std::uint8_t* data, std::size_t size) {
     mocapseg::Options options;
+    // Odd sizes: the paper's method. Only the fields the method uses are filled, as validate()
+    // refuses the other method's (its own test covers that).
+    if (size & 1) options.method = mocapseg::Method::paper;
     std::size_t used = 0;
-    mocapseg::Options::fields(options, [&](auto& value, const mocapseg::OptionField&) {
-        if (used + 8 > size) return;
+    mocapseg::Options::fields(options, [&](auto& value, const mocapseg::OptionField& field) {
+        const std::optional<mocapseg::Method> method = mocapseg::method_of(field);
+        if (used + 8 > size || (method && *method != options.method)) return;
         value = from_bytes<std::decay_t<decltype(value)>>(data + used);
         used += 8;
     });
     // Work grows in proportion to these by design (ask for 10,000 restarts, get 10,000 times the
     // k-means): kept small here, so that a timeout means a cost no option value asked for.
-    options.kmeans.restarts = std::min(options.kmeans.restarts, 4);
-    options.kmeans.clusters = std::min(options.kmeans.clusters, 8);
-    options.kmeans.max_iterations = std::min(options.kmeans.max_iterations, 300);
+    if (options.method == mocapseg::Method::paper) {
+        options.kmeans.restarts = std::min(options.kmeans.restarts, 4);
+        options.kmeans.clusters = std::min(options.kmeans.clusters, 8);
+        options.kmeans.max_iterations = std::min(options.kmeans.max_iterations, 300);
+    }
     const int frames = used < size ? data[used] * 4 : 0;
     fuzz::expect_only_mocapseg_errors([&] {
         constexpr int dimension = 4;

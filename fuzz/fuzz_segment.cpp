@@ -22,21 +22,29 @@ Choice choose(std::uint8_t format_byte, std::uint8_t options_byte, bool paper, s
     Choice c;
     c.bvh = (format_byte & 1) != 0;
     mocapseg::Options& o = c.options;
-    o.clips.length = 2 + ((format_byte >> 1) & 3);                 // 2..5 frames
-    o.graph.neighbours = 1 + ((format_byte >> 3) & 7);                  // 1..8
-    o.graph.sigma = 0.5 * (1 << ((format_byte >> 6) & 3));              // 0.5, 1, 2, 4 clips
-    o.kmeans.clusters = 1 + (options_byte & 3);                          // 1..4
-    o.filters.min_segment = 1 + ((options_byte >> 2) & 3);                // 1..4
-    o.filters.mode_window = 1 + 2 * ((options_byte >> 4) & 3);            // 1, 3, 5, 7
-    o.filters.median_window = 3 + 2 * ((options_byte >> 6) & 1);          // 3, 5
-    o.kmeans.restarts = 1 + ((options_byte >> 7) & 1);                   // 1, 2
-    // The kernel method with the same lengths in seconds at 120 fps (short, so that small inputs cut).
+    const int clip_length = 2 + ((format_byte >> 1) & 3);                 // 2..5 frames
+    const double sigma = 0.5 * (1 << ((format_byte >> 6) & 3));           // 0.5, 1, 2, 4 clips
+    const int min_segment = 1 + ((options_byte >> 2) & 3);                // 1..4
+    const int mode_window = 1 + 2 * ((options_byte >> 4) & 3);            // 1, 3, 5, 7
+    // Only the chosen method's options are set: validate() refuses those the method would ignore.
     o.method = paper ? mocapseg::Method::paper : mocapseg::Method::kernel;
-    o.kernel.clip_duration = o.clips.length / 120.0;
-    o.change_points.min_segment = o.filters.min_segment * o.kernel.clip_duration;
-    o.change_points.max_segment = 4 * o.filters.mode_window * o.kernel.clip_duration;
-    o.change_points.penalty = 0.05 * o.graph.sigma;
-    o.score.window = o.filters.min_segment * o.kernel.clip_duration;
+    if (paper) {
+        o.clips.length = clip_length;
+        o.graph.neighbours = 1 + ((format_byte >> 3) & 7);                // 1..8
+        o.graph.sigma = sigma;
+        o.kmeans.clusters = 1 + (options_byte & 3);                        // 1..4
+        o.filters.min_segment = min_segment;
+        o.filters.mode_window = mode_window;
+        o.filters.median_window = 3 + 2 * ((options_byte >> 6) & 1);      // 3, 5
+        o.kmeans.restarts = 1 + ((options_byte >> 7) & 1);                 // 1, 2
+        return c;
+    }
+    // The kernel method with the same lengths in seconds at 120 fps (short, so that small inputs cut).
+    o.kernel.clip_duration = clip_length / 120.0;
+    o.change_points.min_segment = min_segment * o.kernel.clip_duration;
+    o.change_points.max_segment = 4 * mode_window * o.kernel.clip_duration;
+    o.change_points.penalty = 0.05 * sigma;
+    o.score.window = min_segment * o.kernel.clip_duration;
     o.placement.separation = std::array<double, 4>{0.0, 3.0, 9.0, 1e6}[gate & 3];   // every cut moves ... none
     return c;
 }

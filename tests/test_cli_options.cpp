@@ -180,3 +180,99 @@ TEST_CASE("every other option error exits 2 too") {
         CHECK(r.out.empty());
     }
 }
+
+namespace {
+
+// Every field that only one method uses, with that method and its default as text.
+struct MethodFlag {
+    std::string flag;
+    std::string value;
+    mocapseg::Method method;
+};
+
+std::vector<MethodFlag> method_flags() {
+    std::vector<MethodFlag> flags;
+    const mocapseg::Options defaults;
+    mocapseg::Options::fields(defaults, [&flags](const auto& value, const mocapseg::OptionField& field) {
+        if (const std::optional<mocapseg::Method> method = mocapseg::method_of(field))
+            flags.push_back({std::string("--") + field.flag, mocapseg::detail::option_value_text(value), *method});
+    });
+    return flags;
+}
+
+std::string other_method(mocapseg::Method method) {
+    return method == mocapseg::Method::paper ? "kernel" : "paper";
+}
+
+}  // namespace
+
+TEST_CASE("a flag only one method uses selects that method, even at its default value") {
+    int checked = 0;
+    for (const MethodFlag& f : method_flags()) {
+        const Run r = cli(f.flag + " " + f.value + " " + sample());
+        INFO(f.flag << " " << f.value << " -> " << r.err);
+        REQUIRE(r.status == 0);
+        CHECK(json::parse(r.out).at("parameters").at("method") == mocapseg::method_name(f.method));
+        ++checked;
+    }
+    CHECK(checked >= 22);   // 10 flags of the paper method, 12 (so far) of the kernel method
+}
+
+TEST_CASE("a flag of the method not chosen is a usage error naming the flag and its method, for segment and eval") {
+    for (const MethodFlag& f : method_flags())
+        for (const std::string& command : {std::string(""), "eval --truth " + truth() + " "}) {
+            const Run r = cli(command + "--method " + other_method(f.method) + " " + f.flag + " " + f.value + " " + sample());
+            INFO(command << f.flag << " -> " << r.err);
+            CHECK(r.status == 2);
+            CHECK(lines(r.err) == 1);
+            CHECK(r.err.find(f.flag + " belongs to the " + mocapseg::method_name(f.method) + " method, not to the " +
+                             other_method(f.method) + " method chosen by --method") != std::string::npos);
+            CHECK(r.out.empty());
+        }
+}
+
+TEST_CASE("flags of both methods together are a usage error naming one of each") {
+    const Run r = cli("--k 15 --penalty-s 2 " + sample());
+    CHECK(r.status == 2);
+    CHECK(r.err.find("--k belongs to the paper method and --penalty-s to the kernel method") != std::string::npos);
+    CHECK(r.out.empty());
+}
+
+TEST_CASE("the design card's command runs the paper's method as published, and reports its parameters") {
+    const Run r = cli("--k 15 --m 10 " + sample());
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    const json parameters = json::parse(r.out).at("parameters");
+    CHECK(parameters.at("method") == "paper");
+    CHECK(parameters.at("k") == 15);
+    CHECK(parameters.at("m") == 10);
+    CHECK(parameters.contains("median_window"));
+    CHECK_FALSE(parameters.contains("penalty_s"));
+    // Same as --method paper: the flags select it, they do not change it.
+    CHECK(r.out == cli("--method paper " + sample()).out);
+    // More eigenvectors than the sample has clips is refused, not ignored.
+    const Run huge = cli("--k 15 --m 100000 " + sample());
+    CHECK(huge.status == 1);
+    CHECK(huge.err.find("clusters m = 100000 is larger than the number of clips (240)") != std::string::npos);
+    CHECK(huge.out.empty());
+}
+
+TEST_CASE("--help lists each method's own flags under that method, and says the paper's select it") {
+    const Run r = cli("--help");
+    REQUIRE(r.status == 0);
+    std::string paper_flags;
+    for (const MethodFlag& f : method_flags())
+        if (f.method == mocapseg::Method::paper) paper_flags += (paper_flags.empty() ? "" : ", ") + f.flag;
+    CHECK(r.out.find("also chosen by any option of its own (" + paper_flags + ")") != std::string::npos);
+    for (const MethodFlag& f : method_flags()) {
+        const std::string header = f.method == mocapseg::Method::paper
+                                       ? "Options of the paper method (any of them selects --method paper):"
+                                       : "Options of the kernel method (the default):";
+        const std::size_t section = r.out.find(header);
+        REQUIRE(section != std::string::npos);
+        const std::size_t end = r.out.find("\n\n", section);
+        const std::size_t at = r.out.find("  " + f.flag + " ", section);
+        INFO(f.flag);
+        CHECK(at < end);
+    }
+}

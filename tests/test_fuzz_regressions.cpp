@@ -86,6 +86,7 @@ TEST_CASE("overlong lines are refused in bounded memory") {
 
 TEST_CASE("a BVH Frame Time of 1e308 s is refused instead of giving infinite segment times") {
     mocapseg::Options options;
+    options.method = mocapseg::Method::paper;
     options.clips.length = 2;
     options.kmeans.clusters = 2;
     const std::string path = test_data("fuzz_frame_time_huge.bvh");

@@ -98,23 +98,24 @@ mocapseg::Options random_options(Random& random) {
     o.kmeans.seed = random.next();
     // Half the runs use the kernel method, with the same clip length and random durations in seconds.
     if (random.between(0, 1) == 1) {
-        o.method = mocapseg::Method::kernel;
-        o.kernel.clip_duration = o.clips.length / 120.0;
-        o.kernel.pose_window = random.uniform(0.0, 3.0);
-        o.kernel.pose_weight = random.uniform(0.0, 5.0);
-        o.change_points.penalty = random.uniform(0.01, 3.0);
-        o.change_points.min_segment = random.uniform(0.01, 2.0);
-        o.change_points.max_segment = random.uniform(0.01, 10.0);
-        o.placement.window = random.uniform(0.0, 2.0);
-        o.placement.guard = random.uniform(0.0, 1.0);
+        mocapseg::Options k;   // the paper's fields left at their defaults: validate() refuses them set
+        k.pca = o.pca;
+        k.kernel.clip_duration = o.clips.length / 120.0;
+        k.kernel.pose_window = random.uniform(0.0, 3.0);
+        k.kernel.pose_weight = random.uniform(0.0, 5.0);
+        k.change_points.penalty = random.uniform(0.01, 3.0);
+        k.change_points.min_segment = random.uniform(0.01, 2.0);
+        k.change_points.max_segment = random.uniform(0.01, 10.0);
+        k.placement.window = random.uniform(0.0, 2.0);
+        k.placement.guard = random.uniform(0.0, 1.0);
         // Every cut moves, a random gate, or none moves.
         const int gate = random.between(0, 2);
-        o.placement.separation = gate == 0 ? 0.0 : gate == 1 ? random.uniform(0.0, 40.0) : 1e6;
-        o.score.window = random.uniform(0.01, 3.0);
-        o.score.floor = random.uniform(0.0, 0.5);
-    } else {
-        o.method = mocapseg::Method::paper;
+        k.placement.separation = gate == 0 ? 0.0 : gate == 1 ? random.uniform(0.0, 40.0) : 1e6;
+        k.score.window = random.uniform(0.01, 3.0);
+        k.score.floor = random.uniform(0.0, 0.5);
+        return k;
     }
+    o.method = mocapseg::Method::paper;
     return o;
 }
 
@@ -209,6 +210,7 @@ TEST_CASE("a sigma whose band width would not fit an int is refused, not undefin
     Random random(13);
     const Eigen::MatrixXd features = features_of(motion_angles(random, 90, 30.0));
     mocapseg::Options options;
+    options.method = mocapseg::Method::paper;
     options.kmeans.clusters = 2;
     options.graph.sigma = 1e10;  // ceil(3 sigma) is far above INT_MAX
     REQUIRE_THROWS_WITH(mocapseg::segment(features, 120.0, options),
@@ -221,7 +223,7 @@ TEST_CASE("held poses: a motion that never moves, or moves between still poses")
     Random random(99);
     for (int trial = 0; trial < 6; ++trial) {
         mocapseg::Options options = random_options(random);
-        options.kmeans.clusters = std::min(options.kmeans.clusters, 3);
+        if (options.method == mocapseg::Method::paper) options.kmeans.clusters = std::min(options.kmeans.clusters, 3);
         const long frames = random.between(4 * frames_per_clip(options), 30 * frames_per_clip(options));
         Eigen::MatrixXd angles = motion_angles(random, frames, 30.0);
         const long still_until = trial % 2 == 0 ? frames : frames / 2;  // all still, or the first half
@@ -266,6 +268,7 @@ TEST_CASE("non-finite features, and frame rates that would make times non-finite
     Random random(3);
     Eigen::MatrixXd features = features_of(motion_angles(random, 60, 30.0));
     mocapseg::Options options;
+    options.method = mocapseg::Method::paper;
     options.kmeans.clusters = 2;
     for (const double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
         Eigen::MatrixXd broken = features;
@@ -284,7 +287,7 @@ TEST_CASE("streaming and in-memory segmentation agree, and every run is the same
     Random random(11);
     for (int trial = 0; trial < 4; ++trial) {
         mocapseg::Options options = random_options(random);
-        options.kmeans.clusters = std::min(options.kmeans.clusters, 4);
+        if (options.method == mocapseg::Method::paper) options.kmeans.clusters = std::min(options.kmeans.clusters, 4);
         const long frames = random.between(8 * frames_per_clip(options), 40 * frames_per_clip(options));
         const Eigen::MatrixXd features = features_of(motion_angles(random, frames, 30.0));
         const invariants::Traced whole = invariants::traced_segment(features, 120.0, options);
@@ -337,10 +340,12 @@ TEST_CASE("files with huge angles and held poses go through the readers to a val
     fs::create_directories(folder);
     mocapseg::InputOptions input;
     input.asf = test_support::sample_data("sample.asf");
-    mocapseg::Options options;
-    options.clips.length = 5;
-    options.kmeans.clusters = 2;
-    options.filters.min_segment = 2;
+    mocapseg::Options paper;   // each method with its own options: validate() refuses the other's
+    paper.method = mocapseg::Method::paper;
+    paper.clips.length = 5;
+    paper.kmeans.clusters = 2;
+    paper.filters.min_segment = 2;
+    const mocapseg::Options kernel;
     Random random(5);
     for (const double scale : {1e6, 0.0}) {
         Eigen::MatrixXd angles = motion_angles(random, 200, scale);
@@ -348,8 +353,8 @@ TEST_CASE("files with huge angles and held poses go through the readers to a val
             for (Eigen::Index f = 1; f < angles.rows(); ++f) angles.row(f) = angles.row(0);
         const fs::path path = folder / (scale > 0 ? "huge.amc" : "still.amc");
         std::ofstream(path, std::ios::binary) << amc_text(angles);
-        for (const mocapseg::Method method : {mocapseg::Method::paper, mocapseg::Method::kernel}) {
-            options.method = method;
+        for (const mocapseg::Options& options : {paper, kernel}) {
+            const mocapseg::Method method = options.method;
             INFO(path.string() << ", " << mocapseg::method_name(method) << " method");
             const invariants::Traced r = invariants::traced_segment_file(path.string(), options, input);
             CHECK(r.frames == 200);
@@ -361,7 +366,7 @@ TEST_CASE("files with huge angles and held poses go through the readers to a val
     // One frame is a recording too short to segment, and the error names the file.
     const fs::path one = folder / "one.amc";
     std::ofstream(one, std::ios::binary) << amc_text(motion_angles(random, 1, 1e6));
-    REQUIRE_THROWS_WITH(mocapseg::segment_file(one.string(), options, input),
+    REQUIRE_THROWS_WITH(mocapseg::segment_file(one.string(), paper, input),
                         Catch::Contains(one.string() + ": too few frames to segment: 1 frames"));
     fs::remove_all(folder);
 }

@@ -68,7 +68,7 @@ TEST_CASE("the same input and options give the same result") {
     for (const mocapseg::Method method : {mocapseg::Method::paper, mocapseg::Method::kernel}) {
         mocapseg::Options o;
         o.method = method;
-        o.kmeans.clusters = 4;
+        if (method == mocapseg::Method::paper) o.kmeans.clusters = 4;
         const invariants::Traced a = invariants::traced_segment(x, 120.0, o);
         const invariants::Traced b = invariants::traced_segment(x, 120.0, o);
         CHECK(a.labels_clustered == b.labels_clustered);
@@ -123,16 +123,18 @@ TEST_CASE("input that cannot be segmented is refused with a clear error") {
 
 TEST_CASE("option validation names the option") {
     using Catch::Contains;
-    mocapseg::Options o;
+    mocapseg::Options paper;
+    paper.method = mocapseg::Method::paper;
+    mocapseg::Options o = paper;
     o.filters.median_window = 4;
     CHECK_THROWS_WITH(mocapseg::validate(o), Contains("median window"));
-    o = {};
+    o = paper;
     o.filters.mode_window = 0;
     CHECK_THROWS_WITH(mocapseg::validate(o), Contains("mode window"));
     o = {};
     o.pca.variance_kept = 1.5;
     CHECK_THROWS_WITH(mocapseg::validate(o), Contains("variance"));
-    o = {};
+    o = paper;
     o.graph.sigma = -1;
     CHECK_THROWS_WITH(mocapseg::validate(o), Contains("sigma"));
     CHECK_NOTHROW(mocapseg::validate(mocapseg::Options{}));
@@ -148,6 +150,7 @@ TEST_CASE("segment_file names the file in pipeline errors") {
 
 TEST_CASE("library errors name options by their one name, never by a command-line flag") {
     mocapseg::Options o;
+    o.method = mocapseg::Method::paper;
     o.filters.median_window = 4;
     CHECK_THROWS_WITH(mocapseg::validate(o),
                       "invalid option 'median_window' (median window): must be odd, from 3 to 10001, got 4");

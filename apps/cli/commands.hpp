@@ -30,6 +30,7 @@ public:
     int run();
 
 private:
+    CLI::App* app_ = nullptr;
     mocapseg::Options options_;
     mocapseg::InputOptions input_;
     std::vector<std::string> files_;
@@ -70,6 +71,11 @@ private:
 
 /// Registers the segmentation options shared by the commands that run the pipeline.
 void add_pipeline_options(CLI::App& app, mocapseg::Options& options, mocapseg::InputOptions& input);
+
+/// After parsing `app` (which add_pipeline_options set up): an option that only one method uses
+/// selects that method when no --method is given; throws mocapseg::OptionError (exit 2) for an
+/// option of the method not chosen, or options of both methods.
+void choose_method(const CLI::App& app, mocapseg::Options& options);
 
 /// Writes `content` atomically to `path`, or to stdout when `path` is empty; throws mocapseg::Error.
 void write_output(const std::string& path, const std::string& content);

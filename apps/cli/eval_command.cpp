@@ -203,6 +203,7 @@ void EvalCommand::add_to(CLI::App& app) {
 bool EvalCommand::selected() const { return command_ != nullptr && command_->parsed(); }
 
 int EvalCommand::run() {
+    choose_method(*command_, options_);
     mocapseg::validate(options_);
     mocapseg::TruthSet truth;
     Predictions predictions;

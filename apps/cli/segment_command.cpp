@@ -31,15 +31,33 @@ namespace cli {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// The --help group of a field that only one method uses.
+std::string method_group(mocapseg::Method method) {
+    return method == mocapseg::Method::paper ? "Options of the paper method (any of them selects --method paper)"
+                                             : "Options of the kernel method (the default)";
+}
+
+}  // namespace
+
 void add_pipeline_options(CLI::App& app, mocapseg::Options& o, mocapseg::InputOptions& input) {
     const std::map<std::string, mocapseg::Method> methods{{"kernel", mocapseg::Method::kernel}, {"paper", mocapseg::Method::paper}};
+    std::string paper_flags;   // from the one field list, so that --help names every one
+    mocapseg::Options::fields(o, [&paper_flags](const auto&, const mocapseg::OptionField& field) {
+        if (mocapseg::method_of(field) == mocapseg::Method::paper)
+            paper_flags += (paper_flags.empty() ? "--" : ", --") + std::string(field.flag);
+    });
     app.add_option("--method", o.method,
-                   "kernel: kernel change points, durations in seconds (default); paper: Hu et al. exactly as published")
+                   "kernel: kernel change points, durations in seconds (the default); paper: Hu et al. exactly as "
+                   "published, also chosen by any option of its own (" + paper_flags + "). An option of the "
+                   "method not chosen is a usage error")
         ->transform(CLI::CheckedTransformer(methods))->default_str(mocapseg::method_name(o.method));
     // One flag per field of the options' one list; validate() checks the values (exit 2 if one cannot work).
     mocapseg::Options::fields(o, [&app](auto& value, const mocapseg::OptionField& field) {
         const std::string rule = *field.rule ? std::string(" (") + field.rule + ")" : "";
-        app.add_option(std::string("--") + field.flag, value, field.help + rule)->capture_default_str();
+        CLI::Option* option = app.add_option(std::string("--") + field.flag, value, field.help + rule)->capture_default_str();
+        if (const std::optional<mocapseg::Method> method = mocapseg::method_of(field)) option->group(method_group(*method));
     });
     app.add_option("--fps", input.fps, "frame rate override (AMC default 120, BVH from Frame Time)")->check(CLI::Range(1e-6, 1e6));
     app.add_option("--asf", input.asf, "ASF skeleton for AMC input (default: SS.asf beside SS_TT.amc)");
@@ -52,6 +70,14 @@ void add_pipeline_options(CLI::App& app, mocapseg::Options& o, mocapseg::InputOp
         input.joints.assign(std::istream_iterator<std::string>(words), std::istream_iterator<std::string>());
         if (input.joints.empty()) throw CLI::ValidationError("--joints", "expected at least one joint name");
     }, "feature joints, comma- or space-separated in one argument (default: the paper's 14)")->type_name("JOINT,JOINT,...");
+}
+
+void choose_method(const CLI::App& app, mocapseg::Options& options) {
+    const std::optional<mocapseg::Method> chosen =
+        app.get_option("--method")->count() > 0 ? std::optional(options.method) : std::nullopt;
+    options.method = mocapseg::method_for(chosen, [&app](const mocapseg::OptionField& field) {
+        return app.get_option(std::string("--") + field.flag)->count() > 0;
+    });
 }
 
 void write_output(const std::string& path, const std::string& content) {
@@ -237,6 +263,7 @@ void stage_splits(const std::vector<std::string>& files, const Segments& segment
 }  // namespace
 
 void SegmentCommand::add_to(CLI::App& app) {
+    app_ = &app;
     add_pipeline_options(app, options_, input_);
     app.add_option("files", files_, "motion files (.amc or .bvh); - reads standard input (with --input-format)");
     app.add_option("--input-format", input_format_, "the format of standard input (-)")->check(CLI::IsMember({"amc", "bvh"}));
@@ -286,6 +313,7 @@ int SegmentCommand::run() {
     if (several && !report_.empty())
         throw UsageError("--report draws one recording, got " + std::to_string(files_.size()) + " input files");
     if (!media_.empty() && format_ != "eaf") throw UsageError("--media only applies to --format eaf");
+    choose_method(*app_, options_);
     mocapseg::validate(options_);
     // No output may replace a file the run reads, or another output, and every output's folder must
     // take it: all checked before anything is read, so that a refusal costs nothing and writes nothing.

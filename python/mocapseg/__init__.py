@@ -32,17 +32,29 @@ from . import _core
 from ._core import Error, Motion
 
 __all__ = [
-    "Error", "Motion", "Result", "Segmenter", "Skeleton", "Channels", "OPTIONS", "read", "read_asf",
+    "Error", "Motion", "Result", "Segmenter", "Skeleton", "Channels", "OPTIONS", "OPTION_METHOD", "read", "read_asf",
     "read_amc", "read_bvh", "segment", "group_behaviours", "evaluate",
 ]
 __version__ = "0.1.0"
 
 #: Every pipeline option: name -> (default, meaning, allowed values), in the order the stages run.
-OPTIONS: Dict[str, tuple] = {name: (default, meaning, rule) for name, default, meaning, rule in _core.option_fields()}
+OPTIONS: Dict[str, tuple] = {name: (default, meaning, rule) for name, default, meaning, rule, _ in _core.option_fields()}
 
-_OPTIONS_DOC = "\n".join(
-    f"    {name} = {default!r}: {meaning}" + (f" ({rule})" if rule else "")
-    for name, (default, meaning, rule) in OPTIONS.items()
+#: The method that alone uses an option ("kernel" or "paper"), or None for those both use. Without
+#: ``method=``, an option of one method selects it; with the other method it is a TypeError.
+OPTION_METHOD: Dict[str, Optional[str]] = {name: method for name, _, _, _, method in _core.option_fields()}
+
+_OPTION_GROUPS = (
+    (None, "Both methods:"),
+    ("kernel", "The kernel method (the default; ``method=\"kernel\"``):"),
+    ("paper", "The paper's method (``method=\"paper\"``; any of these keywords selects it):"),
+)
+
+_OPTIONS_DOC = "\n\n".join(
+    f"{title}\n\n" + "\n".join(
+        f"    {name} = {default!r}: {meaning}" + (f" ({rule})" if rule else "")
+        for name, (default, meaning, rule) in OPTIONS.items() if OPTION_METHOD[name] == method)
+    for method, title in _OPTION_GROUPS
 )
 
 PathLike = Union[str, "os.PathLike[str]"]
@@ -227,14 +239,17 @@ def _input_name(X_or_path: Any) -> Optional[str]:
 segment.__doc__ = f"""Segments a motion file (.amc or .bvh), a :class:`Motion`, or an array of
 frames x features (any float array; C-contiguous float64 is read in place, without a copy).
 
-fps: the frame rate (files: from the file, AMC 120; arrays: 120 unless given); it only sets the
-times in seconds, the options count clips of k frames. asf, joint_map, joints: as for :func:`read`.
-Options (keywords, the same names as the C++ Options fields and the CLI flags):
+fps: the frame rate (files: from the file, AMC 120; arrays: 120 unless given); the kernel method's
+durations are in seconds at it, the paper's lengths count clips of k frames. asf, joint_map, joints:
+as for :func:`read`. Options (keywords, the same names as the C++ Options fields and the CLI flags):
+``method`` is "kernel" (the default) or "paper" (Hu et al. as published); without it, a keyword
+that only one method uses selects that method (``m=6`` runs the paper's), and with the other method
+it is a TypeError, as are keywords of both methods together.
 
 {_OPTIONS_DOC}
 
 Returns a :class:`Result`. Raises :class:`Error` (a ValueError with .file, .line, .message) for bad
-input or options that cannot work, TypeError for an unknown option.
+input or options that cannot work, TypeError for an unknown option or one of the method not chosen.
 
     >>> r = mocapseg.segment("data/sample.amc", m=6)
     >>> r.cuts, r.segments["label"]

@@ -13,6 +13,7 @@
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/vector.h>
 
+#include <optional>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -47,16 +48,24 @@ nb::ndarray<nb::numpy, double> frames_array(const Eigen::MatrixXd& m) {
 }
 
 // Options from keyword arguments named like their Options fields (and command-line flags with '_'
-// for '-'); `given` is left as it is.
+// for '-'); `given` is left as it is. As on the command line, a keyword that only one method uses
+// selects that method unless `method` is given, and is a TypeError with the other method.
 mocapseg::Options options_from(nb::dict given) {
     nb::dict kwargs = nb::steal<nb::dict>(PyDict_Copy(given.ptr()));
     mocapseg::Options options;
-    if (kwargs.contains("method")) {   // "kernel" (the default) or "paper", as --method
+    const bool method_given = kwargs.contains("method");
+    if (method_given) {   // "kernel" (the default) or "paper", as --method
         const std::string method = nb::cast<std::string>(kwargs["method"]);
         if (method == mocapseg::method_name(mocapseg::Method::paper)) options.method = mocapseg::Method::paper;
         else if (method != mocapseg::method_name(mocapseg::Method::kernel))
             throw mocapseg::OptionError("invalid option 'method': must be \"kernel\" or \"paper\", got \"" + method + "\"");
         PyDict_DelItemString(kwargs.ptr(), "method");
+    }
+    try {
+        options.method = mocapseg::method_for(method_given ? std::optional(options.method) : std::nullopt,
+                                              [&kwargs](const mocapseg::OptionField& field) { return kwargs.contains(field.key); });
+    } catch (const mocapseg::OptionError& e) {   // a keyword in the wrong call, as Python says of one
+        throw nb::type_error(e.what());
     }
     mocapseg::Options::fields(options, [&kwargs](auto& value, const mocapseg::OptionField& field) {
         if (!kwargs.contains(field.key)) return;
@@ -205,10 +214,13 @@ NB_MODULE(_core, m) {
         nb::list fields;
         const mocapseg::Options defaults;
         mocapseg::Options::fields(defaults, [&fields](const auto& value, const mocapseg::OptionField& field) {
-            fields.append(nb::make_tuple(field.key, value, field.help, field.rule));
+            const std::optional<mocapseg::Method> method = mocapseg::method_of(field);
+            fields.append(nb::make_tuple(field.key, value, field.help, field.rule,
+                                         method ? nb::cast(mocapseg::method_name(*method)) : nb::none()));
         });
         return fields;
-    }, "Every pipeline option as (name, default, meaning, allowed values), in pipeline order.");
+    }, "Every pipeline option as (name, default, meaning, allowed values, the method that alone uses it or None), "
+       "in pipeline order.");
     m.def("validate_options", [](nb::dict kwargs) {
         options_from(kwargs);
     }, "kwargs"_a, "Raises Error (or TypeError for an unknown name) unless every option can work.");

@@ -37,6 +37,32 @@ def test_options_are_the_cli_flags_and_reach_the_pipeline():
         mocapseg.segment(SAMPLE, method="spectral")
 
 
+def test_a_keyword_only_one_method_uses_selects_that_method():
+    methods = {name: method for name, method in mocapseg.OPTION_METHOD.items() if method}
+    assert len(methods) >= 22                              # 10 of the paper's method, 12 (so far) of the kernel's
+    for name, method in methods.items():
+        default = mocapseg.OPTIONS[name][0]
+        assert mocapseg.segment(SAMPLE, **{name: default}).to_dict()["parameters"]["method"] == method, name
+    # The README's example runs the paper's method with the options given, as the CLI does.
+    result = mocapseg.segment(SAMPLE, m=6, median_window=5)
+    assert result.to_dict()["parameters"]["method"] == "paper"
+    assert result.cuts.tolist() == cli_cuts("--m", 6, "--median-window", 5, SAMPLE)
+
+
+def test_a_keyword_of_the_method_not_chosen_is_a_type_error_naming_it():
+    for name, method in mocapseg.OPTION_METHOD.items():
+        if method is None:                                 # both methods use it
+            for chosen in ("kernel", "paper"):
+                mocapseg.Segmenter(method=chosen, **{name: mocapseg.OPTIONS[name][0]})
+            continue
+        other = "kernel" if method == "paper" else "paper"
+        for call in (lambda **o: mocapseg.segment(SAMPLE, **o), lambda **o: mocapseg.Segmenter(**o)):
+            with pytest.raises(TypeError, match=f"option '{name}' belongs to the {method} method, not to the {other}"):
+                call(method=other, **{name: mocapseg.OPTIONS[name][0]})
+    with pytest.raises(TypeError, match="option 'm' belongs to the paper method and option 'penalty_s' to the kernel"):
+        mocapseg.segment(SAMPLE, m=10, penalty_s=2.0)
+
+
 def test_86_01_gives_the_cli_cuts_inside_the_human_intervals(cmu):
     path = cmu / "86_01.amc"
     result = mocapseg.segment(path)
@@ -170,10 +196,14 @@ def test_two_threads_give_the_serial_results():
     assert got == expected
 
 
-def test_help_lists_every_option():
+def test_help_lists_every_option_under_its_method():
     doc = mocapseg.segment.__doc__
-    for name in mocapseg.OPTIONS:
-        assert f"    {name} = " in doc
+    headings = {None: doc.index("Both methods:"), "kernel": doc.index("The kernel method (the default"),
+                "paper": doc.index("The paper's method")}
+    for name, method in mocapseg.OPTION_METHOD.items():
+        at = doc.index(f"    {name} = ")
+        # Under its own heading: the last heading before it is its method's.
+        assert max((h for h in headings.values() if h < at)) == headings[method], name
 
 
 def test_group_behaviours_names_one_motion_alike_in_two_recordings():

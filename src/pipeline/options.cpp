@@ -6,6 +6,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <map>
+#include <string>
 #include <type_traits>
 
 namespace mocapseg {
@@ -47,7 +50,68 @@ KernelClips kernel_clips(const Options& options, double fps) {
     return c;
 }
 
-void validate(const Options& options) { check_fields(options); }
+namespace {
+
+bool method_uses(Method method, const char* key) {
+    Options options;
+    options.method = method;
+    bool found = false;
+    Options::method_fields(options, [&](const auto&, const OptionField& field) {
+        found = found || std::strcmp(field.key, key) == 0;
+    });
+    return found;
+}
+
+// Whether `value`, of the field `key` of Options, differs from that field's default.
+template <class T>
+bool differs_from_default(const T& value, const char* key) {
+    static const Options defaults;
+    bool differs = false;
+    Options::fields(defaults, [&](const auto& default_value, const OptionField& field) {
+        if constexpr (std::is_same_v<std::decay_t<decltype(default_value)>, T>)
+            if (std::strcmp(field.key, key) == 0) differs = !(value == default_value);
+    });
+    return differs;
+}
+
+}  // namespace
+
+std::optional<Method> method_of(const OptionField& field) {
+    const bool kernel = method_uses(Method::kernel, field.key);
+    if (kernel == method_uses(Method::paper, field.key)) return std::nullopt;
+    return kernel ? Method::kernel : Method::paper;
+}
+
+Method method_for(std::optional<Method> chosen, const std::function<bool(const OptionField&)>& is_set) {
+    std::map<Method, std::string> set;   // the first option set of each method's own
+    const Options defaults;
+    Options::fields(defaults, [&](const auto&, const OptionField& field) {
+        const std::optional<Method> method = method_of(field);
+        if (method && is_set(field)) set.emplace(*method, field.key);
+    });
+    for (const auto& [method, key] : set)
+        if (chosen && method != *chosen)
+            throw OptionError("option '" + key + "' belongs to the " + method_name(method) + " method, not to the " +
+                              method_name(*chosen) + " method chosen by option 'method': leave it out or choose the " +
+                              method_name(method) + " method");
+    if (set.size() > 1)
+        throw OptionError("option '" + set[Method::paper] + "' belongs to the paper method and option '" +
+                          set[Method::kernel] + "' to the kernel method: give the options of one method");
+    if (chosen) return *chosen;
+    return set.empty() ? defaults.method : set.begin()->first;
+}
+
+void validate(const Options& options, OtherMethodOptions other) {
+    Options::fields(options, [&](const auto& value, const OptionField& field) {
+        const std::optional<Method> owner = method_of(field);
+        if (!owner || *owner == options.method) return detail::check_option(field, value);
+        if (other == OtherMethodOptions::ignore || !differs_from_default(value, field.key)) return;
+        throw OptionError("option '" + std::string(field.key) + "' (" + field.name + ") belongs to the " +
+                          method_name(*owner) + " method, which the " + method_name(options.method) +
+                          " method chosen by option 'method' would ignore: leave it at its default or choose the " +
+                          method_name(*owner) + " method");
+    });
+}
 
 std::vector<Parameter> parameters(const Options& options) {
     std::vector<Parameter> list{{"method", std::string(method_name(options.method))}};

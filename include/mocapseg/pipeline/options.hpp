@@ -5,10 +5,13 @@
 //
 //   mocapseg::Options options;            // the documented defaults: the kernel method
 //   options.change_points.penalty = 1.5;  // seconds: fewer cuts
-//   options.method = mocapseg::Method::paper;
-//   options.kmeans.clusters = 6;          // m, of the paper's method
-//   options.filters.min_segment = 10;     // in clips
 //   mocapseg::validate(options);          // throws mocapseg::OptionError naming the first bad field
+//
+//   mocapseg::Options paper;
+//   paper.method = mocapseg::Method::paper;
+//   paper.kmeans.clusters = 6;            // m: an option of the paper's method alone
+//   paper.filters.min_segment = 10;       // in clips
+//   mocapseg::validate(paper);            // fine; without the method line it throws: m would be ignored
 //
 // Every field is listed once, in its stage's fields(); Options::fields visits them all in order.
 // That one list makes the JSON "parameters", the SVG report's subtitle, the command-line flags and
@@ -29,6 +32,8 @@
 #include "mocapseg/stages/graph.hpp"
 #include "mocapseg/stages/kmeans.hpp"
 
+#include <functional>
+#include <optional>
 #include <vector>
 
 namespace mocapseg {
@@ -107,8 +112,25 @@ struct KernelClips {
 /// rate: a property of the input's rate, so not an OptionError, which validate() finds before any input).
 KernelClips kernel_clips(const Options& options, double fps);
 
-/// Throws mocapseg::OptionError naming the first option that cannot work.
-void validate(const Options& options);
+/// The method that alone uses `field` (paper: k, m, sigma, ...; kernel: penalty_s, ...), or none for a
+/// field both methods use (the variance kept, the behaviours). Made from Options::method_fields.
+std::optional<Method> method_of(const OptionField& field);
+
+/// The method of options set by name (a command line's flags, Python's keywords): `chosen` if the
+/// caller chose one, else the method whose own option is set (`is_set(field)`), else the default.
+/// Throws OptionError for an option of the method not chosen, or options of both methods: each would
+/// otherwise be ignored.
+Method method_for(std::optional<Method> chosen, const std::function<bool(const OptionField&)>& is_set);
+
+/// What validate() makes of an option that only the other method uses, set away from its default.
+enum class OtherMethodOptions {
+    reject,   // an OptionError: the method would silently ignore it (the default)
+    ignore    // allowed and unchecked, e.g. for a caller that keeps the settings of both methods
+};
+
+/// Throws mocapseg::OptionError naming the first option that cannot work, or (unless `other` is
+/// ignore) that only the method not chosen uses and differs from its default.
+void validate(const Options& options, OtherMethodOptions other = OtherMethodOptions::reject);
 
 /// "method" and then every field the method uses, with its key, in the order of Options::method_fields.
 std::vector<Parameter> parameters(const Options& options);
