@@ -157,10 +157,10 @@ struct StageResult {
 /// and float band, told through the pipeline's observer rather than re-enacted here.
 class StageRecorder : public mocapseg::Observer {
 public:
-    std::vector<int> clustered;   // the k-means labels of the latest run
+    std::vector<int> final_labels;   // each clip's final label in the latest run (either method)
 
     void on_labels(mocapseg::LabelStage stage, const std::vector<int>& labels) override {
-        if (stage == mocapseg::LabelStage::clustered) clustered = labels;
+        if (stage == mocapseg::LabelStage::final) final_labels = labels;
     }
     void on_stage_time(mocapseg::Stage stage, double ms) override {
         samples_[static_cast<std::size_t>(stage)].push_back(ms);
@@ -169,6 +169,7 @@ public:
         std::vector<StageResult> stages;
         for (const mocapseg::Stage stage : mocapseg::all_stages) {
             const std::vector<double>& ms = samples_[static_cast<std::size_t>(stage)];
+            if (ms.empty()) continue;   // a stage of the other method
             Stats s;
             s.runs = static_cast<int>(ms.size());
             s.median = median_of(ms);
@@ -181,7 +182,8 @@ public:
     }
     mocapseg::StageTimes median_times() const {
         mocapseg::StageTimes t;
-        for (const mocapseg::Stage stage : mocapseg::all_stages) t[stage] = median_of(samples_[static_cast<std::size_t>(stage)]);
+        for (const mocapseg::Stage stage : mocapseg::all_stages)
+            if (!samples_[static_cast<std::size_t>(stage)].empty()) t.add(stage, median_of(samples_[static_cast<std::size_t>(stage)]));
         return t;
     }
 
@@ -217,7 +219,7 @@ EndToEnd time_end_to_end(const bench::MotionFile& file, const mocapseg::Options&
         const mocapseg::Segmentation result = mocapseg::segment_file(file.amc, options, input_for(file), &recorder);
         watch.stop();
         e.deterministic = e.deterministic && cut_frames(result) == cut_frames(first) &&
-                          recorder.clustered == first_trace.labels(mocapseg::LabelStage::clustered);
+                          recorder.final_labels == first_trace.labels(mocapseg::LabelStage::final);
     }
     e.stats = watch.stats();
     e.stages = recorder.stages();
@@ -227,7 +229,8 @@ EndToEnd time_end_to_end(const bench::MotionFile& file, const mocapseg::Options&
 
 json to_json(const mocapseg::StageTimes& t) {
     json j;
-    for (const mocapseg::Stage stage : mocapseg::all_stages) j[mocapseg::stage_key(stage)] = t[stage];
+    for (const mocapseg::Stage stage : mocapseg::all_stages)
+        if (t.ran(stage)) j[mocapseg::stage_key(stage)] = t[stage];
     j["total"] = t.total();
     return j;
 }

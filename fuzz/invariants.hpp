@@ -10,6 +10,7 @@
 
 #include <utility>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <string>
@@ -26,7 +27,9 @@ struct Traced {
     std::vector<mocapseg::Segment> segments;
     std::vector<mocapseg::SegmentSummary> summaries;
     std::vector<int> labels_clustered, labels_median, labels_mode, labels_final;
-    mocapseg::SimilarityBand band;
+    mocapseg::SimilarityBand band;        // paper method
+    mocapseg::KernelBand kernel;          // kernel method
+    mocapseg::CutDecisions cut_decisions; // kernel method
     mocapseg::StageTimes times;
 };
 
@@ -44,6 +47,8 @@ inline Traced traced(mocapseg::Segmentation s, mocapseg::Trace trace) {
     t.labels_mode = trace.labels(LabelStage::mode);
     t.labels_final = trace.labels(LabelStage::final);
     t.band = std::move(trace.band);
+    t.kernel = std::move(trace.kernel);
+    t.cut_decisions = std::move(trace.cuts);
     t.times = trace.times;
     return t;
 }
@@ -147,6 +152,35 @@ inline std::string cuts_violation(const Traced& r, const mocapseg::Options& o) {
     return "";
 }
 
+// The kernel method's kernel: K(i, j) in [0, 1] (up to the float prefix sums' rounding).
+inline std::string kernel_violation(const mocapseg::KernelBand& kernel, Eigen::Index clips) {
+    if (kernel.clips != clips) return "kernel clips differ from result clips";
+    if (kernel.width < 1 || kernel.prefix.size() != static_cast<std::size_t>(kernel.clips) * static_cast<std::size_t>(kernel.width))
+        return "kernel size does not match clips x width";
+    for (Eigen::Index i = 0; i < kernel.clips; ++i)
+        for (int d = 1; d <= kernel.width && i + d < kernel.clips; ++d) {
+            const double value = kernel.at(i, d);
+            if (!(value >= -1e-4 && value <= 1.0 + 1e-4)) return "kernel value outside [0, 1] (or NaN): " + std::to_string(value);
+        }
+    return "";
+}
+
+// The kernel method's cuts: the floor keeps some of the cuts placed, each scoring the floor to 2,
+// and those are the result's cuts.
+inline std::string cut_decisions_violation(const Traced& r, const mocapseg::Options& o) {
+    const mocapseg::CutDecisions& d = r.cut_decisions;
+    if (d.floor != o.score.floor) return "cut decisions report another floor";
+    if (d.kept.scores.size() != d.kept.cuts.size()) return "not one score per kept cut";
+    if (d.kept.cuts.size() != r.cuts.size()) return "the cuts kept are not the result's cuts";
+    const int k = clip_length(o, r.fps);
+    for (std::size_t c = 0; c < d.kept.cuts.size(); ++c) {
+        if (std::find(d.placed.begin(), d.placed.end(), d.kept.cuts[c]) == d.placed.end()) return "a cut kept was not placed";
+        if (!(d.kept.scores[c] >= d.floor && d.kept.scores[c] <= 2.0)) return "a cut kept scores below the floor";
+        if (r.cuts[c].frame != d.kept.cuts[c] * k + 1) return "a cut kept is not at the result's cut";
+    }
+    return "";
+}
+
 inline std::string band_violation(const mocapseg::SimilarityBand& band, Eigen::Index clips) {
     if (band.clips != clips) return "band clips differ from result clips";
     if (band.width < 1 || band.stored() != static_cast<std::size_t>(band.clips) * static_cast<std::size_t>(band.width))
@@ -190,10 +224,16 @@ inline std::string result_violation(const Traced& r, const mocapseg::Options& o)
     if (!(r.fps > 0.0) || !std::isfinite(r.fps)) return "fps is not a positive number";
     const int k = clip_length(o, r.fps);
     if (r.clips != (r.frames + k - 1) / k) return "clip count is not ceil(frames / k)";
+    const bool paper = o.method == mocapseg::Method::paper;
     for (const auto& [labels, which] : {std::make_pair(&r.labels_clustered, "labels_clustered"),
                                         std::make_pair(&r.labels_median, "labels_median"),
                                         std::make_pair(&r.labels_mode, "labels_mode"),
                                         std::make_pair(&r.labels_final, "labels_final")}) {
+        // The kernel method has no k-means or filters, so it shows only the final labels.
+        if (!paper && labels != &r.labels_final) {
+            if (!labels->empty()) return std::string(which) + " shown by the kernel method";
+            continue;
+        }
         const std::string problem = labels_violation(*labels, r.clips, label_limit(r, o), which);
         if (!problem.empty()) return problem;
     }
@@ -203,7 +243,9 @@ inline std::string result_violation(const Traced& r, const mocapseg::Options& o)
         if (label == next_new) ++next_new;
     }
     for (const std::string& problem :
-         {segments_violation(r, o), cuts_violation(r, o), band_violation(r.band, r.clips), behaviours_violation(r)})
+         {segments_violation(r, o), cuts_violation(r, o),
+          paper ? band_violation(r.band, r.clips) : kernel_violation(r.kernel, r.clips),
+          paper ? std::string() : cut_decisions_violation(r, o), behaviours_violation(r)})
         if (!problem.empty()) return problem;
     return "";
 }

@@ -7,8 +7,9 @@
 namespace mocapseg {
 
 const char* stage_key(Stage stage) {
-    static constexpr const char* keys[stage_count] = {"read",   "features",      "clip_pca",  "graph",
-                                                      "embedding", "kmeans", "filters", "change_points", "behaviours"};
+    static constexpr const char* keys[stage_count] = {"read",        "features",      "clip_pca",      "graph",
+                                                      "embedding",   "kmeans",        "filters",       "clip_kernel",
+                                                      "change_points", "cut_placement", "cut_scores", "behaviours"};
     return keys[static_cast<std::size_t>(stage)];
 }
 

@@ -46,6 +46,23 @@ TEST_CASE("the documented command prints a JSON result") {
     CHECK(nlohmann::json::parse(cli("--timing " + sample()).out).contains("timing_ms"));
 }
 
+TEST_CASE("the timing output lists the stages of the method that ran, and only those") {
+    const auto keys = [](const std::string& args) {
+        std::vector<std::string> names;
+        const auto result = nlohmann::ordered_json::parse(cli("--timing " + args).out);
+        for (const auto& [key, ms] : result.at("timing_ms").items()) {
+            CHECK(ms.get<double>() >= 0.0);
+            names.push_back(key);
+        }
+        return names;
+    };
+    CHECK(keys(sample()) == std::vector<std::string>{"read", "features", "clip_pca", "clip_kernel", "change_points",
+                                                     "cut_placement", "cut_scores", "behaviours", "total"});
+    CHECK(keys("--method paper " + sample()) == std::vector<std::string>{"read", "features", "clip_pca", "graph",
+                                                                         "embedding", "kmeans", "filters", "behaviours",
+                                                                         "total"});
+}
+
 TEST_CASE("the default method is the kernel method: parameters in seconds, a score per cut") {
     const Run r = cli(sample());
     REQUIRE(r.status == 0);

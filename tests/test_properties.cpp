@@ -231,10 +231,14 @@ TEST_CASE("held poses: a motion that never moves, or moves between still poses")
         const Eigen::MatrixXd features = features_of(angles);
         REQUIRE(segments_validly(features, options));
         if (still_until == frames) {
-            // Every clip of a still motion is alike: every band entry is the similarity 1.
+            // Every clip of a still motion is alike: every band entry is the similarity 1, and so is
+            // every entry of the kernel (the same motion and the same pose).
             const invariants::Traced r = invariants::traced_segment(features, 120.0, options);
+            CHECK(r.band.clips + r.kernel.clips == r.clips);   // one of them, the method's
             for (Eigen::Index i = 0; i < r.band.clips; ++i)
                 for (int d = 1; d <= r.band.width && i + d < r.band.clips; ++d) CHECK(r.band.at(i, d) == 1.0);
+            for (Eigen::Index i = 0; i < r.kernel.clips; ++i)
+                for (int d = 1; d <= r.kernel.width && i + d < r.kernel.clips; ++d) CHECK(r.kernel.at(i, d) == Approx(1.0).margin(1e-5));
         }
     }
 }
@@ -302,6 +306,7 @@ TEST_CASE("streaming and in-memory segmentation agree, and every run is the same
         CHECK(streamed.labels_clustered == whole.labels_clustered);
         CHECK(streamed.labels_final == whole.labels_final);
         CHECK(band_entries(streamed.band) == band_entries(whole.band));
+        CHECK(streamed.kernel.prefix == whole.kernel.prefix);
         CHECK(invariants::traced_segment(features, 120.0, options).labels_final == whole.labels_final);
     }
 }

@@ -77,6 +77,7 @@ std::string to_svg(const invariants::Traced& r, const mocapseg::Options& o, cons
 
 mocapseg::Options small_options() {
     mocapseg::Options o;
+    o.method = mocapseg::Method::paper;
     o.clips.length = 10;
     o.kmeans.clusters = 3;
     return o;
@@ -109,6 +110,51 @@ std::pair<double, double> check_row(const Document& svg, const std::string& row,
         CHECK(label_class(*bars[i]) == "l" + std::to_string(runs[i].label));
     }
     return {left, right};
+}
+
+// The kernel method's view of a 10 s recording of 10 clips of 10 frames: its kernel (0.5 everywhere
+// in a band of 3), cuts placed at clips 3, 5 and 8, of which the floor 0.3 kept 3 (score 0.9) and 8 (0.4).
+struct KernelRun {
+    mocapseg::Segmentation segmentation;
+    mocapseg::Trace trace;
+};
+
+KernelRun kernel_run() {
+    KernelRun run;
+    invariants::Traced r = make_result(100, 10.0, 10, {}, {}, from_runs({{0, 3}, {1, 5}, {2, 2}}));
+    REQUIRE(r.cuts.size() == 2);
+    r.cuts[0].score = 0.9;
+    r.cuts[1].score = 0.4;
+    run.segmentation = mocapseg::Segmentation{r.frames, r.fps, r.clips, r.cuts, r.segments, {}, {}};
+    mocapseg::KernelBand kernel;
+    kernel.width = 3;
+    kernel.clips = 10;
+    for (int i = 0; i < 10; ++i)
+        for (int d = 1; d <= 3; ++d) kernel.prefix.push_back(0.5f * static_cast<float>(d));
+    run.trace.on_kernel(kernel, 10);
+    mocapseg::CutDecisions cuts;
+    cuts.placed = {3, 5, 8};
+    cuts.kept.cuts = {3, 8};
+    cuts.kept.scores = {0.9, 0.4};
+    cuts.floor = 0.3;
+    run.trace.on_cuts(cuts);
+    run.trace.on_labels(mocapseg::LabelStage::final, r.labels_final);
+    return run;
+}
+
+std::string row_names(const Document& svg) {
+    std::string names;
+    for (const Element* t : svg.named("text"))
+        if (t->has_class("row-name")) names += t->text + "|";
+    return names;
+}
+
+// The fill the report's style gives `.cls`.
+std::string fill_of(const std::string& text, const std::string& cls) {
+    const std::size_t at = text.find("\n." + cls + "{fill:");
+    REQUIRE(at != std::string::npos);
+    const std::size_t from = at + cls.size() + 8;
+    return text.substr(from, text.find('}', from) - from);
 }
 
 std::string document_title(const Document& svg) {
@@ -344,6 +390,78 @@ TEST_CASE("report of a one-hour recording stays small") {
     CHECK(mocapseg::similarity_heat_map(r.band, 400).cells.rows() == 400);   // 72 clips per cell
 }
 
+TEST_CASE("a kernel run's report shows the kernel, each cut's score against the floor and the cuts it removed") {
+    KernelRun run = kernel_run();
+    const std::string text =
+        mocapseg::to_svg(run.segmentation, run.trace, mocapseg::parameters(mocapseg::Options{}), "take.amc");
+    const Document svg = xml_reader::parse(text);
+    // Its own rows, none of the paper method's.
+    CHECK(row_names(svg) == "cut scores|behaviours|");
+    CHECK(svg.with_classes("rect", {"run", "clustered"}).empty());
+    CHECK(svg.with_classes("rect", {"run", "final"}).empty());
+    CHECK(text.find("k-means") == std::string::npos);
+    // The heat map is the kernel's: 0.5 off the diagonal, so one colour level besides the diagonal's.
+    CHECK(svg.named("path").size() == 2);
+    CHECK(text.find("heat map: mean kernel of 1x1 clips per cell") != std::string::npos);
+
+    // One bar per cut, as high as its score on the row's 0..2 scale, at the cut; the floor across.
+    const std::vector<const Element*> bars = svg.with_classes("rect", {"cut-score"});
+    const std::vector<const Element*> cuts = svg.with_classes("line", {"cut"});
+    REQUIRE(bars.size() == 2);
+    REQUIRE(cuts.size() == 2);
+    const std::vector<const Element*> floor = svg.with_classes("line", {"score-floor"});
+    REQUIRE(floor.size() == 1);
+    const double bottom = number_attribute(*bars[0], "y") + number_attribute(*bars[0], "height");
+    const double full = number_attribute(*bars[0], "height") / 0.45;   // 0.9 of 2
+    CHECK(number_attribute(*bars[1], "height") == Approx(full * 0.2).margin(0.002));
+    CHECK(number_attribute(*floor[0], "y1") == Approx(bottom - full * 0.15).margin(0.002));
+    for (std::size_t i = 0; i < 2; ++i)
+        CHECK(number_attribute(*bars[i], "x") + 2 == Approx(number_attribute(*cuts[i], "x1")).margin(0.002));
+    CHECK(svg.elements[bars[0]->children.at(0)].text == "cut at frame 31: score 0.900");
+
+    // The cut the floor removed (clip 5: frame 51), marked where it was placed.
+    const std::vector<const Element*> removed = svg.with_classes("rect", {"removed-cut"});
+    REQUIRE(removed.size() == 1);
+    CHECK(removed[0]->attribute("data-frame") == "51");
+    const double x31 = number_attribute(*cuts[0], "x1"), x81 = number_attribute(*cuts[1], "x1");
+    CHECK(number_attribute(*removed[0], "x") + 3 == Approx(x31 + (x81 - x31) * 0.4).margin(0.002));
+}
+
+TEST_CASE("report subtitle wraps to the page, and behaviours are not coloured like labels") {
+    // The kernel method's parameters are far longer than one line of the page.
+    KernelRun run = kernel_run();
+    const std::string text =
+        mocapseg::to_svg(run.segmentation, run.trace, mocapseg::parameters(mocapseg::Options{}), "take.amc");
+    const Document svg = xml_reader::parse(text);
+    std::vector<const Element*> lines;
+    for (const Element* t : svg.named("text"))
+        if (t->has_class("subtitle")) lines.push_back(t);
+    REQUIRE(lines.size() >= 2);
+    std::string joined;
+    for (const Element* line : lines) {
+        CHECK(line->text.size() <= 120);   // about 780 px of 11 px sans-serif: inside the plot's width
+        joined += (joined.empty() ? "" : ", ") + line->text;
+    }
+    CHECK(joined.rfind("method kernel, clip_duration_s 0.125", 0) == 0);
+    CHECK(joined.find("score_floor 0.3") != std::string::npos);
+    for (std::size_t i = 1; i < lines.size(); ++i)
+        CHECK(number_attribute(*lines[i], "y") > number_attribute(*lines[i - 1], "y"));
+    // The heat map starts below the last line.
+    const std::vector<const Element*> frame = svg.with_classes("rect", {"axis"});
+    REQUIRE_FALSE(frame.empty());
+    CHECK(number_attribute(*frame[0], "y") > number_attribute(*lines.back(), "y"));
+
+    // A paper run with three labels and three behaviours: label N and BN in different colours.
+    invariants::Traced r = small_result();
+    for (std::size_t i = 0; i < r.segments.size(); ++i) r.segments[i].behaviour = static_cast<int>(i);
+    const std::string paper = to_svg(r, small_options(), "take.amc");
+    for (int i = 0; i < 2; ++i) {
+        INFO(i);
+        CHECK(fill_of(paper, "l" + std::to_string(i)) != fill_of(paper, "b" + std::to_string(i)));
+        for (int j = 0; j < 3; ++j) CHECK(fill_of(paper, "l" + std::to_string(j)) != fill_of(paper, "b" + std::to_string(i)));
+    }
+}
+
 TEST_CASE("mocapseg-cli --report writes the SVG beside the usual output") {
     const auto dir = cli_run::scratch("report");
     const std::string svg_path = (dir / "sample.svg").string();
@@ -353,8 +471,9 @@ TEST_CASE("mocapseg-cli --report writes the SVG beside the usual output") {
     REQUIRE(run.status == 0);
     const auto result = nlohmann::json::parse(run.out);
     const Document svg = xml_reader::parse(cli_run::slurp(svg_path));
-    CHECK(svg.with_classes("rect", {"run", "final"}).size() == result.at("segments").size());
+    CHECK(svg.with_classes("rect", {"run", "behaviour"}).size() == result.at("segments").size());
     CHECK(svg.with_classes("line", {"cut"}).size() == result.at("cuts").size());
+    CHECK(svg.with_classes("rect", {"cut-score"}).size() == result.at("cuts").size());   // the default, kernel method
     CHECK(svg.with_classes("rect", {"truth-interval"}).size() == 5);   // sample_truth.tsv has 5 cuts
     CHECK(visible_title(svg).find("F1 (0.5 s)") != std::string::npos);
 }

@@ -261,3 +261,76 @@ TEST_CASE("kernel method: durations follow the frame rate") {
     REQUIRE(a.cuts.size() == b.cuts.size());
     for (std::size_t c = 0; c < a.cuts.size(); ++c) CHECK(std::abs(a.cuts[c].time_s - b.cuts[c].time_s) <= 0.25);
 }
+
+namespace {
+
+std::vector<std::string> stages_timed(const mocapseg::StageTimes& times) {
+    std::vector<std::string> keys;
+    for (const mocapseg::Stage stage : mocapseg::all_stages)
+        if (times.ran(stage)) keys.push_back(mocapseg::stage_key(stage));
+    return keys;
+}
+
+}  // namespace
+
+TEST_CASE("each method times its own stages and no other") {
+    mocapseg::Trace kernel_trace, paper_trace;
+    mocapseg::Options kernel;
+    mocapseg::segment_file(test_support::sample_data("sample.amc"), kernel, {}, &kernel_trace);
+    mocapseg::Options paper;
+    paper.method = mocapseg::Method::paper;
+    mocapseg::segment_file(test_support::sample_data("sample.amc"), paper, {}, &paper_trace);
+    CHECK(stages_timed(kernel_trace.times) == std::vector<std::string>{"read", "features", "clip_pca", "clip_kernel",
+                                                                       "change_points", "cut_placement", "cut_scores",
+                                                                       "behaviours"});
+    CHECK(stages_timed(paper_trace.times) == std::vector<std::string>{"read", "features", "clip_pca", "graph", "embedding",
+                                                                      "kmeans", "filters", "behaviours"});
+    // Features given as a matrix are neither read nor computed.
+    mocapseg::Trace matrix_trace;
+    mocapseg::segment(two_behaviours(900, 450), 120.0, small_options(), &matrix_trace);
+    CHECK(stages_timed(matrix_trace.times).front() == "clip_pca");
+}
+
+TEST_CASE("the observer sees each method in its own terms: the kernel and its cuts, or the band and the k-means labels") {
+    const Eigen::MatrixXd x = two_behaviours(3000, 1300);
+    mocapseg::Trace kernel_trace;
+    const mocapseg::Segmentation k = mocapseg::segment(x, 120.0, mocapseg::Options{}, &kernel_trace);
+    CHECK(kernel_trace.kernel.clips == k.clips);
+    CHECK(kernel_trace.band.clips == 0);
+    for (const auto stage : {mocapseg::LabelStage::clustered, mocapseg::LabelStage::median, mocapseg::LabelStage::mode})
+        CHECK(kernel_trace.labels(stage).empty());   // it has no k-means and no filters
+    CHECK(kernel_trace.labels(mocapseg::LabelStage::final).size() == static_cast<std::size_t>(k.clips));
+    REQUIRE(kernel_trace.cuts.kept.cuts.size() == k.cuts.size());
+    for (std::size_t c = 0; c < k.cuts.size(); ++c) {
+        CHECK(kernel_trace.cuts.kept.cuts[c] * 15 + 1 == k.cuts[c].frame);
+        CHECK(kernel_trace.cuts.kept.scores[c] == k.cuts[c].score);
+    }
+    CHECK(kernel_trace.cuts.floor == 0.3);
+    CHECK(kernel_trace.cuts.placed.size() >= k.cuts.size());
+
+    mocapseg::Trace paper_trace;
+    const mocapseg::Segmentation p = mocapseg::segment(x, 120.0, small_options(), &paper_trace);
+    CHECK(paper_trace.band.clips == p.clips);
+    CHECK(paper_trace.kernel.clips == 0);
+    CHECK(paper_trace.cuts.placed.empty());
+    for (const auto stage : {mocapseg::LabelStage::clustered, mocapseg::LabelStage::median, mocapseg::LabelStage::mode,
+                             mocapseg::LabelStage::final})
+        CHECK(paper_trace.labels(stage).size() == static_cast<std::size_t>(p.clips));
+}
+
+TEST_CASE("a fit gives the kernel method's clip means and the paper method's embedding, each only its own") {
+    // 30 frames of 2 features in clips of 15 (0.125 s at 120 fps): clip means by hand.
+    Eigen::MatrixXd x(30, 2);
+    for (int f = 0; f < 30; ++f) x.row(f) << f, (f < 15 ? 1.0 : -1.0) * f;
+    const mocapseg::Fit kernel = mocapseg::fit(x, 120.0, mocapseg::Options{});
+    REQUIRE(kernel.clip_means().rows() == 2);
+    CHECK(kernel.clip_means()(0, 0) == Approx(7.0));    // mean of 0..14
+    CHECK(kernel.clip_means()(1, 0) == Approx(22.0));   // mean of 15..29
+    CHECK(kernel.clip_means()(1, 1) == Approx(-22.0));
+    CHECK_THROWS_WITH(kernel.embedding(), Catch::Contains("the kernel method has no spectral embedding"));
+
+    const mocapseg::Fit paper = mocapseg::fit(two_behaviours(900, 450), 120.0, small_options());
+    CHECK(paper.embedding().vectors.rows() == paper.clips());
+    CHECK(paper.embedding().vectors.cols() == 2);   // m
+    CHECK_THROWS_WITH(paper.clip_means(), Catch::Contains("the paper's method keeps no clip means"));
+}

@@ -83,23 +83,33 @@ struct Parameter {
     std::variant<long long, unsigned long long, double, std::string> value;
 };
 
-/// The timed stages of the pipeline, in the order they run.
-/// (The kernel method times its kernel as "graph" and its search, placement and scores as
-/// "change_points"; the paper's method leaves "change_points" at 0, the kernel method "embedding",
-/// "kmeans" and "filters". Both group segments in "behaviours".)
-enum class Stage { read, features, clip_pca, graph, embedding, kmeans, filters, change_points, behaviours };
-constexpr std::size_t stage_count = 9;
+/// The timed stages of both methods, in the order they run. A run times only its own method's:
+///   both:   read, features (motion files only), clip_pca, ..., behaviours;
+///   paper:  graph (the similarity band and the graph on it), embedding, kmeans, filters;
+///   kernel: clip_kernel (the similarity band and the kernel on it), change_points (the search),
+///           cut_placement, cut_scores (the scores and the floor).
+enum class Stage {
+    read, features, clip_pca, graph, embedding, kmeans, filters, clip_kernel, change_points, cut_placement, cut_scores,
+    behaviours
+};
+constexpr std::size_t stage_count = 12;
 
 /// The stage's key in outputs: "read", "features", "clip_pca", "graph", "embedding", "kmeans", "filters",
-/// "change_points", "behaviours".
+/// "clip_kernel", "change_points", "cut_placement", "cut_scores", "behaviours".
 const char* stage_key(Stage stage);
 
-/// Wall time of each stage, in milliseconds.
+/// Wall time of each stage a run timed, in milliseconds.
 struct StageTimes {
     std::array<double, stage_count> ms{};
+    std::array<bool, stage_count> timed{};   // the stages the run went through (its method's)
 
-    double& operator[](Stage stage) { return ms[static_cast<std::size_t>(stage)]; }
+    /// Adds `time_ms` to `stage`, which the run went through.
+    void add(Stage stage, double time_ms) {
+        ms[static_cast<std::size_t>(stage)] += time_ms;
+        timed[static_cast<std::size_t>(stage)] = true;
+    }
     double operator[](Stage stage) const { return ms[static_cast<std::size_t>(stage)]; }
+    bool ran(Stage stage) const { return timed[static_cast<std::size_t>(stage)]; }
     double total() const;
 };
 

@@ -1,9 +1,11 @@
 # SPDX-License-Identifier: MIT
 """Cut motion-capture recordings into their distinct behaviours.
 
-mocapseg reads CMU ASF/AMC and BVH files (or takes your own frames x features array), builds the
-spectral clustering of Hu, Sun, Zhu and Wei ("Motion capture data segmentation based on spectral
-clustering") and reports where one behaviour ends and the next begins::
+mocapseg reads CMU ASF/AMC and BVH files (or takes your own frames x features array), cuts it where
+the motion changes, names the behaviours, and reports where one ends and the next begins. The
+default method searches kernel change points on the clip similarity of Hu, Sun, Zhu and Wei ("Motion
+capture data segmentation based on spectral clustering"); ``method="paper"`` (or any option of its
+own, such as ``m=10``) runs their spectral clustering as published::
 
     import mocapseg
     result = mocapseg.segment("86_01.amc")            # skeleton 86.asf found beside it
@@ -12,7 +14,7 @@ clustering") and reports where one behaviour ends and the next begins::
     mocapseg.evaluate(result, "truth/barbic2004.tsv")["accuracy"]
 
     motion = mocapseg.read("86_01.amc")               # motion.features: frames x 56 float64
-    mocapseg.Segmenter(m=10).fit(motion.features, motion.fps).predict(n_cuts=6)   # as ruptures
+    mocapseg.Segmenter().fit(motion.features, motion.fps).predict(n_cuts=6)   # as ruptures
 
 Options are keywords named as in the C++ ``Options`` fields and the CLI's flags (``median_window``
 here, ``--median-window`` there): see :data:`OPTIONS` and ``help(mocapseg.segment)``. Errors raise
@@ -259,15 +261,16 @@ input or options that cannot work, TypeError for an unknown option or one of the
 class Segmenter:
     """A ruptures-shaped estimator: ``Segmenter(**options).fit(X, fps).predict(n_cuts=None)``.
 
-    ``fit`` runs the costly part (features through the spectral embedding) once; ``predict()``
-    returns the method's own cuts and ``predict(n_cuts=6)`` exactly six, both from the same fitted
-    embedding, in ruptures' convention: the sorted 0-based ends of the segments, the last one being
+    ``fit`` runs the costly part once (the kernel method: features through its change points, cut
+    placement and scores; the paper's: through the spectral embedding); ``predict()`` returns the
+    method's own cuts and ``predict(n_cuts=6)`` exactly six, both from the same fit (placed on the
+    clips' mean features, or the paper method's embedding), in ruptures' convention: the sorted 0-based ends of the segments, the last one being
     the number of frames (so ``predict(n_cuts=n)`` has n + 1 entries, like ruptures'
     ``predict(n_bkps=n)``). ``n_bkps`` is accepted as another name for ``n_cuts``. The
     :class:`Result` behind the last prediction is ``result_``.
 
         >>> import mocapseg
-        >>> algo = mocapseg.Segmenter(m=10).fit(motion.features, motion.fps)   # cf. rpt.KernelCPD().fit(X)
+        >>> algo = mocapseg.Segmenter().fit(motion.features, motion.fps)   # cf. rpt.KernelCPD().fit(X)
         >>> algo.predict(n_cuts=6)                                            # cf. .predict(n_bkps=6)
 
     Options are those of :func:`segment`; ``X`` may also be a file path or a :class:`Motion`.
@@ -302,10 +305,17 @@ class Segmenter:
 
     @property
     def embedding_(self) -> np.ndarray:
-        """The fitted clips x m spectral embedding (a read-only view)."""
+        """The paper method's fitted clips x m spectral embedding (a read-only view); Error for the kernel method."""
         if self._fit is None:
             raise RuntimeError("Segmenter.embedding_ before fit()")
         return self._fit.embedding
+
+    @property
+    def clip_means_(self) -> np.ndarray:
+        """The kernel method's fitted clip means, clips x features (a read-only view); Error for the paper's."""
+        if self._fit is None:
+            raise RuntimeError("Segmenter.clip_means_ before fit()")
+        return self._fit.clip_means
 
 
 def group_behaviours(results: Sequence[Result], **options: Any) -> None:

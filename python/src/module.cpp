@@ -335,7 +335,8 @@ NB_MODULE(_core, m) {
              "media"_a)
         .def("to_labels", &mocapseg::to_labels);
 
-    nb::class_<mocapseg::Fit>(m, "Fit", "A recording taken through the spectral embedding.")
+    nb::class_<mocapseg::Fit>(m, "Fit", "A recording taken through the costly part of its method: the kernel method's "
+                                        "change points, placement and scores, or the paper method's spectral embedding.")
         .def("segment", [](const mocapseg::Fit& fit, std::optional<long> cuts) {
             nb::gil_scoped_release release;
             return cuts ? fit.segment(*cuts) : fit.segment();
@@ -348,7 +349,13 @@ NB_MODULE(_core, m) {
             const Eigen::MatrixXd& v = fit.embedding().vectors;   // column-major: a Fortran-order view
             return nb::ndarray<nb::numpy, const double, nb::f_contig>(
                 v.data(), {static_cast<size_t>(v.rows()), static_cast<size_t>(v.cols())}, self);
-        }, nb::rv_policy::reference_internal, "clips x m spectral embedding (a read-only view)");
+        }, nb::rv_policy::reference_internal, "paper method: the clips x m spectral embedding (a read-only view)")
+        .def_prop_ro("clip_means", [](nb::handle self) {
+            const mocapseg::Fit& fit = nb::cast<const mocapseg::Fit&>(self);
+            const Eigen::MatrixXd& v = fit.clip_means();   // column-major: a Fortran-order view
+            return nb::ndarray<nb::numpy, const double, nb::f_contig>(
+                v.data(), {static_cast<size_t>(v.rows()), static_cast<size_t>(v.cols())}, self);
+        }, nb::rv_policy::reference_internal, "kernel method: each clip's mean feature row, clips x dimensions (a read-only view)");
 
     m.def("fit_rows", [](Rows rows, double fps, nb::dict options) {
         const mocapseg::Options o = options_from(options);

@@ -56,3 +56,17 @@ def test_ruptures_example_swaps_in_for_kernel_cpd():
         if step == 1:
             assert precision_recall(truth, bkps, margin=60) == (1.0, 1.0)
             assert hausdorff(truth, bkps) <= 60                    # 0.5 s
+
+
+def test_the_fit_of_each_method_shows_its_own_points():
+    features = mocapseg.read(SAMPLE).features
+    kernel = mocapseg.Segmenter().fit(features, 120.0)
+    means = kernel.clip_means_
+    assert means.shape == (240, 56)                            # one mean feature row per clip of 15 frames
+    assert np.allclose(means[3], features[45:60].mean(axis=0), atol=1e-6)
+    with pytest.raises(mocapseg.Error, match="the kernel method has no spectral embedding"):
+        kernel.embedding_
+    paper = mocapseg.Segmenter(m=10).fit(features, 120.0)
+    assert paper.embedding_.shape == (240, 10)
+    with pytest.raises(mocapseg.Error, match="the paper's method keeps no clip means"):
+        paper.clip_means_

@@ -46,7 +46,8 @@ std::string to_json(const Segmentation& r, const std::vector<Parameter>& paramet
                                    {"frames", b.frames},
                                    {"seconds", b.seconds}});
     if (timing) {
-        for (const Stage stage : all_stages) j["timing_ms"][stage_key(stage)] = (*timing)[stage];
+        for (const Stage stage : all_stages)
+            if (timing->ran(stage)) j["timing_ms"][stage_key(stage)] = (*timing)[stage];
         j["timing_ms"]["total"] = timing->total();
     }
     // File names need not be UTF-8, JSON must be: such bytes become U+FFFD rather than an exception.

@@ -26,15 +26,16 @@ namespace {
 
 class StageTimer {
 public:
-    explicit StageTimer(double& total_ms) : total_ms_(total_ms), start_(std::chrono::steady_clock::now()) {}
+    StageTimer(StageTimes& times, Stage stage) : times_(times), stage_(stage), start_(std::chrono::steady_clock::now()) {}
     ~StageTimer() {
-        total_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_).count();
+        times_.add(stage_, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_).count());
     }
     StageTimer(const StageTimer&) = delete;
     StageTimer& operator=(const StageTimer&) = delete;
 
 private:
-    double& total_ms_;
+    StageTimes& times_;
+    Stage stage_;
     std::chrono::steady_clock::time_point start_;
 };
 
@@ -100,22 +101,23 @@ void Segmenter::push(const double* frame) {
 void Segmenter::close_clip() {
     ClipBasis basis;
     {
-        StageTimer timer(times_[Stage::clip_pca]);
+        StageTimer timer(times_, Stage::clip_pca);
         basis = clip_pca(clip_.topRows(clip_rows_), options_.pca.variance_kept);
         if (options_.method == Method::kernel) means_.push(clip_.topRows(clip_rows_));
     }
     {
-        StageTimer timer(times_[Stage::behaviours]);
+        StageTimer timer(times_, Stage::behaviours);
         summariser_.add_clip(clip_.topRows(clip_rows_), basis);
     }
-    StageTimer timer(times_[Stage::graph]);
+    // The band of clip similarities is the first part of the paper's graph and of the kernel.
+    StageTimer timer(times_, options_.method == Method::paper ? Stage::graph : Stage::clip_kernel);
     band_.push(std::move(basis));
     clip_rows_ = 0;
 }
 
 void Segmenter::add_input_times(double read_ms, double features_ms) {
-    times_[Stage::read] += read_ms;
-    times_[Stage::features] += features_ms;
+    times_.add(Stage::read, read_ms);
+    times_.add(Stage::features, features_ms);
 }
 
 Segmentation Segmenter::finish() { return fit().segment(observer_); }
@@ -138,6 +140,7 @@ Fit Segmenter::fit() {
     fit.frames_ = frames_;
     fit.fps_ = fps_;
     fit.clip_length_ = clip_length_;
+    fit.clips_ = static_cast<long>(band_.clips());
     if (options_.method == Method::paper) fit_paper(observer, fit);
     else fit_kernel(observer, fit);
     fit.times_ = times_;
@@ -153,13 +156,13 @@ void Segmenter::fit_paper(Observer& observer, Fit& fit) {
                     std::to_string(clips) + "); use a smaller option 'm' or a shorter option 'k'");
     Eigen::SparseMatrix<double> laplacian;   // W is not needed past the graph, L not past its factorisation
     {
-        StageTimer timer(times_[Stage::graph]);
+        StageTimer timer(times_, Stage::graph);
         const SimilarityBand band = band_.finish();
         observer.on_band(band, clip_length_);
         Graph graph = build_graph(band, options_.graph);
         laplacian.swap(graph.laplacian);   // SparseMatrix has no move assignment
     }
-    StageTimer timer(times_[Stage::embedding]);
+    StageTimer timer(times_, Stage::embedding);
     fit.embedding_ = spectral_embedding(std::move(laplacian), clusters);
 }
 
@@ -169,14 +172,24 @@ void Segmenter::fit_kernel(Observer& observer, Fit& fit) {
     {   // The kernel band (the largest block, 160 floats a clip) is freed before the copy below.
         KernelBand kernel;
         {
-            StageTimer timer(times_[Stage::graph]);
-            SimilarityBand band = band_.finish();
-            observer.on_band(band, clip_length_);
-            kernel = clip_kernel(std::move(band), means_, kernel_.pose_window, options_.kernel);
+            StageTimer timer(times_, Stage::clip_kernel);
+            kernel = clip_kernel(band_.finish(), means_, kernel_.pose_window, options_.kernel);
         }
-        StageTimer timer(times_[Stage::change_points]);
-        const std::vector<Eigen::Index> found = change_points(kernel, kernel_.change_points);
-        cuts = score_cuts(kernel, place_cuts(means_, found, kernel_.placement), kernel_.score);
+        observer.on_kernel(kernel, clip_length_);
+        std::vector<Eigen::Index> placed;
+        {
+            StageTimer timer(times_, Stage::change_points);
+            placed = change_points(kernel, kernel_.change_points);
+        }
+        {
+            StageTimer timer(times_, Stage::cut_placement);
+            placed = place_cuts(means_, placed, kernel_.placement);
+        }
+        {
+            StageTimer timer(times_, Stage::cut_scores);
+            cuts = score_cuts(kernel, placed, kernel_.score);
+        }
+        observer.on_cuts(CutDecisions{std::move(placed), cuts, kernel_.score.floor});
     }
     // Each segment its own label: the search finds changes, it does not group behaviours.
     fit.labels_.assign(static_cast<std::size_t>(clips), 0);
@@ -184,10 +197,20 @@ void Segmenter::fit_kernel(Observer& observer, Fit& fit) {
         std::fill(fit.labels_.begin() + cuts.cuts[c], fit.labels_.end(), static_cast<int>(c + 1));
     fit.scores_ = cuts.scores;
     // Another number of cuts is placed on the clips' mean features (with_cut_count's cost).
-    fit.embedding_.vectors.resize(clips, means_.dimension());
+    fit.clip_means_.resize(clips, means_.dimension());
     for (Eigen::Index c = 0; c < clips; ++c)
         for (int d = 0; d < means_.dimension(); ++d)
-            fit.embedding_.vectors(c, d) = static_cast<double>(means_.sum(c)[d]) / means_.frames(c);
+            fit.clip_means_(c, d) = static_cast<double>(means_.sum(c)[d]) / means_.frames(c);
+}
+
+const Embedding& Fit::embedding() const {
+    if (options_.method != Method::paper) throw Error("the kernel method has no spectral embedding; see Fit::clip_means()");
+    return embedding_;
+}
+
+const Eigen::MatrixXd& Fit::clip_means() const {
+    if (options_.method != Method::kernel) throw Error("the paper's method keeps no clip means; see Fit::embedding()");
+    return clip_means_;
 }
 
 Segmentation Fit::segment(Observer* observer) const { return segment(nullptr, observer); }
@@ -203,12 +226,12 @@ Segmentation Fit::segment(const long* cuts, Observer* observer_or_null) const {
     if (options_.method == Method::paper) {
         KMeansResult clustered;
         {
-            StageTimer timer(times[Stage::kmeans]);
+            StageTimer timer(times, Stage::kmeans);
             clustered = kmeans(embedding_.vectors, options_.kmeans);
         }
         labels = std::move(clustered.labels);
         observer.on_labels(LabelStage::clustered, labels);
-        StageTimer timer(times[Stage::filters]);
+        StageTimer timer(times, Stage::filters);
         const FilterOptions& f = options_.filters;
         labels = adaptive_median_filter(labels, f.median_window);
         observer.on_labels(LabelStage::median, labels);
@@ -221,14 +244,12 @@ Segmentation Fit::segment(const long* cuts, Observer* observer_or_null) const {
         labels = labels_;
         runs = label_runs(labels);
         if (cuts) {
-            Eigen::MatrixXd centres(static_cast<Eigen::Index>(runs.size()), embedding_.vectors.cols());
+            Eigen::MatrixXd centres(static_cast<Eigen::Index>(runs.size()), clip_means_.cols());
             for (std::size_t r = 0; r < runs.size(); ++r)
-                centres.row(static_cast<Eigen::Index>(r)) = embedding_.vectors.middleRows(runs[r].first, runs[r].size).colwise().mean();
-            runs = with_cut_count(embedding_.vectors, std::move(runs), centres, *cuts, 1);
+                centres.row(static_cast<Eigen::Index>(r)) = clip_means_.middleRows(runs[r].first, runs[r].size).colwise().mean();
+            runs = with_cut_count(clip_means_, std::move(runs), centres, *cuts, 1);
             for (std::size_t r = 0; r < runs.size(); ++r) runs[r].label = static_cast<int>(r);   // each its own label
         }
-        for (const LabelStage stage : {LabelStage::clustered, LabelStage::median, LabelStage::mode})
-            observer.on_labels(stage, labels);
     }
     for (const LabelRun& run : runs) std::fill_n(labels.begin() + run.first, run.size, run.label);
     observer.on_labels(LabelStage::final, labels);
@@ -238,7 +259,7 @@ Segmentation Fit::segment(const long* cuts, Observer* observer_or_null) const {
     s.clips = clips();
     s.segments = segments_of(runs, frames_, clip_length_, fps_);
     {
-        StageTimer timer(times[Stage::behaviours]);
+        StageTimer timer(times, Stage::behaviours);
         for (const Segment& segment : s.segments)
             s.summaries.push_back(summariser_->summarise(segment.start_frame, segment.end_frame, fps_, options_.behaviours.trim_s));
         group_behaviours({&s}, options_.behaviours);
@@ -253,7 +274,8 @@ Segmentation Fit::segment(const long* cuts, Observer* observer_or_null) const {
         if (found != own.end()) score = scores_[static_cast<std::size_t>(found - own.begin())];
         s.cuts.push_back(Cut{s.segments[i].start_frame, s.segments[i].start_s, score});
     }
-    for (const Stage stage : all_stages) observer.on_stage_time(stage, times[stage]);
+    for (const Stage stage : all_stages)
+        if (times.ran(stage)) observer.on_stage_time(stage, times[stage]);
     return s;
 }
 

@@ -39,24 +39,28 @@
 
 namespace mocapseg {
 
-/// A recording taken through the costly part of its method: the paper's method up to the spectral
-/// embedding (k-means and the filters are cheap and may be repeated); the kernel method through its
-/// change-point search, keeping each clip's mean features. The same Fit and arguments give the same
-/// Segmentation.
+/// A recording taken through the costly part of its method: the kernel method through its change
+/// points, placement and scores, keeping each clip's mean features; the paper's method up to the
+/// spectral embedding (k-means and the filters are cheap and may be repeated). The same Fit and
+/// arguments give the same Segmentation.
 class Fit {
 public:
-    /// The method's own segmentation (the paper's: k-means, then the filters).
+    /// The method's own segmentation (the kernel method's cuts; the paper's: k-means, then the filters).
     Segmentation segment(Observer* observer = nullptr) const;
     /// Exactly `cuts` cuts: the method's segments with cuts merged away or added (with_cut_count), on
-    /// the spectral embedding (paper) or the clips' mean features (kernel; a cut the method made keeps
-    /// its score, a placed one has NaN). Throws mocapseg::Error unless 0 <= cuts < clips().
+    /// the clips' mean features (kernel; a cut the method made keeps its score, a placed one has NaN)
+    /// or the spectral embedding (paper). Throws mocapseg::Error unless 0 <= cuts < clips().
     Segmentation segment(long cuts, Observer* observer = nullptr) const;
 
     long frames() const { return frames_; }
     double fps() const { return fps_; }
-    long clips() const { return static_cast<long>(embedding_.vectors.rows()); }
-    /// Paper: the clips x m spectral embedding; kernel: the clips' mean features.
-    const Embedding& embedding() const { return embedding_; }
+    long clips() const { return clips_; }
+    /// Paper method: the clips x m spectral embedding, on which k-means runs and another number of cuts
+    /// is placed. Throws mocapseg::Error for the kernel method, which has none.
+    const Embedding& embedding() const;
+    /// Kernel method: each clip's mean feature row (clips x dimension), on which another number of
+    /// cuts is placed. Throws mocapseg::Error for the paper's method.
+    const Eigen::MatrixXd& clip_means() const;
     const Options& options() const { return options_; }
 
 private:
@@ -67,7 +71,9 @@ private:
     long frames_ = 0;
     double fps_ = 0.0;
     int clip_length_ = 0;
-    Embedding embedding_;
+    long clips_ = 0;
+    Embedding embedding_;         // paper method
+    Eigen::MatrixXd clip_means_;  // kernel method
     std::vector<int> labels_;     // kernel method: each clip's segment
     std::vector<double> scores_;  // kernel method: each cut's score
     StageTimes times_;            // of the stages run so far
