@@ -117,16 +117,18 @@ inline std::string segments_violation(const Traced& r, const mocapseg::Options& 
         const std::string at = "segment " + std::to_string(s) + ": ";
         if (g.start_frame > g.end_frame) return at + "starts after it ends";
         if (s > 0 && g.start_frame != segments[s - 1].end_frame + 1) return at + "does not start right after the previous one";
-        if (s > 0 && g.label == segments[s - 1].label) return at + "has the label of the previous one";
+        // The final labels are the paper method's k-means clusters, the kernel method's segment numbers.
+        const int label = paper ? g.cluster : static_cast<int>(s);
+        if (paper && s > 0 && g.cluster == segments[s - 1].cluster) return at + "has the cluster of the previous one";
         if ((g.start_frame - 1) % k != 0) return at + "does not start on a clip boundary";
-        if (g.label < 0 || g.label >= label_limit(r, o)) return at + "label outside [0, m)";
-        if (!paper && g.label != static_cast<int>(s)) return at + "label is not the segment's number";
+        if (paper && (g.cluster < 0 || g.cluster >= label_limit(r, o))) return at + "cluster outside [0, m)";
+        if (!paper && g.cluster != -1) return at + "has a cluster, which the kernel method does not make";
         if (!std::isfinite(g.start_s) || !std::isfinite(g.end_s)) return at + "times are not finite";
         if (g.start_s != static_cast<double>(g.start_frame - 1) / r.fps || g.end_s != static_cast<double>(g.end_frame) / r.fps)
             return at + "times do not match its frames";
         const Eigen::Index first_clip = (g.start_frame - 1) / k;
         for (long f = g.start_frame; f <= g.end_frame; f += k)
-            if (r.labels_final[static_cast<std::size_t>(first_clip + (f - g.start_frame) / k)] != g.label)
+            if (r.labels_final[static_cast<std::size_t>(first_clip + (f - g.start_frame) / k)] != label)
                 return at + "label differs from labels_final";
     }
     // Merging stops only when no segment is short or one segment is left.

@@ -23,7 +23,11 @@ std::string behaviour_name(const Segmentation& segmentation, int id) {
 }
 
 std::string segment_name(const Segmentation& segmentation, const Segment& segment) {
-    return segment.behaviour >= 0 ? behaviour_name(segmentation, segment.behaviour) : "label " + std::to_string(segment.label);
+    if (segment.behaviour >= 0) return behaviour_name(segmentation, segment.behaviour);
+    if (segment.cluster >= 0) return "cluster " + std::to_string(segment.cluster);
+    const auto& all = segmentation.segments;
+    const auto place = std::find_if(all.begin(), all.end(), [&](const Segment& s) { return s.start_frame == segment.start_frame; });
+    return "segment " + std::to_string(place - all.begin());
 }
 
 std::vector<BehaviourTotal> behaviour_totals(const Segmentation& segmentation) {

@@ -38,9 +38,12 @@ TEST_CASE("outputs use a given name and B<id> for the rest") {
     CHECK(mocapseg::behaviour_name(s, 7) == "B7");
     mocapseg::Segment grouped, ungrouped;
     grouped.behaviour = 2;
-    ungrouped.label = 4;
+    ungrouped.cluster = 4;
     CHECK(mocapseg::segment_name(s, grouped) == "jump");
-    CHECK(mocapseg::segment_name(s, ungrouped) == "label 4");
+    CHECK(mocapseg::segment_name(s, ungrouped) == "cluster 4");   // the paper method's k-means cluster
+    s.segments = {grouped, mocapseg::Segment{}};
+    s.segments[1].start_frame = 7;
+    CHECK(mocapseg::segment_name(s, s.segments[1]) == "segment 1");  // the kernel method's: its place
 }
 
 TEST_CASE("behaviour totals add up each behaviour's segments, frames and seconds") {

@@ -87,7 +87,7 @@ TEST_CASE("the default method is the kernel method: parameters in seconds, a sco
 TEST_CASE("csv and text formats") {
     const Run csv = cli("--format csv " + sample());
     REQUIRE(csv.status == 0);
-    CHECK(csv.out.rfind("start_frame,end_frame,start_s,end_s,label,behaviour\n", 0) == 0);
+    CHECK(csv.out.rfind("start_frame,end_frame,start_s,end_s,cluster,behaviour\n", 0) == 0);
     const Run text = cli("--format text " + sample());
     REQUIRE(text.status == 0);
     CHECK(text.out.find("3600 frames at 120 fps") != std::string::npos);
@@ -139,9 +139,9 @@ TEST_CASE("a bad file in a batch does not stop the others") {
     std::istringstream rows(csv.out);
     std::string header, row, last;
     std::getline(rows, header);
-    CHECK(header == "input,start_frame,end_frame,start_s,end_s,label,behaviour,error");
+    CHECK(header == "input,start_frame,end_frame,start_s,end_s,cluster,behaviour,error");
     std::getline(rows, row);
-    CHECK(row.substr(row.size() - 5) == ",0,0,");   // the first segment's label and behaviour, no error
+    CHECK(row.substr(row.size() - 6) == ",-1,0,");   // the first segment's cluster (kernel: none) and behaviour, no error
     while (std::getline(rows, row)) last = row;
     CHECK(last.rfind("/nonexistent/bad.bvh,,,,,,,\"/nonexistent/bad.bvh: ", 0) == 0);
     CHECK(last.back() == '"');

@@ -865,7 +865,7 @@ TEST_CASE("issue 13.13: batch CSV quotes the input column (RFC 4180), text outpu
     const auto rows = parse_csv(csv.out);
     REQUIRE(rows.size() > 3);
     // A batch's columns (README): input, a result's columns, and error, empty where there is none.
-    CHECK(rows[0] == std::vector<std::string>{"input", "start_frame", "end_frame", "start_s", "end_s", "label",
+    CHECK(rows[0] == std::vector<std::string>{"input", "start_frame", "end_frame", "start_s", "end_s", "cluster",
                                               "behaviour", "error"});
     std::set<std::string> inputs;
     for (std::size_t r = 1; r < rows.size(); ++r) {

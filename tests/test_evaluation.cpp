@@ -80,11 +80,11 @@ bool is_one_to_one(const std::vector<Eigen::Index>& assignment, Eigen::Index col
     return true;
 }
 
-Segment segment(long start, long end, int label) {
+Segment segment(long start, long end, int cluster) {
     Segment s;
     s.start_frame = start;
     s.end_frame = end;
-    s.label = label;
+    s.cluster = cluster;
     return s;
 }
 

@@ -23,13 +23,13 @@ namespace fs = std::filesystem;
 using xml_reader::Document;
 using xml_reader::Element;
 
-mocapseg::Segment segment(long start, long end, double fps, int label) {
+mocapseg::Segment segment(long start, long end, double fps, int cluster) {
     mocapseg::Segment s;
     s.start_frame = start;
     s.end_frame = end;
     s.start_s = static_cast<double>(start - 1) / fps;
     s.end_s = static_cast<double>(end) / fps;
-    s.label = label;
+    s.cluster = cluster;
     return s;
 }
 
@@ -116,7 +116,7 @@ TEST_CASE("EAF document: ELAN 3.0 structure linked to the media file") {
     const Element& type = *d.named("LINGUISTIC_TYPE").at(1);
     CHECK(type.attribute("LINGUISTIC_TYPE_ID") == "behaviour");
     CHECK(type.attribute("TIME_ALIGNABLE") == "true");
-    // The annotations' names (three_segments() has no behaviours: label 0, 2, 1) as the vocabulary,
+    // The annotations' names (three_segments() has no behaviours: cluster 0, 2, 1) as the vocabulary,
     // each once, in order of first appearance.
     CHECK(type.attribute("CONTROLLED_VOCABULARY_REF") == "mocapseg-behaviours");
     CHECK(d.named("CONTROLLED_VOCABULARY").at(0)->attribute("CV_ID") == "mocapseg-behaviours");
@@ -125,7 +125,7 @@ TEST_CASE("EAF document: ELAN 3.0 structure linked to the media file") {
         CHECK(value->attribute("LANG_REF") == d.named("LANGUAGE").at(0)->attribute("LANG_ID"));
         entries.push_back(value->text);
     }
-    CHECK(entries == std::vector<std::string>{"label 0", "label 2", "label 1"});
+    CHECK(entries == std::vector<std::string>{"cluster 0", "cluster 2", "cluster 1"});
 }
 
 TEST_CASE("EAF without media links nothing") {
@@ -152,7 +152,7 @@ TEST_CASE("EAF time slots ascend and each segment is one annotation at its times
     const std::vector<const Element*> annotations = d.named("ALIGNABLE_ANNOTATION");
     REQUIRE(annotations.size() == 6);   // the segments tier, then the behaviours tier
     const long expected[3][2] = {{0, 5000}, {5000, 10000}, {10000, 12508}};
-    const char* const values[6] = {"segment 1", "segment 2", "segment 3", "label 0", "label 2", "label 1"};
+    const char* const values[6] = {"segment 1", "segment 2", "segment 3", "cluster 0", "cluster 2", "cluster 1"};
     std::set<std::string> ids;
     for (std::size_t i = 0; i < 6; ++i) {
         const Element& a = *annotations[i];
@@ -187,14 +187,14 @@ TEST_CASE("Audacity labels: start, end and label per segment, six decimals") {
         CHECK(six_decimals(fields[1]));
         CHECK(std::stod(fields[0]) == Approx(r.segments[i].start_s).margin(5e-7));
         CHECK(std::stod(fields[1]) == Approx(r.segments[i].end_s).margin(5e-7));
-        CHECK(fields[2] == "label " + std::to_string(r.segments[i].label));
+        CHECK(fields[2] == "cluster " + std::to_string(r.segments[i].cluster));
     }
-    CHECK(lines[2] == "10.000000\t12.508333\tlabel 1");
+    CHECK(lines[2] == "10.000000\t12.508333\tcluster 1");
 }
 
-TEST_CASE("CSV: start_frame,end_frame,start_s,end_s,label,behaviour (-1: not grouped)") {
+TEST_CASE("CSV: start_frame,end_frame,start_s,end_s,cluster,behaviour (-1: none)") {
     CHECK(mocapseg::to_csv(three_segments()) ==
-          "start_frame,end_frame,start_s,end_s,label,behaviour\n1,600,0.0000,5.0000,0,-1\n601,1200,5.0000,10.0000,2,-1\n"
+          "start_frame,end_frame,start_s,end_s,cluster,behaviour\n1,600,0.0000,5.0000,0,-1\n601,1200,5.0000,10.0000,2,-1\n"
           "1201,1501,10.0000,12.5083,1,-1\n");
     mocapseg::Segmentation r = three_segments();
     for (const int i : {0, 1, 2}) r.segments[static_cast<std::size_t>(i)].behaviour = i == 1 ? 1 : 0;
@@ -212,11 +212,11 @@ TEST_CASE("behaviours name the segments of every export, B<id> unless a name is 
     for (const Element* v : d.named("ANNOTATION_VALUE")) values.push_back(v->text);
     CHECK(values == std::vector<std::string>{"segment 1", "segment 2", "segment 3", "walk", "B1", "walk"});
     CHECK(split(mocapseg::to_labels(r), '\n')[1] == "5.000000\t10.000000\tB1");
-    CHECK(mocapseg::to_text(r, "take.amc").find("label 2  behaviour B1") != std::string::npos);
+    CHECK(mocapseg::to_text(r, "take.amc").find("cluster 2  behaviour B1") != std::string::npos);
 
     const auto j = nlohmann::json::parse(mocapseg::to_json(r, {}, "take.amc"));
     CHECK(j.at("segments").at(2).at("behaviour") == 0);
-    CHECK(j.at("segments").at(2).at("label") == 1);
+    CHECK(j.at("segments").at(2).at("cluster") == 1);
     const auto& behaviours = j.at("behaviours");
     REQUIRE(behaviours.size() == 2);
     CHECK(behaviours.at(0) == nlohmann::json::parse(R"({"id": 0, "name": "walk", "segments": 2, "frames": 901,

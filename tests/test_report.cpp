@@ -43,7 +43,7 @@ invariants::Traced make_result(long frames, double fps, int clip_length, std::ve
         s.end_frame = std::min(frames, static_cast<long>(run.first + run.size) * clip_length);
         s.start_s = static_cast<double>(s.start_frame - 1) / fps;
         s.end_s = static_cast<double>(s.end_frame) / fps;
-        s.label = run.label;
+        s.cluster = run.label;
         if (!r.segments.empty()) r.cuts.push_back({s.start_frame, s.start_s});
         r.segments.push_back(s);
     }
@@ -231,11 +231,11 @@ TEST_CASE("report is well-formed, self-contained SVG with one bar per label run"
     CHECK_FALSE(svg.named("path").empty());
     CHECK(svg.named("path").size() <= 32);
 
-    // A legend entry per label 0..m-1.
+    // A legend entry per k-means cluster 0..m-1.
     std::vector<std::string> legend;
     for (const Element* t : svg.named("text"))
-        if (t->has_class("legend-name") && t->text.rfind("label ", 0) == 0) legend.push_back(t->text);
-    CHECK(legend == std::vector<std::string>{"label 0", "label 1", "label 2"});
+        if (t->has_class("legend-name") && t->text.rfind("cluster ", 0) == 0) legend.push_back(t->text);
+    CHECK(legend == std::vector<std::string>{"cluster 0", "cluster 1", "cluster 2"});
 
     CHECK(svg.with_classes("rect", {"truth-interval"}).empty());
     CHECK(visible_title(svg).find("A ") == std::string::npos);

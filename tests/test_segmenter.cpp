@@ -49,7 +49,7 @@ TEST_CASE("a motion that changes once is cut once, at the change") {
     CHECK(r.segments[1].start_frame == 751);
     CHECK(r.segments[1].end_frame == 1500);
     CHECK(r.segments[1].end_s == Approx(1500.0 / 120.0));
-    CHECK(r.segments[0].label != r.segments[1].label);
+    CHECK(r.segments[0].cluster != r.segments[1].cluster);
 }
 
 TEST_CASE("the last clip is shorter and the segments cover every frame exactly once") {
@@ -204,8 +204,7 @@ TEST_CASE("kernel method: each change is cut once, near it, with a score above t
         CHECK(cut.score >= o.score.floor);
         CHECK(cut.score <= 2.0);
     }
-    CHECK(r.segments[0].label == 0);
-    CHECK(r.segments[2].label == 2);
+    for (const mocapseg::Segment& s : r.segments) CHECK(s.cluster == -1);   // the kernel method clusters nothing
 }
 
 TEST_CASE("kernel method: a recording without change is one segment") {

@@ -23,11 +23,11 @@ namespace {
 namespace fs = std::filesystem;
 using cli_run::slurp;
 
-mocapseg::Segment segment(long start, long end, int label, int behaviour = -1) {
+mocapseg::Segment segment(long start, long end, int cluster, int behaviour = -1) {
     mocapseg::Segment s;
     s.start_frame = start;
     s.end_frame = end;
-    s.label = label;
+    s.cluster = cluster;
     s.behaviour = behaviour;
     return s;
 }
@@ -167,8 +167,8 @@ TEST_CASE("segment file names carry the behaviour") {
     CHECK(mocapseg::split_paths("a/86_01.amc", split_of(walk_jump_walk), "out") ==
           std::vector<std::string>{"out/86_01_seg01_B0_000001-000550.amc", "out/86_01_seg02_B1_000551-001155.amc",
                                    "out/86_01_seg03_B0_001156-004579.amc"});
-    // Segments not grouped into behaviours keep their label; the extension is the input's.
-    CHECK(mocapseg::segment_file_name("take.BVH", split_of({segment(1, 9, 2)}), 0) == "take_seg01_label-2_000001-000009.BVH");
+    // Segments not grouped into behaviours are named by their cluster; the extension is the input's.
+    CHECK(mocapseg::segment_file_name("take.BVH", split_of({segment(1, 9, 2)}), 0) == "take_seg01_cluster-2_000001-000009.BVH");
     CHECK(mocapseg::segment_file_name("x.amc", split_of({segment(1000000, 1234567, 0, 11)}), 0) == "x_seg01_B11_1000000-1234567.amc");
 }
 
@@ -227,8 +227,8 @@ TEST_CASE("an AMC file splits into pieces with the header and frames renumbered 
     CHECK(slurp(written[1]) == header +
                                    "1\nroot 1.5 2 3 11 21 31   \nspine 0 -0.25\n\ntibia 41\nfemur 1 2 3\n"
                                    "2\nroot 0 0 0 0 0 0\nfemur 4 5 6\ntibia -1.39149e-015\nspine 7 8\n");
-    CHECK(folder_listing(dir) == std::set<std::string>{"tiny_seg01_label-0_000001-000001.amc",
-                                                      "tiny_seg02_label-1_000002-000003.amc"});
+    CHECK(folder_listing(dir) == std::set<std::string>{"tiny_seg01_cluster-0_000001-000001.amc",
+                                                      "tiny_seg02_cluster-1_000002-000003.amc"});
     check_amc_reassembly(test_support::test_data("tiny.amc"), written, segments);
 }
 
@@ -287,7 +287,7 @@ TEST_CASE("split refuses to overwrite and then writes nothing") {
     const auto dir = cli_run::scratch("split-refuse");
     const std::string input = test_support::test_data("tiny.amc");
     const std::vector<mocapseg::Segment> segments = {segment(1, 1, 0), segment(2, 3, 1)};
-    const fs::path existing = dir / "tiny_seg02_label-1_000002-000003.amc";
+    const fs::path existing = dir / "tiny_seg02_cluster-1_000002-000003.amc";
     { std::ofstream(existing) << "keep me"; }
     CHECK_THROWS_WITH(mocapseg::split_motion_file(input, split_of(segments), dir.string()),
                       Catch::Contains(existing.string() + ": already exists") && Catch::Contains("option 'force'"));

@@ -60,7 +60,8 @@ mocapseg::Prediction prediction_from_json(const nlohmann::json& j, const std::st
         mocapseg::Segment segment;
         segment.start_frame = s.at("start_frame").get<long>();
         segment.end_frame = s.at("end_frame").get<long>();
-        segment.label = s.at("label").get<int>();
+        // "cluster" of the paper method; results of mocapseg before 0.2 call it "label".
+        segment.cluster = s.value("cluster", s.value("label", -1));
         p.segments.push_back(segment);
     }
     if (p.frames < 0 || !(p.fps > 0)) throw mocapseg::Error(where, "expected \"frames\" >= 0 and \"fps\" > 0");

@@ -31,8 +31,9 @@ struct Segment {
     long end_frame = 0;    // 1-based, inclusive
     double start_s = 0.0;  // (start_frame - 1) / fps
     double end_s = 0.0;    // end_frame / fps
-    int label = 0;         // paper method: k-means cluster (0..m-1), equal labels the same kind of motion;
-                           // kernel method: the segment's number (0, 1, ...), segments are not grouped
+    int cluster = -1;      // paper method: the segment's k-means cluster (0..m-1), equal clusters the same
+                           // kind of motion; kernel method: -1 (it finds changes and clusters nothing; a
+                           // segment's number is its place in Segmentation::segments)
     int behaviour = -1;    // behaviour id (0-based, by first appearance): equal ids are alike motion, also
                            // across the recordings of one batch; -1 if the segments were not grouped
 };
@@ -63,7 +64,8 @@ struct Segmentation {
 /// The name outputs give behaviour `id`: segmentation.behaviour_names[id] if given, else "B<id>".
 std::string behaviour_name(const Segmentation& segmentation, int id);
 
-/// What outputs call a segment: its behaviour's name, or "label N" if the segments were not grouped.
+/// What outputs call a segment: its behaviour's name, or if the segments were not grouped "cluster N"
+/// (paper method) or "segment N", its place in `segmentation` (kernel method).
 std::string segment_name(const Segmentation& segmentation, const Segment& segment);
 
 /// One behaviour's share of a recording.

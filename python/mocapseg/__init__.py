@@ -10,7 +10,7 @@ own, such as ``m=10``) runs their spectral clustering as published::
     import mocapseg
     result = mocapseg.segment("86_01.amc")            # skeleton 86.asf found beside it
     result.cuts                                       # array([ 586, 1186, 1951, 2521, 3286, 4051])
-    result.segments["label"]                          # one label per segment
+    result.segments["behaviour"]                      # one behaviour id per segment (alike motion, same id)
     mocapseg.evaluate(result, "truth/barbic2004.tsv")["accuracy"]
 
     motion = mocapseg.read("86_01.amc")               # motion.features: frames x 56 float64
@@ -131,7 +131,7 @@ def _path(p: Optional[PathLike]) -> Optional[str]:
 
 
 SEGMENT_DTYPE = np.dtype([("start_frame", np.int64), ("end_frame", np.int64), ("start_s", np.float64),
-                          ("end_s", np.float64), ("label", np.int32), ("behaviour", np.int32)])
+                          ("end_s", np.float64), ("cluster", np.int32), ("behaviour", np.int32)])
 
 
 class Result:
@@ -141,8 +141,9 @@ class Result:
       ``cuts[].frame``); ``X[cut - 1]`` is the first row of the new segment. ``cut_times``: seconds,
       ``(frame - 1) / fps``.
     - ``segments``: structured array (start_frame, end_frame: 1-based inclusive; start_s, end_s;
-      label; behaviour id, -1 if none), covering every frame once.
-    - ``labels``: int32 array, one label per frame (0-based frame index).
+      cluster: the paper method's k-means cluster, -1 for the kernel method; behaviour id, -1 if
+      none), covering every frame once.
+    - ``frame_segments``: int32 array, each frame's segment number (0, 1, ...; 0-based frame index).
     - ``behaviours``: each segment's behaviour name ("B0", ...), else None.
     - ``frames``, ``fps``, ``clips``, ``options`` (the options used), ``input`` (path or None).
     - ``to_json()`` (the CLI's JSON), ``to_csv()``, ``to_dataframe()`` (pandas), ``breakpoints()``
@@ -161,21 +162,21 @@ class Result:
         self._read_segments()
 
     def _read_segments(self) -> None:
-        bounds, times, labels, behaviours, names = self._s.segment_table
-        segments = np.empty(len(labels), dtype=SEGMENT_DTYPE)
+        bounds, times, clusters, behaviours, names = self._s.segment_table
+        segments = np.empty(len(clusters), dtype=SEGMENT_DTYPE)
         segments["start_frame"], segments["end_frame"] = bounds[:, 0], bounds[:, 1]
         segments["start_s"], segments["end_s"] = times[:, 0], times[:, 1]
-        segments["label"] = labels
+        segments["cluster"] = clusters
         segments["behaviour"] = behaviours
         self.segments: np.ndarray = segments
         #: Each segment's behaviour name ("B0", ...: equal names, alike motion), None if not grouped.
         self.behaviours: Optional[List[str]] = names if (behaviours >= 0).any() else None
 
     @property
-    def labels(self) -> np.ndarray:
-        """One int32 label per frame."""
+    def frame_segments(self) -> np.ndarray:
+        """Each frame's segment number (int32)."""
         lengths = self.segments["end_frame"] - self.segments["start_frame"] + 1
-        return np.repeat(self.segments["label"], lengths)
+        return np.repeat(np.arange(len(self.segments), dtype=np.int32), lengths)
 
     def breakpoints(self) -> List[int]:
         """ruptures' convention: the 0-based end (exclusive) of every segment, the last being ``frames``."""
@@ -189,7 +190,7 @@ class Result:
         return json.loads(self.to_json())
 
     def to_csv(self) -> str:
-        """``start_frame,end_frame,start_s,end_s,label,behaviour``, one row per segment (behaviour -1: not grouped)."""
+        """``start_frame,end_frame,start_s,end_s,cluster,behaviour``, one row per segment (cluster -1: kernel method; behaviour -1: not grouped)."""
         return self._s.to_csv()
 
     def to_dataframe(self):
@@ -254,7 +255,7 @@ Returns a :class:`Result`. Raises :class:`Error` (a ValueError with .file, .line
 input or options that cannot work, TypeError for an unknown option or one of the method not chosen.
 
     >>> r = mocapseg.segment("data/sample.amc", m=6)
-    >>> r.cuts, r.segments["label"]
+    >>> r.cuts, r.segments["cluster"]
 """
 
 

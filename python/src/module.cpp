@@ -314,19 +314,20 @@ NB_MODULE(_core, m) {
         .def_prop_ro("segment_table", [](const mocapseg::Segmentation& s) {
             std::vector<long> bounds;
             std::vector<double> times;
-            std::vector<int> labels, behaviours;
+            std::vector<int> clusters, behaviours;
             nb::list names;
             for (const mocapseg::Segment& g : s.segments) {
                 bounds.insert(bounds.end(), {g.start_frame, g.end_frame});
                 times.insert(times.end(), {g.start_s, g.end_s});
-                labels.push_back(g.label);
+                clusters.push_back(g.cluster);
                 behaviours.push_back(g.behaviour);
                 names.append(mocapseg::segment_name(s, g));
             }
-            const size_t n = labels.size();
+            const size_t n = clusters.size();
             return nb::make_tuple(owned(std::move(bounds), {n, 2}), owned(std::move(times), {n, 2}),
-                                  owned(std::move(labels), {n}), owned(std::move(behaviours), {n}), names);
-        }, "(frames n x 2: first, last; seconds n x 2: start, end; labels n; behaviour ids n (-1: none); names)")
+                                  owned(std::move(clusters), {n}), owned(std::move(behaviours), {n}), names);
+        }, "(frames n x 2: first, last; seconds n x 2: start, end; k-means clusters n (-1: kernel method); "
+           "behaviour ids n (-1: none); names)")
         .def("to_json", [](const mocapseg::Segmentation& s, nb::dict options, const std::string& input) {
             return mocapseg::to_json(s, mocapseg::parameters(options_from(options)), input);
         }, "options"_a, "input"_a)

@@ -81,26 +81,32 @@ def test_86_01_gives_the_cli_cuts_inside_the_human_intervals(cmu):
 def test_result_shapes_and_conversions():
     result = mocapseg.segment(SAMPLE)
     seg = result.segments
-    assert seg.dtype.names == ("start_frame", "end_frame", "start_s", "end_s", "label", "behaviour")
+    assert seg.dtype.names == ("start_frame", "end_frame", "start_s", "end_s", "cluster", "behaviour")
+    assert (seg["cluster"] == -1).all()                    # the kernel method clusters nothing
     assert result.behaviours == [f"B{b}" for b in seg["behaviour"]]   # one name per segment, by id
     assert seg["start_frame"][0] == 1 and seg["end_frame"][-1] == result.frames == 3600
     assert (seg["start_frame"][1:] == seg["end_frame"][:-1] + 1).all()
     assert result.cuts.tolist() == seg["start_frame"][1:].tolist()
     np.testing.assert_allclose(result.cut_times, (result.cuts - 1) / 120.0)
-    labels = result.labels
-    assert labels.shape == (3600,)
-    for s in seg:
-        assert (labels[s["start_frame"] - 1:s["end_frame"]] == s["label"]).all()
+    numbers = result.frame_segments
+    assert numbers.shape == (3600,)
+    for i, s in enumerate(seg):
+        assert (numbers[s["start_frame"] - 1:s["end_frame"]] == i).all()
+    # The paper's method gives each segment its k-means cluster (m = 10: 0..9), alike in the JSON.
+    paper = mocapseg.segment(SAMPLE, method="paper")
+    assert ((paper.segments["cluster"] >= 0) & (paper.segments["cluster"] < 10)).all()
+    assert [s["cluster"] for s in paper.to_dict()["segments"]] == paper.segments["cluster"].tolist()
+    assert all("cluster" not in s for s in result.to_dict()["segments"])
     doc = json.loads(result.to_json())
     assert [c["frame"] for c in doc["cuts"]] == result.cuts.tolist()
     assert result.breakpoints() == [c - 1 for c in result.cuts.tolist()] + [3600]
-    assert result.to_csv().splitlines()[0].startswith("start_frame,end_frame,start_s,end_s,label")
+    assert result.to_csv().splitlines()[0].startswith("start_frame,end_frame,start_s,end_s,cluster")
 
 
 def test_to_dataframe_when_pandas_is_installed():
     pandas = pytest.importorskip("pandas", reason="pandas is not installed")
     frame = mocapseg.segment(SAMPLE).to_dataframe()
-    assert list(frame.columns) == ["start_frame", "end_frame", "start_s", "end_s", "label", "behaviour"]
+    assert list(frame.columns) == ["start_frame", "end_frame", "start_s", "end_s", "cluster", "behaviour"]
     assert isinstance(frame, pandas.DataFrame)
 
 

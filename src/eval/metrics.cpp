@@ -383,10 +383,13 @@ double frame_accuracy(const std::vector<Segment>& predicted, const std::vector<T
         }
         return std::make_pair(labels, static_cast<Eigen::Index>(seen.size()));
     };
-    // Behaviour ids name alike motion across the recording; k-means labels only where there are none.
+    // Behaviour ids name alike motion across the recording; k-means clusters only where there are none,
+    // and without either each segment is its own (its first frame names it).
     const bool grouped = std::all_of(predicted.begin(), predicted.end(), [](const Segment& s) { return s.behaviour >= 0; });
-    const auto [predicted_labels, predicted_count] =
-        paint(predicted, [grouped](const Segment& s) { return grouped ? s.behaviour : s.label; });
+    const bool clustered = std::all_of(predicted.begin(), predicted.end(), [](const Segment& s) { return s.cluster >= 0; });
+    const auto [predicted_labels, predicted_count] = paint(predicted, [grouped, clustered](const Segment& s) {
+        return grouped ? static_cast<long>(s.behaviour) : clustered ? static_cast<long>(s.cluster) : s.start_frame;
+    });
     const auto [true_labels, true_count] = paint(truth, [](const TruthSegment& s) { return s.label; });
     CountMatrix confusion = CountMatrix::Zero(predicted_count, true_count);
     for (std::size_t f = 0; f < frame_count; ++f)

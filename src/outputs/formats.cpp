@@ -31,13 +31,13 @@ std::string to_json(const Segmentation& r, const std::vector<Parameter>& paramet
         j["cuts"].push_back(cut);
     }
     j["segments"] = nlohmann::ordered_json::array();
-    for (const Segment& s : r.segments)
-        j["segments"].push_back({{"start_frame", s.start_frame},
-                                 {"end_frame", s.end_frame},
-                                 {"start_s", s.start_s},
-                                 {"end_s", s.end_s},
-                                 {"label", s.label},
-                                 {"behaviour", s.behaviour}});
+    for (const Segment& s : r.segments) {
+        nlohmann::ordered_json segment{{"start_frame", s.start_frame}, {"end_frame", s.end_frame}, {"start_s", s.start_s},
+                                       {"end_s", s.end_s}};
+        if (s.cluster >= 0) segment["cluster"] = s.cluster;   // the kernel method clusters nothing
+        segment["behaviour"] = s.behaviour;
+        j["segments"].push_back(segment);
+    }
     j["behaviours"] = nlohmann::ordered_json::array();
     for (const BehaviourTotal& b : behaviour_totals(r))
         j["behaviours"].push_back({{"id", b.id},
@@ -55,10 +55,10 @@ std::string to_json(const Segmentation& r, const std::vector<Parameter>& paramet
 }
 
 std::string to_csv(const Segmentation& r) {
-    std::string out = "start_frame,end_frame,start_s,end_s,label,behaviour\n";
+    std::string out = "start_frame,end_frame,start_s,end_s,cluster,behaviour\n";
     for (const Segment& s : r.segments)
         out += std::to_string(s.start_frame) + "," + std::to_string(s.end_frame) + "," + fixed(s.start_s, 4) + "," +
-               fixed(s.end_s, 4) + "," + std::to_string(s.label) + "," + std::to_string(s.behaviour) + "\n";
+               fixed(s.end_s, 4) + "," + std::to_string(s.cluster) + "," + std::to_string(s.behaviour) + "\n";
     return out;
 }
 
@@ -71,7 +71,7 @@ std::string to_text(const Segmentation& r, const std::string& input) {
     for (std::size_t i = 0; i < r.segments.size(); ++i) {
         const Segment& s = r.segments[i];
         out << "  segment " << i + 1 << "  frames " << s.start_frame << "-" << s.end_frame << "  " << fixed(s.start_s, 2)
-            << "-" << fixed(s.end_s, 2) << " s  label " << s.label
+            << "-" << fixed(s.end_s, 2) << " s" << (s.cluster >= 0 ? "  cluster " + std::to_string(s.cluster) : "")
             << (s.behaviour >= 0 ? "  behaviour " + behaviour_name(r, s.behaviour) : "") << "\n";
     }
     return out.str();

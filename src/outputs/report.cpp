@@ -299,7 +299,7 @@ double draw_legend(Svg& svg, int labels, const Segmentation& r, double y, bool w
         svg.label("legend-name", x + 16, row_y + 10, name);
         x += step;
     };
-    for (int label = 0; label < labels; ++label) entry("l" + std::to_string(label), "label " + std::to_string(label), legend_step);
+    for (int label = 0; label < labels; ++label) entry("l" + std::to_string(label), "cluster " + std::to_string(label), legend_step);
     const std::vector<BehaviourTotal> behaviours = behaviour_totals(r);
     if (!behaviours.empty()) {
         x = margin_left;

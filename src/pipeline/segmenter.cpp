@@ -41,7 +41,8 @@ private:
 
 using detail::shortest;
 
-std::vector<Segment> segments_of(const std::vector<LabelRun>& runs, long frames, int clip_length, double fps) {
+// `clustered`: the runs' labels are k-means clusters (paper method), kept as the segments' clusters.
+std::vector<Segment> segments_of(const std::vector<LabelRun>& runs, long frames, int clip_length, double fps, bool clustered) {
     std::vector<Segment> segments;
     for (const LabelRun& run : runs) {
         Segment s;
@@ -49,7 +50,7 @@ std::vector<Segment> segments_of(const std::vector<LabelRun>& runs, long frames,
         s.end_frame = std::min(frames, static_cast<long>(run.first + run.size) * clip_length);
         s.start_s = static_cast<double>(s.start_frame - 1) / fps;
         s.end_s = static_cast<double>(s.end_frame) / fps;
-        s.label = run.label;
+        if (clustered) s.cluster = run.label;
         segments.push_back(s);
     }
     return segments;
@@ -257,7 +258,7 @@ Segmentation Fit::segment(const long* cuts, Observer* observer_or_null) const {
     s.frames = frames_;
     s.fps = fps_;
     s.clips = clips();
-    s.segments = segments_of(runs, frames_, clip_length_, fps_);
+    s.segments = segments_of(runs, frames_, clip_length_, fps_, options_.method == Method::paper);
     {
         StageTimer timer(times, Stage::behaviours);
         for (const Segment& segment : s.segments)

@@ -13,8 +13,9 @@ Install: Edit > Preferences > Add-ons > Install... and pick this file, then enab
 
 Each segment start becomes a marker named after the segment's behaviour ("B0", or the name
 ``--behaviour-names`` gave it, as in the result's "behaviours" list) on the active scene's timeline; a
-JSON array (several inputs) gives markers named "trial: B0". Results without behaviours (older
-mocapseg versions) give "label N".
+JSON array (several inputs) gives markers named "trial: B0". Results without behaviours give
+"cluster N" (the paper method's k-means cluster), "segment N" (the kernel method's N-th segment) or,
+from mocapseg before 0.2, "label N".
 
 Motion frame f (1-based, recorded at the result's fps) lands on scene frame
 ``round_half_up((f - 1) * scene_fps / result_fps) + scene.frame_start``, where scene_fps is
@@ -42,15 +43,15 @@ bl_info = {
 
 # Names of the markers this add-on makes unless a result names its behaviours, so that a re-import
 # can replace them and nothing else; named ones are remembered in the scene (see import_markers).
-MARKER_NAME = re.compile(r"^(?:.+: )?(?:label \d+|B\d+)$")
+MARKER_NAME = re.compile(r"^(?:.+: )?(?:label \d+|cluster \d+|segment \d+|B\d+)$")
 
 
 @dataclass(frozen=True)
 class Segment:
     start_frame: int  # 1-based, inclusive
     end_frame: int
-    label: int
-    name: str  # the behaviour's name ("B0", or from the result's "behaviours"), else "label N"
+    cluster: int  # the paper method's k-means cluster, -1 for the kernel method
+    name: str  # the behaviour's name ("B0", or from the result's "behaviours"), else "cluster N" or "segment N"
 
 
 @dataclass(frozen=True)
@@ -70,18 +71,25 @@ def _whole(value):
     return isinstance(value, int) and not isinstance(value, bool)
 
 
-def _segment(raw, where, names):
+def _segment(raw, where, names, index):
     try:
-        start, end, label = raw["start_frame"], raw["end_frame"], raw["label"]
+        start, end = raw["start_frame"], raw["end_frame"]
     except (KeyError, TypeError) as e:
-        raise ValueError(f"{where}: expected start_frame, end_frame and label, missing {e}") from None
-    if not all(_whole(v) for v in (start, end, label)) or start < 1 or end < start:
-        raise ValueError(f"{where}: expected whole frames 1 <= start_frame <= end_frame and a whole label")
+        raise ValueError(f"{where}: expected start_frame and end_frame, missing {e}") from None
+    # The paper method's k-means cluster; results before mocapseg 0.2 call it "label", the kernel method has none.
+    cluster = raw.get("cluster", raw.get("label", -1))
+    if not all(_whole(v) for v in (start, end, cluster)) or start < 1 or end < start or cluster < -1:
+        raise ValueError(f"{where}: expected whole frames 1 <= start_frame <= end_frame and a whole cluster")
     behaviour = raw.get("behaviour", -1)
     if not _whole(behaviour) or behaviour < -1:
         raise ValueError(f"{where}: expected a whole behaviour id >= 0, found {behaviour!r}")
-    name = f"label {label}" if behaviour < 0 else names.get(behaviour, f"B{behaviour}")
-    return Segment(start, end, label, name)
+    if behaviour >= 0:
+        name = names.get(behaviour, f"B{behaviour}")
+    elif "label" in raw:
+        name = f"label {cluster}"
+    else:
+        name = f"cluster {cluster}" if cluster >= 0 else f"segment {index}"
+    return Segment(start, end, cluster, name)
 
 
 def _behaviour_names(raw, where):
@@ -109,7 +117,7 @@ def _result(raw, where):
     return Result(
         input=str(raw.get("input", "")),
         fps=float(fps),
-        segments=tuple(_segment(s, f"{where} segment {i + 1}", names) for i, s in enumerate(segments)),
+        segments=tuple(_segment(s, f"{where} segment {i + 1}", names, i) for i, s in enumerate(segments)),
     )
 
 
@@ -190,8 +198,9 @@ def segment_rotations(rotations, fps, name="action", mocapseg=None, **options):
     if mocapseg is None:
         raise ImportError("the mocapseg package is not importable in this Python")
     r = mocapseg.segment(rotation_features(rotations), fps, **options)
-    names = r.behaviours or [f"label {int(s['label'])}" for s in r.segments]
-    segments = tuple(Segment(int(s["start_frame"]), int(s["end_frame"]), int(s["label"]), name)
+    names = r.behaviours or [f"cluster {int(s['cluster'])}" if s["cluster"] >= 0 else f"segment {i}"
+                             for i, s in enumerate(r.segments)]
+    segments = tuple(Segment(int(s["start_frame"]), int(s["end_frame"]), int(s["cluster"]), name)
                      for s, name in zip(r.segments, names))
     return Result(input=name, fps=float(fps), segments=segments)
 

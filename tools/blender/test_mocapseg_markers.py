@@ -62,7 +62,16 @@ def test_hand_written_result_parses():
     (result,) = mm.parse_results(HAND_WRITTEN)
     assert result.input == "data/86_01.amc"
     assert result.fps == 120.0
-    assert [(s.start_frame, s.end_frame, s.label) for s in result.segments] == [(1, 550, 0), (551, 1155, 2), (1156, 4579, 1)]
+    assert [(s.start_frame, s.end_frame, s.cluster) for s in result.segments] == [(1, 550, 0), (551, 1155, 2), (1156, 4579, 1)]
+
+
+def test_segments_without_behaviours_are_named_by_cluster_or_place():
+    # The paper method gives each segment its k-means cluster, the kernel method none: its segments
+    # are numbered by their place; results before mocapseg 0.2 said "label" for either.
+    text = json.dumps({"fps": 120, "segments": [{"start_frame": 1, "end_frame": 9, "cluster": 3},
+                                                 {"start_frame": 10, "end_frame": 20}]})
+    (result,) = mm.parse_results(text)
+    assert [(s.cluster, s.name) for s in result.segments] == [(3, "cluster 3"), (-1, "segment 1")]
 
 
 def test_markers_at_the_same_rate_keep_the_frames():
@@ -148,7 +157,7 @@ def test_reimport_replaces_named_behaviour_markers_it_made():
         ('"text"', "take.json: expected a mocapseg result object, found str"),
         ('{"fps": 0, "segments": [{"start_frame": 1, "end_frame": 2, "label": 0}]}', "take.json: expected fps > 0, found 0"),
         ('{"fps": 120, "segments": []}', "take.json: expected a non-empty list of segments"),
-        ('{"fps": 120, "segments": [{"start_frame": 1, "label": 0}]}', "take.json segment 1: expected start_frame, end_frame and label, missing 'end_frame'"),
+        ('{"fps": 120, "segments": [{"start_frame": 1, "label": 0}]}', "take.json segment 1: expected start_frame and end_frame, missing 'end_frame'"),
         ('{"fps": 120, "segments": [{"start_frame": 0, "end_frame": 2, "label": 0}]}', "take.json segment 1: expected whole frames"),
         ('[{"fps": 120, "segments": [{"start_frame": 1, "end_frame": 2.5, "label": 0}]}]', "take.json result 1 segment 1: expected whole frames"),
         ('{"fps": 120, "segments": [{"start_frame": 1, "end_frame": 2, "label": 0, "behaviour": "B0"}]}', "take.json segment 1: expected a whole behaviour id"),
