@@ -406,7 +406,7 @@ TEST_CASE("convert_only still reads every frame and the chosen bones exactly, ma
     CHECK(frames == 3600);
 }
 
-TEST_CASE("issue 13.14: numbers too small for a double read as zero, too large ones stay errors") {
+TEST_CASE("numbers too small for a double read as zero, too large ones stay errors") {
     const AmcMotion m = read_text_as_amc("underflow.amc", "1\nroot 1e-400 -1e-400 0.000001e-320 4.9e-324 1e-330 2.5e-310\n");
     REQUIRE(m.values.cols() == 12);
     CHECK(m.values(0, 0) == 0.0);
@@ -422,7 +422,7 @@ TEST_CASE("issue 13.14: numbers too small for a double read as zero, too large o
                           Catch::Contains("overflow.amc:2:") && Catch::Contains("'" + token + "'"));
 }
 
-TEST_CASE("issue 13.14: a leading UTF-8 byte order mark is skipped") {
+TEST_CASE("a leading UTF-8 byte order mark is skipped") {
     const std::string text = base_with(0, "");
     require_same(read_text_as_amc("bom.amc", "\xEF\xBB\xBF" + text), read_text_as_amc("plain.amc", text));
     // Only at the start of the file: elsewhere it is an error naming its line.

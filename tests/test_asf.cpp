@@ -310,7 +310,7 @@ double seconds_to_parse(const std::string& text, Skeleton& skeleton) {
 
 }  // namespace
 
-TEST_CASE("issue 13.9: ASF parsing is linear in the bones: a 100,000-bone chain in well under a second") {
+TEST_CASE("ASF parsing is linear in the bones: a 100,000-bone chain in well under a second") {
     // Before: 13.8 s for 30,000 bones (a linear search per name, an ancestor walk per bone).
     for (const int bones : {30000, 100000}) {
         INFO(bones << " bones");
@@ -334,7 +334,7 @@ TEST_CASE("issue 13.9: ASF parsing is linear in the bones: a 100,000-bone chain 
     CHECK_THROWS_WITH(mocapseg::parse_asf(orphan_in, "chain.asf"), Catch::Contains("found no parent for 'b30000'"));
 }
 
-TEST_CASE("issue 13.14: an ASF file may start with a UTF-8 byte order mark") {
+TEST_CASE("an ASF file may start with a UTF-8 byte order mark") {
     const std::string text = test_support::read_text(test_support::test_data("tiny.asf"));
     std::istringstream plain(text), with_bom("\xEF\xBB\xBF" + text);
     const Skeleton a = mocapseg::parse_asf(plain, "plain.asf");

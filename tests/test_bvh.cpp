@@ -391,7 +391,7 @@ TEST_CASE("a rig no built-in map fits is named in the error with its own joints"
                             Catch::Contains("this file's joints are pelvis, abdomen, chest, neck, head, rShldr, rForeArm;"));
 }
 
-TEST_CASE("issue 13.14: BVH and joint map files may start with a UTF-8 byte order mark") {
+TEST_CASE("BVH and joint map files may start with a UTF-8 byte order mark") {
     const std::string bvh = temp_path("bom.bvh");
     std::ofstream(bvh, std::ios::binary) << "\xEF\xBB\xBF" << test_support::read_text(test_data("tiny.bvh"));
     const mocapseg::BvhMotion with_bom = mocapseg::read_bvh(bvh);

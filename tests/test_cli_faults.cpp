@@ -528,7 +528,7 @@ fs::path copy_sample(const fs::path& dir) {
 
 }  // namespace
 
-TEST_CASE("issue 13.1: an output that resolves to an input or to another output is refused before reading") {
+TEST_CASE("an output that resolves to an input or to another output is refused before reading") {
     const fs::path dir = scratch("overwrite-input");
     const fs::path input = copy_sample(dir);
     const std::string original = slurp(input);
@@ -576,7 +576,7 @@ TEST_CASE("issue 13.1: an output that resolves to an input or to another output 
     CHECK(all_files(dir) == std::vector<std::string>{"hard.json", "link.json", "sample.amc", "sample.asf"});
 }
 
-TEST_CASE("issue 13.2: a failing run leaves no output behind, whatever fails") {
+TEST_CASE("a failing run leaves no output behind, whatever fails") {
     const fs::path dir = scratch("all-or-nothing");
     const fs::path input = copy_sample(dir);
     const fs::path pieces = dir / "pieces";
@@ -622,7 +622,7 @@ TEST_CASE("issue 13.2: a failing run leaves no output behind, whatever fails") {
     CHECK_FALSE(fs::exists(dir / "o.json"));
 }
 
-TEST_CASE("issue 13.3: -o over an existing file keeps its permissions, a new file gets the umask's") {
+TEST_CASE("-o over an existing file keeps its permissions, a new file gets the umask's") {
     const fs::path dir = scratch("modes");
     const fs::path target = dir / "private.json";
     spit(target, "old\n");
@@ -641,7 +641,7 @@ TEST_CASE("issue 13.3: -o over an existing file keeps its permissions, a new fil
     CHECK(fs::status(fresh).permissions() == (fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read));
 }
 
-TEST_CASE("issue 13.4: every terminating signal removes the temporary files, a file size limit fails cleanly") {
+TEST_CASE("every terminating signal removes the temporary files, a file size limit fails cleanly") {
     const fs::path dir = scratch("more-signals");
     const fs::path target = dir / "result.json";
     const std::vector<std::string> inputs = linked_samples(dir, 12);
@@ -681,7 +681,7 @@ TEST_CASE("issue 13.4: every terminating signal removes the temporary files, a f
     CHECK(slurp(target) == "previous result\n");
 }
 
-TEST_CASE("issue 13.5: --split refuses a pipe before reading it, and an input changed since it was segmented") {
+TEST_CASE("split refuses a pipe before reading it, and an input changed since it was segmented") {
     const fs::path dir = scratch("split-twice");
     const fs::path fifo = dir / "take.amc";
     REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
@@ -723,7 +723,7 @@ fs::path long_recording(const fs::path& dir, int copies) {
 
 }  // namespace
 
-TEST_CASE("issue 13.8: option values do not drive memory or time without bound") {
+TEST_CASE("option values do not drive memory or time without bound") {
     const fs::path dir = scratch("option-bounds");
     const fs::path recording = long_recording(dir, 13);   // 46,800 frames, 3,120 clips
     const std::string asf = sample_asf();
@@ -759,7 +759,7 @@ TEST_CASE("issue 13.8: option values do not drive memory or time without bound")
     }
 }
 
-TEST_CASE("issue 13.6: truth and joint-map readers: binary data is an error on its line, in bounded memory") {
+TEST_CASE("truth and joint-map readers: binary data is an error on its line, in bounded memory") {
     const std::string bvh = test_support::test_data("cgspeed.bvh");
     for (const std::string device : {"/dev/zero", "/dev/urandom"}) {
         for (const std::vector<std::string>& args :
@@ -781,7 +781,7 @@ TEST_CASE("issue 13.6: truth and joint-map readers: binary data is an error on i
 }
 
 #if !defined(__SANITIZE_ADDRESS__)   // AddressSanitizer reserves terabytes of address space: no RLIMIT_AS
-TEST_CASE("issue 13.6: running out of memory reading a truth file names the file") {
+TEST_CASE("running out of memory reading a truth file names the file") {
     const fs::path dir = scratch("truth-memory");
     const fs::path truth = dir / "many-lines.tsv";
     {
@@ -801,7 +801,7 @@ TEST_CASE("issue 13.6: running out of memory reading a truth file names the file
 }
 #endif
 
-TEST_CASE("issue 13.10: error messages quote at most ~80 characters of a huge line") {
+TEST_CASE("error messages quote at most ~80 characters of a huge line") {
     const fs::path dir = scratch("long-lines");
     const std::string header = test_support::read_text(test_support::test_data("cgspeed.bvh"));
     const std::string hierarchy = header.substr(0, header.find("MOTION"));
@@ -852,7 +852,7 @@ std::vector<std::vector<std::string>> parse_csv(const std::string& text) {
 
 }  // namespace
 
-TEST_CASE("issue 13.13: batch CSV quotes the input column (RFC 4180), text output escapes control characters") {
+TEST_CASE("batch CSV quotes the input column (RFC 4180), text output escapes control characters") {
     const fs::path dir = scratch("names");
     const std::vector<std::string> names{"x,\"q\".amc", "new\nline.amc", "plain.amc"};
     std::vector<std::string> args{"--format", "csv", "--asf", sample_asf()};
@@ -900,7 +900,7 @@ TEST_CASE("issue 13.13: batch CSV quotes the input column (RFC 4180), text outpu
     CHECK(missing.err.find(dir.string() + "/gone\\x0Afor good.amc: cannot open AMC file") != std::string::npos);
 }
 
-TEST_CASE("issue 13.11: a motionless recording is one segment (identical frames, all zeros, BVH)") {
+TEST_CASE("a motionless recording is one segment (identical frames, all zeros, BVH)") {
     const fs::path dir = scratch("motionless");
     // The sample's first frame block, 10,000 times; the same with every value 0; a BVH frame 10,000 times.
     std::istringstream sample(slurp(sample_amc()));

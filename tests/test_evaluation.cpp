@@ -646,7 +646,7 @@ double seconds_to_evaluate(const Prediction& prediction, const TrialTruth& truth
 
 }  // namespace
 
-TEST_CASE("issue 13.7: thousands of truth cuts evaluate in well under a second", "[evaluation]") {
+TEST_CASE("thousands of truth cuts evaluate in well under a second", "[evaluation]") {
     for (const long n : {2000L, 5000L}) {
         INFO(n << " cuts");
         // Truth cut i: [100 i - 5, 100 i + 5], most likely 100 i; predicted cut at boundary 100 i + 2.
@@ -677,7 +677,7 @@ TEST_CASE("issue 13.7: thousands of truth cuts evaluate in well under a second",
     }
 }
 
-TEST_CASE("issue 13.7: grouped matching gives the hits and offsets of one global assignment", "[evaluation]") {
+TEST_CASE("grouped matching gives the hits and offsets of one global assignment", "[evaluation]") {
     // Reference: the min-cost assignment over all pairs (inadmissible ones costing more than any sum).
     std::mt19937 random(13);
     for (int trial = 0; trial < 300; ++trial) {
@@ -743,7 +743,7 @@ TEST_CASE("issue 13.7: grouped matching gives the hits and offsets of one global
     }
 }
 
-TEST_CASE("issue 13.12: truth frames up to LONG_MAX and huge tolerances do not overflow", "[evaluation]") {
+TEST_CASE("truth frames up to LONG_MAX and huge tolerances do not overflow", "[evaluation]") {
     const long huge = std::numeric_limits<long>::max();
     // [500, huge] holds boundary 899 (cut 900): a hit, offset |899 - 500| = 399; nothing is missed.
     const TrialTruth open_ended = truth_with_cuts({{500, 500, huge, "x"}}, 1000);
@@ -767,7 +767,7 @@ TEST_CASE("issue 13.12: truth frames up to LONG_MAX and huge tolerances do not o
     CHECK(std::isfinite(m.accuracy));
 }
 
-TEST_CASE("issue 13.14: truth files: a byte order mark is skipped, a NUL in a label is an error", "[evaluation][read]") {
+TEST_CASE("truth files: a byte order mark is skipped, a NUL in a label is an error", "[evaluation][read]") {
     const std::string table = "trial\tcut_index\tearliest\tmost_likely\tlatest\tlabel_before_cut\n86_01\t1\t10\t20\t30\twalk\n";
     std::istringstream plain(table), with_bom("\xEF\xBB\xBF" + table);
     const auto bom = mocapseg::read_truth(with_bom, "bom.tsv");
@@ -782,7 +782,7 @@ TEST_CASE("issue 13.14: truth files: a byte order mark is skipped, a NUL in a la
     CHECK(mocapseg::read_truth(blocks, "bom.txt").at("86_01").cuts.size() == 1);
 }
 
-TEST_CASE("issue 13.10: a long offending line is quoted by its first 80 characters", "[evaluation][read]") {
+TEST_CASE("a long offending line is quoted by its first 80 characters", "[evaluation][read]") {
     std::istringstream header(std::string(500000, 'h') + "\n");
     try {
         mocapseg::read_truth(header, "long.tsv");
@@ -798,7 +798,7 @@ TEST_CASE("issue 13.10: a long offending line is quoted by its first 80 characte
     CHECK_THROWS_WITH(mocapseg::read_truth(huge, "huge.tsv"), "huge.tsv:1: expected lines shorter than 1 MiB, found a longer one");
 }
 
-TEST_CASE("issue 13.12: a label table segment ending at LONG_MAX ends the trial", "[evaluation][read]") {
+TEST_CASE("a label table segment ending at LONG_MAX ends the trial", "[evaluation][read]") {
     std::istringstream in("trial\tsegment_index\tlabel\tstart_frame\tend_frame\n86_01\t1\twalk\t1\t9223372036854775807\n"
                           "86_01\t2\trun\t1\t5\n");
     CHECK_THROWS_WITH(mocapseg::read_truth(in, "max.tsv"),

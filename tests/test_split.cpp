@@ -459,7 +459,7 @@ TEST_CASE("AMC pieces get their skeleton beside them and segment as they are") {
     CHECK(mocapseg::split_skeleton_path("/data/86_01.amc", "out") == (fs::path("out") / "86.asf").string());
 }
 
-TEST_CASE("issue 13.5: split refuses an input that changed after it was segmented, writing nothing") {
+TEST_CASE("split refuses an input that changed after it was segmented, writing nothing") {
     const auto dir = cli_run::scratch("split-changed");
     const fs::path input = dir / "tiny.amc";
     fs::copy_file(test_support::test_data("tiny.amc"), input);

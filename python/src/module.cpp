@@ -374,9 +374,6 @@ NB_MODULE(_core, m) {
     }, "path"_a, "options"_a, "asf"_a = nb::none(), "joint_map"_a = nb::none(), "joints"_a = nb::none(),
        "fps"_a = nb::none());
 
-    m.def("rows_address", [](Rows rows) { return reinterpret_cast<std::uintptr_t>(rows.data()); }, "rows"_a.noconvert(),
-          "The address fit_rows reads `rows` at (for tests: equal to rows.ctypes.data means no copy).");
-
     m.def("evaluate", [](const mocapseg::Segmentation& s, const std::string& truth_path, std::optional<std::string> trial,
                          double tolerance_s) {
         mocapseg::TruthSet truth;

@@ -152,11 +152,13 @@ def test_zero_copy_in_and_out():
     assert np.shares_memory(a, b) and not a.flags.owndata      # views of the one C++ buffer
     x = np.ascontiguousarray(a)
     assert x is a                                             # already C-contiguous float64
-    # The segmenter reads a C-contiguous float64 array where it is.
-    assert mocapseg._core.rows_address(x) == x.ctypes.data
+    # The segmenter reads a C-contiguous float64 array where it is: the package hands it on as it is,
+    # and fit_rows takes only such arrays (nanobind would otherwise have to copy).
     assert mocapseg._rows(x) is x
     with pytest.raises(TypeError):                            # fit_rows itself never copies
-        mocapseg._core.rows_address(np.asfortranarray(x))
+        mocapseg._core.fit_rows(np.asfortranarray(x), 120.0, {})
+    with pytest.raises(TypeError):
+        mocapseg._core.fit_rows(x.astype(np.float32), 120.0, {})
 
 
 def test_errors_carry_file_line_and_message(tmp_path):
