@@ -7,8 +7,9 @@
 namespace mocapseg {
 
 const char* stage_key(Stage stage) {
-    static constexpr const char* keys[stage_count] = {"read",   "features",      "clip_pca",  "graph",
-                                                      "embedding", "kmeans", "filters", "change_points", "behaviours"};
+    static constexpr const char* keys[stage_count] = {"read",        "features",      "clip_pca",      "graph",
+                                                      "embedding",   "kmeans",        "filters",       "clip_kernel",
+                                                      "change_points", "cut_placement", "cut_scores", "behaviours"};
     return keys[static_cast<std::size_t>(stage)];
 }
 
@@ -22,7 +23,11 @@ std::string behaviour_name(const Segmentation& segmentation, int id) {
 }
 
 std::string segment_name(const Segmentation& segmentation, const Segment& segment) {
-    return segment.behaviour >= 0 ? behaviour_name(segmentation, segment.behaviour) : "label " + std::to_string(segment.label);
+    if (segment.behaviour >= 0) return behaviour_name(segmentation, segment.behaviour);
+    if (segment.cluster >= 0) return "cluster " + std::to_string(segment.cluster);
+    const auto& all = segmentation.segments;
+    const auto place = std::find_if(all.begin(), all.end(), [&](const Segment& s) { return s.start_frame == segment.start_frame; });
+    return "segment " + std::to_string(place - all.begin());
 }
 
 std::vector<BehaviourTotal> behaviour_totals(const Segmentation& segmentation) {

@@ -2,18 +2,20 @@
 """Cut motion-capture recordings into their distinct behaviours.
 
 mocapseg reads CMU ASF/AMC and BVH files, FBX, glTF/GLB and Collada animation (through Assimp:
-:func:`read_scene` lists a file's animations), or takes your own frames x features array, builds the
-spectral clustering of Hu, Sun, Zhu and Wei ("Motion capture data segmentation based on spectral
-clustering") and reports where one behaviour ends and the next begins::
+:func:`read_scene` lists a file's animations), or takes your own frames x features array, cuts it
+where the motion changes, names the behaviours, and reports where one ends and the next begins. The
+default method searches kernel change points on the clip similarity of Hu, Sun, Zhu and Wei ("Motion
+capture data segmentation based on spectral clustering"); ``method="paper"`` (or any option of its
+own, such as ``m=10``) runs their spectral clustering as published::
 
     import mocapseg
     result = mocapseg.segment("86_01.amc")            # skeleton 86.asf found beside it
     result.cuts                                       # array([ 586, 1186, 1951, 2521, 3286, 4051])
-    result.segments["label"]                          # one label per segment
+    result.segments["behaviour"]                      # one behaviour id per segment (alike motion, same id)
     mocapseg.evaluate(result, "truth/barbic2004.tsv")["accuracy"]
 
     motion = mocapseg.read("86_01.amc")               # motion.features: frames x 56 float64
-    mocapseg.Segmenter(m=10).fit(motion.features, motion.fps).predict(n_cuts=6)   # as ruptures
+    mocapseg.Segmenter().fit(motion.features, motion.fps).predict(n_cuts=6)   # as ruptures
 
 Options are keywords named as in the C++ ``Options`` fields and the CLI's flags (``median_window``
 here, ``--median-window`` there): see :data:`OPTIONS` and ``help(mocapseg.segment)``. Errors raise
@@ -33,17 +35,29 @@ from . import _core
 from ._core import Error, Motion
 
 __all__ = [
-    "Error", "Motion", "Result", "Segmenter", "Skeleton", "Channels", "OPTIONS", "read", "read_asf",
+    "Error", "Motion", "Result", "Segmenter", "Skeleton", "Channels", "OPTIONS", "OPTION_METHOD", "read", "read_asf",
     "read_amc", "read_bvh", "read_scene", "convert", "segment", "group_behaviours", "evaluate",
 ]
 __version__ = "0.1.0"
 
 #: Every pipeline option: name -> (default, meaning, allowed values), in the order the stages run.
-OPTIONS: Dict[str, tuple] = {name: (default, meaning, rule) for name, default, meaning, rule in _core.option_fields()}
+OPTIONS: Dict[str, tuple] = {name: (default, meaning, rule) for name, default, meaning, rule, _ in _core.option_fields()}
 
-_OPTIONS_DOC = "\n".join(
-    f"    {name} = {default!r}: {meaning}" + (f" ({rule})" if rule else "")
-    for name, (default, meaning, rule) in OPTIONS.items()
+#: The method that alone uses an option ("kernel" or "paper"), or None for those both use. Without
+#: ``method=``, an option of one method selects it; with the other method it is a TypeError.
+OPTION_METHOD: Dict[str, Optional[str]] = {name: method for name, _, _, _, method in _core.option_fields()}
+
+_OPTION_GROUPS = (
+    (None, "Both methods:"),
+    ("kernel", "The kernel method (the default; ``method=\"kernel\"``):"),
+    ("paper", "The paper's method (``method=\"paper\"``; any of these keywords selects it):"),
+)
+
+_OPTIONS_DOC = "\n\n".join(
+    f"{title}\n\n" + "\n".join(
+        f"    {name} = {default!r}: {meaning}" + (f" ({rule})" if rule else "")
+        for name, (default, meaning, rule) in OPTIONS.items() if OPTION_METHOD[name] == method)
+    for method, title in _OPTION_GROUPS
 )
 
 PathLike = Union[str, "os.PathLike[str]"]
@@ -143,7 +157,7 @@ def _path(p: Optional[PathLike]) -> Optional[str]:
 
 
 SEGMENT_DTYPE = np.dtype([("start_frame", np.int64), ("end_frame", np.int64), ("start_s", np.float64),
-                          ("end_s", np.float64), ("label", np.int32), ("behaviour", np.int32)])
+                          ("end_s", np.float64), ("cluster", np.int32), ("behaviour", np.int32)])
 
 
 class Result:
@@ -153,8 +167,9 @@ class Result:
       ``cuts[].frame``); ``X[cut - 1]`` is the first row of the new segment. ``cut_times``: seconds,
       ``(frame - 1) / fps``.
     - ``segments``: structured array (start_frame, end_frame: 1-based inclusive; start_s, end_s;
-      label; behaviour id, -1 if none), covering every frame once.
-    - ``labels``: int32 array, one label per frame (0-based frame index).
+      cluster: the paper method's k-means cluster, -1 for the kernel method; behaviour id, -1 if
+      none), covering every frame once.
+    - ``frame_segments``: int32 array, each frame's segment number (0, 1, ...; 0-based frame index).
     - ``behaviours``: each segment's behaviour name ("B0", ...), else None.
     - ``frames``, ``fps``, ``clips``, ``options`` (the options used), ``input`` (path or None).
     - ``to_json()`` (the CLI's JSON), ``to_csv()``, ``to_dataframe()`` (pandas), ``breakpoints()``
@@ -173,21 +188,21 @@ class Result:
         self._read_segments()
 
     def _read_segments(self) -> None:
-        bounds, times, labels, behaviours, names = self._s.segment_table
-        segments = np.empty(len(labels), dtype=SEGMENT_DTYPE)
+        bounds, times, clusters, behaviours, names = self._s.segment_table
+        segments = np.empty(len(clusters), dtype=SEGMENT_DTYPE)
         segments["start_frame"], segments["end_frame"] = bounds[:, 0], bounds[:, 1]
         segments["start_s"], segments["end_s"] = times[:, 0], times[:, 1]
-        segments["label"] = labels
+        segments["cluster"] = clusters
         segments["behaviour"] = behaviours
         self.segments: np.ndarray = segments
         #: Each segment's behaviour name ("B0", ...: equal names, alike motion), None if not grouped.
         self.behaviours: Optional[List[str]] = names if (behaviours >= 0).any() else None
 
     @property
-    def labels(self) -> np.ndarray:
-        """One int32 label per frame."""
+    def frame_segments(self) -> np.ndarray:
+        """Each frame's segment number (int32)."""
         lengths = self.segments["end_frame"] - self.segments["start_frame"] + 1
-        return np.repeat(self.segments["label"], lengths)
+        return np.repeat(np.arange(len(self.segments), dtype=np.int32), lengths)
 
     def breakpoints(self) -> List[int]:
         """ruptures' convention: the 0-based end (exclusive) of every segment, the last being ``frames``."""
@@ -201,7 +216,7 @@ class Result:
         return json.loads(self.to_json())
 
     def to_csv(self) -> str:
-        """``start_frame,end_frame,start_s,end_s,label,behaviour``, one row per segment (behaviour -1: not grouped)."""
+        """``start_frame,end_frame,start_s,end_s,cluster,behaviour``, one row per segment (cluster -1: kernel method; behaviour -1: not grouped)."""
         return self._s.to_csv()
 
     def to_dataframe(self):
@@ -254,33 +269,36 @@ def _input_name(X_or_path: Any) -> Optional[str]:
 segment.__doc__ = f"""Segments a motion file (.amc, .bvh, .fbx, .gltf, .glb, .dae), a :class:`Motion`, or an array of
 frames x features (any float array; C-contiguous float64 is read in place, without a copy).
 
-fps: the frame rate (files: from the file, AMC 120; arrays: 120 unless given); it only sets the
-times in seconds, the options count clips of k frames. asf, joint_map, joints, animation: as for
-:func:`read`.
-Options (keywords, the same names as the C++ Options fields and the CLI flags):
+fps: the frame rate (files: from the file, AMC 120; arrays: 120 unless given); the kernel method's
+durations are in seconds at it, the paper's lengths count clips of k frames. asf, joint_map, joints,
+animation: as for :func:`read`. Options (keywords, the same names as the C++ Options fields and the CLI flags):
+``method`` is "kernel" (the default) or "paper" (Hu et al. as published); without it, a keyword
+that only one method uses selects that method (``m=6`` runs the paper's), and with the other method
+it is a TypeError, as are keywords of both methods together.
 
 {_OPTIONS_DOC}
 
 Returns a :class:`Result`. Raises :class:`Error` (a ValueError with .file, .line, .message) for bad
-input or options that cannot work, TypeError for an unknown option.
+input or options that cannot work, TypeError for an unknown option or one of the method not chosen.
 
     >>> r = mocapseg.segment("data/sample.amc", m=6)
-    >>> r.cuts, r.segments["label"]
+    >>> r.cuts, r.segments["cluster"]
 """
 
 
 class Segmenter:
     """A ruptures-shaped estimator: ``Segmenter(**options).fit(X, fps).predict(n_cuts=None)``.
 
-    ``fit`` runs the costly part (features through the spectral embedding) once; ``predict()``
-    returns the method's own cuts and ``predict(n_cuts=6)`` exactly six, both from the same fitted
-    embedding, in ruptures' convention: the sorted 0-based ends of the segments, the last one being
+    ``fit`` runs the costly part once (the kernel method: features through its change points, cut
+    placement and scores; the paper's: through the spectral embedding); ``predict()`` returns the
+    method's own cuts and ``predict(n_cuts=6)`` exactly six, both from the same fit (placed on the
+    clips' mean features, or the paper method's embedding), in ruptures' convention: the sorted 0-based ends of the segments, the last one being
     the number of frames (so ``predict(n_cuts=n)`` has n + 1 entries, like ruptures'
     ``predict(n_bkps=n)``). ``n_bkps`` is accepted as another name for ``n_cuts``. The
     :class:`Result` behind the last prediction is ``result_``.
 
         >>> import mocapseg
-        >>> algo = mocapseg.Segmenter(m=10).fit(motion.features, motion.fps)   # cf. rpt.KernelCPD().fit(X)
+        >>> algo = mocapseg.Segmenter().fit(motion.features, motion.fps)   # cf. rpt.KernelCPD().fit(X)
         >>> algo.predict(n_cuts=6)                                            # cf. .predict(n_bkps=6)
 
     Options are those of :func:`segment`; ``X`` may also be a file path or a :class:`Motion`.
@@ -315,10 +333,17 @@ class Segmenter:
 
     @property
     def embedding_(self) -> np.ndarray:
-        """The fitted clips x m spectral embedding (a read-only view)."""
+        """The paper method's fitted clips x m spectral embedding (a read-only view); Error for the kernel method."""
         if self._fit is None:
             raise RuntimeError("Segmenter.embedding_ before fit()")
         return self._fit.embedding
+
+    @property
+    def clip_means_(self) -> np.ndarray:
+        """The kernel method's fitted clip means, clips x features (a read-only view); Error for the paper's."""
+        if self._fit is None:
+            raise RuntimeError("Segmenter.clip_means_ before fit()")
+        return self._fit.clip_means
 
 
 def group_behaviours(results: Sequence[Result], **options: Any) -> None:

@@ -13,6 +13,7 @@
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/vector.h>
 
+#include <optional>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -47,16 +48,24 @@ nb::ndarray<nb::numpy, double> frames_array(const Eigen::MatrixXd& m) {
 }
 
 // Options from keyword arguments named like their Options fields (and command-line flags with '_'
-// for '-'); `given` is left as it is.
+// for '-'); `given` is left as it is. As on the command line, a keyword that only one method uses
+// selects that method unless `method` is given, and is a TypeError with the other method.
 mocapseg::Options options_from(nb::dict given) {
     nb::dict kwargs = nb::steal<nb::dict>(PyDict_Copy(given.ptr()));
     mocapseg::Options options;
-    if (kwargs.contains("method")) {   // "kernel" (the default) or "paper", as --method
+    const bool method_given = kwargs.contains("method");
+    if (method_given) {   // "kernel" (the default) or "paper", as --method
         const std::string method = nb::cast<std::string>(kwargs["method"]);
         if (method == mocapseg::method_name(mocapseg::Method::paper)) options.method = mocapseg::Method::paper;
         else if (method != mocapseg::method_name(mocapseg::Method::kernel))
             throw mocapseg::OptionError("invalid option 'method': must be \"kernel\" or \"paper\", got \"" + method + "\"");
         PyDict_DelItemString(kwargs.ptr(), "method");
+    }
+    try {
+        options.method = mocapseg::method_for(method_given ? std::optional(options.method) : std::nullopt,
+                                              [&kwargs](const mocapseg::OptionField& field) { return kwargs.contains(field.key); });
+    } catch (const mocapseg::OptionError& e) {   // a keyword in the wrong call, as Python says of one
+        throw nb::type_error(e.what());
     }
     mocapseg::Options::fields(options, [&kwargs](auto& value, const mocapseg::OptionField& field) {
         if (!kwargs.contains(field.key)) return;
@@ -207,10 +216,13 @@ NB_MODULE(_core, m) {
         nb::list fields;
         const mocapseg::Options defaults;
         mocapseg::Options::fields(defaults, [&fields](const auto& value, const mocapseg::OptionField& field) {
-            fields.append(nb::make_tuple(field.key, value, field.help, field.rule));
+            const std::optional<mocapseg::Method> method = mocapseg::method_of(field);
+            fields.append(nb::make_tuple(field.key, value, field.help, field.rule,
+                                         method ? nb::cast(mocapseg::method_name(*method)) : nb::none()));
         });
         return fields;
-    }, "Every pipeline option as (name, default, meaning, allowed values), in pipeline order.");
+    }, "Every pipeline option as (name, default, meaning, allowed values, the method that alone uses it or None), "
+       "in pipeline order.");
     m.def("validate_options", [](nb::dict kwargs) {
         options_from(kwargs);
     }, "kwargs"_a, "Raises Error (or TypeError for an unknown name) unless every option can work.");
@@ -334,19 +346,20 @@ NB_MODULE(_core, m) {
         .def_prop_ro("segment_table", [](const mocapseg::Segmentation& s) {
             std::vector<long> bounds;
             std::vector<double> times;
-            std::vector<int> labels, behaviours;
+            std::vector<int> clusters, behaviours;
             nb::list names;
             for (const mocapseg::Segment& g : s.segments) {
                 bounds.insert(bounds.end(), {g.start_frame, g.end_frame});
                 times.insert(times.end(), {g.start_s, g.end_s});
-                labels.push_back(g.label);
+                clusters.push_back(g.cluster);
                 behaviours.push_back(g.behaviour);
                 names.append(mocapseg::segment_name(s, g));
             }
-            const size_t n = labels.size();
+            const size_t n = clusters.size();
             return nb::make_tuple(owned(std::move(bounds), {n, 2}), owned(std::move(times), {n, 2}),
-                                  owned(std::move(labels), {n}), owned(std::move(behaviours), {n}), names);
-        }, "(frames n x 2: first, last; seconds n x 2: start, end; labels n; behaviour ids n (-1: none); names)")
+                                  owned(std::move(clusters), {n}), owned(std::move(behaviours), {n}), names);
+        }, "(frames n x 2: first, last; seconds n x 2: start, end; k-means clusters n (-1: kernel method); "
+           "behaviour ids n (-1: none); names)")
         .def("to_json", [](const mocapseg::Segmentation& s, nb::dict options, const std::string& input) {
             return mocapseg::to_json(s, mocapseg::parameters(options_from(options)), input);
         }, "options"_a, "input"_a)
@@ -355,7 +368,8 @@ NB_MODULE(_core, m) {
              "media"_a)
         .def("to_labels", &mocapseg::to_labels);
 
-    nb::class_<mocapseg::Fit>(m, "Fit", "A recording taken through the spectral embedding.")
+    nb::class_<mocapseg::Fit>(m, "Fit", "A recording taken through the costly part of its method: the kernel method's "
+                                        "change points, placement and scores, or the paper method's spectral embedding.")
         .def("segment", [](const mocapseg::Fit& fit, std::optional<long> cuts) {
             nb::gil_scoped_release release;
             return cuts ? fit.segment(*cuts) : fit.segment();
@@ -368,7 +382,13 @@ NB_MODULE(_core, m) {
             const Eigen::MatrixXd& v = fit.embedding().vectors;   // column-major: a Fortran-order view
             return nb::ndarray<nb::numpy, const double, nb::f_contig>(
                 v.data(), {static_cast<size_t>(v.rows()), static_cast<size_t>(v.cols())}, self);
-        }, nb::rv_policy::reference_internal, "clips x m spectral embedding (a read-only view)");
+        }, nb::rv_policy::reference_internal, "paper method: the clips x m spectral embedding (a read-only view)")
+        .def_prop_ro("clip_means", [](nb::handle self) {
+            const mocapseg::Fit& fit = nb::cast<const mocapseg::Fit&>(self);
+            const Eigen::MatrixXd& v = fit.clip_means();   // column-major: a Fortran-order view
+            return nb::ndarray<nb::numpy, const double, nb::f_contig>(
+                v.data(), {static_cast<size_t>(v.rows()), static_cast<size_t>(v.cols())}, self);
+        }, nb::rv_policy::reference_internal, "kernel method: each clip's mean feature row, clips x dimensions (a read-only view)");
 
     m.def("fit_rows", [](Rows rows, double fps, nb::dict options) {
         const mocapseg::Options o = options_from(options);
@@ -385,9 +405,6 @@ NB_MODULE(_core, m) {
         return mocapseg::fit_file(path, o, input);
     }, "path"_a, "options"_a, "asf"_a = nb::none(), "joint_map"_a = nb::none(), "joints"_a = nb::none(),
        "fps"_a = nb::none(), "animation"_a = nb::none());
-
-    m.def("rows_address", [](Rows rows) { return reinterpret_cast<std::uintptr_t>(rows.data()); }, "rows"_a.noconvert(),
-          "The address fit_rows reads `rows` at (for tests: equal to rows.ctypes.data means no copy).");
 
     m.def("evaluate", [](const mocapseg::Segmentation& s, const std::string& truth_path, std::optional<std::string> trial,
                          double tolerance_s) {

@@ -37,6 +37,32 @@ def test_options_are_the_cli_flags_and_reach_the_pipeline():
         mocapseg.segment(SAMPLE, method="spectral")
 
 
+def test_a_keyword_only_one_method_uses_selects_that_method():
+    methods = {name: method for name, method in mocapseg.OPTION_METHOD.items() if method}
+    assert len(methods) >= 22                              # 10 of the paper's method, 12 (so far) of the kernel's
+    for name, method in methods.items():
+        default = mocapseg.OPTIONS[name][0]
+        assert mocapseg.segment(SAMPLE, **{name: default}).to_dict()["parameters"]["method"] == method, name
+    # The README's example runs the paper's method with the options given, as the CLI does.
+    result = mocapseg.segment(SAMPLE, m=6, median_window=5)
+    assert result.to_dict()["parameters"]["method"] == "paper"
+    assert result.cuts.tolist() == cli_cuts("--m", 6, "--median-window", 5, SAMPLE)
+
+
+def test_a_keyword_of_the_method_not_chosen_is_a_type_error_naming_it():
+    for name, method in mocapseg.OPTION_METHOD.items():
+        if method is None:                                 # both methods use it
+            for chosen in ("kernel", "paper"):
+                mocapseg.Segmenter(method=chosen, **{name: mocapseg.OPTIONS[name][0]})
+            continue
+        other = "kernel" if method == "paper" else "paper"
+        for call in (lambda **o: mocapseg.segment(SAMPLE, **o), lambda **o: mocapseg.Segmenter(**o)):
+            with pytest.raises(TypeError, match=f"option '{name}' belongs to the {method} method, not to the {other}"):
+                call(method=other, **{name: mocapseg.OPTIONS[name][0]})
+    with pytest.raises(TypeError, match="option 'm' belongs to the paper method and option 'penalty_s' to the kernel"):
+        mocapseg.segment(SAMPLE, m=10, penalty_s=2.0)
+
+
 def test_86_01_gives_the_cli_cuts_inside_the_human_intervals(cmu):
     path = cmu / "86_01.amc"
     result = mocapseg.segment(path)
@@ -55,26 +81,32 @@ def test_86_01_gives_the_cli_cuts_inside_the_human_intervals(cmu):
 def test_result_shapes_and_conversions():
     result = mocapseg.segment(SAMPLE)
     seg = result.segments
-    assert seg.dtype.names == ("start_frame", "end_frame", "start_s", "end_s", "label", "behaviour")
+    assert seg.dtype.names == ("start_frame", "end_frame", "start_s", "end_s", "cluster", "behaviour")
+    assert (seg["cluster"] == -1).all()                    # the kernel method clusters nothing
     assert result.behaviours == [f"B{b}" for b in seg["behaviour"]]   # one name per segment, by id
     assert seg["start_frame"][0] == 1 and seg["end_frame"][-1] == result.frames == 3600
     assert (seg["start_frame"][1:] == seg["end_frame"][:-1] + 1).all()
     assert result.cuts.tolist() == seg["start_frame"][1:].tolist()
     np.testing.assert_allclose(result.cut_times, (result.cuts - 1) / 120.0)
-    labels = result.labels
-    assert labels.shape == (3600,)
-    for s in seg:
-        assert (labels[s["start_frame"] - 1:s["end_frame"]] == s["label"]).all()
+    numbers = result.frame_segments
+    assert numbers.shape == (3600,)
+    for i, s in enumerate(seg):
+        assert (numbers[s["start_frame"] - 1:s["end_frame"]] == i).all()
+    # The paper's method gives each segment its k-means cluster (m = 10: 0..9), alike in the JSON.
+    paper = mocapseg.segment(SAMPLE, method="paper")
+    assert ((paper.segments["cluster"] >= 0) & (paper.segments["cluster"] < 10)).all()
+    assert [s["cluster"] for s in paper.to_dict()["segments"]] == paper.segments["cluster"].tolist()
+    assert all("cluster" not in s for s in result.to_dict()["segments"])
     doc = json.loads(result.to_json())
     assert [c["frame"] for c in doc["cuts"]] == result.cuts.tolist()
     assert result.breakpoints() == [c - 1 for c in result.cuts.tolist()] + [3600]
-    assert result.to_csv().splitlines()[0].startswith("start_frame,end_frame,start_s,end_s,label")
+    assert result.to_csv().splitlines()[0].startswith("start_frame,end_frame,start_s,end_s,cluster")
 
 
 def test_to_dataframe_when_pandas_is_installed():
     pandas = pytest.importorskip("pandas", reason="pandas is not installed")
     frame = mocapseg.segment(SAMPLE).to_dataframe()
-    assert list(frame.columns) == ["start_frame", "end_frame", "start_s", "end_s", "label", "behaviour"]
+    assert list(frame.columns) == ["start_frame", "end_frame", "start_s", "end_s", "cluster", "behaviour"]
     assert isinstance(frame, pandas.DataFrame)
 
 
@@ -120,11 +152,13 @@ def test_zero_copy_in_and_out():
     assert np.shares_memory(a, b) and not a.flags.owndata      # views of the one C++ buffer
     x = np.ascontiguousarray(a)
     assert x is a                                             # already C-contiguous float64
-    # The segmenter reads a C-contiguous float64 array where it is.
-    assert mocapseg._core.rows_address(x) == x.ctypes.data
+    # The segmenter reads a C-contiguous float64 array where it is: the package hands it on as it is,
+    # and fit_rows takes only such arrays (nanobind would otherwise have to copy).
     assert mocapseg._rows(x) is x
     with pytest.raises(TypeError):                            # fit_rows itself never copies
-        mocapseg._core.rows_address(np.asfortranarray(x))
+        mocapseg._core.fit_rows(np.asfortranarray(x), 120.0, {})
+    with pytest.raises(TypeError):
+        mocapseg._core.fit_rows(x.astype(np.float32), 120.0, {})
 
 
 def test_errors_carry_file_line_and_message(tmp_path):
@@ -170,10 +204,14 @@ def test_two_threads_give_the_serial_results():
     assert got == expected
 
 
-def test_help_lists_every_option():
+def test_help_lists_every_option_under_its_method():
     doc = mocapseg.segment.__doc__
-    for name in mocapseg.OPTIONS:
-        assert f"    {name} = " in doc
+    headings = {None: doc.index("Both methods:"), "kernel": doc.index("The kernel method (the default"),
+                "paper": doc.index("The paper's method")}
+    for name, method in mocapseg.OPTION_METHOD.items():
+        at = doc.index(f"    {name} = ")
+        # Under its own heading: the last heading before it is its method's.
+        assert max((h for h in headings.values() if h < at)) == headings[method], name
 
 
 def test_group_behaviours_names_one_motion_alike_in_two_recordings():
