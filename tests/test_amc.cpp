@@ -173,6 +173,24 @@ TEST_CASE(":RADIANS sets degrees() to false and leaves the values as written") {
     CHECK(radians.values == degrees.values);
 }
 
+TEST_CASE("an AMC without :DEGREES or :RADIANS is in its ASF's angle unit") {
+    Skeleton radian_skeleton = tiny_skeleton();
+    radian_skeleton.degrees = false;   // as `:units angle rad` sets it
+    const std::string no_keyword = write_temp("no_unit.amc", ":FULLY-SPECIFIED\n1\nroot 1 2 3 0.1 0.2 0.3\n");
+    CHECK_FALSE(AmcReader(no_keyword, radian_skeleton).degrees());
+    CHECK(AmcReader(no_keyword, tiny_skeleton()).degrees());
+    // The file's own keyword wins over the ASF.
+    CHECK(AmcReader(write_temp("says_degrees.amc", ":DEGREES\n1\nroot 1 2 3 10 20 30\n"), radian_skeleton).degrees());
+    CHECK_FALSE(AmcReader(test_support::test_data("tiny_radians.amc"), tiny_skeleton()).degrees());
+}
+
+TEST_CASE("AMC values may carry a leading plus sign") {
+    const AmcMotion m = read_text_as_amc("plus.amc", base_with(15, "femur +17.3866 +2e1 -3"));
+    const AmcMotion plain = read_text_as_amc("plain.amc", base_with(15, "femur 17.3866 20 -3"));
+    CHECK(m.values == plain.values);
+    CHECK(m.values(2, 6) == 17.3866);
+}
+
 TEST_CASE("CRLF and LF versions of an AMC file give the same motion") {
     const std::string lf = test_support::read_text(test_support::test_data("tiny.amc"));
     REQUIRE(lf.find('\r') == std::string::npos);
@@ -262,7 +280,7 @@ TEST_CASE("the base motion of the error tests is valid") {
 
 TEST_CASE("AMC values that are not finite numbers are errors naming the file and line") {
     const std::string token =
-        GENERATE(as<std::string>{}, "nan", "inf", "-inf", "NaN", "1e999", "2x", "1,5", "+1", "--1", "0x10");
+        GENERATE(as<std::string>{}, "nan", "inf", "-inf", "NaN", "1e999", "2x", "1,5", "+-1", "-+1", "++1", "+", "--1", "0x10");
     REQUIRE_THROWS_WITH(read_text_as_amc("bad_value.amc", base_with(15, "femur 1 " + token + " 3")),
                         Catch::Contains("bad_value.amc:15:") && Catch::Contains("'" + token + "'"));
 }

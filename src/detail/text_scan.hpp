@@ -85,6 +85,9 @@ inline bool is_underflow(std::string_view token) {
 /// power of ten up to 22 are one exact multiplication or division away from the correctly rounded
 /// result (Clinger's fast path), and nearly every motion-capture value is one of them.
 inline std::from_chars_result parse_double(const char* first, const char* last, double& value) {
+    // A leading '+' is a valid sign (strtod and every writer's reader take it); from_chars does not
+    // take it, so it is stepped over here, but never before another sign ("+-1" stays an error).
+    if (last - first > 1 && *first == '+' && first[1] != '-' && first[1] != '+') ++first;
     const char* p = first;
     const bool negative = p < last && *p == '-';
     if (negative) ++p;

@@ -44,7 +44,8 @@ std::size_t count_tokens(std::string_view rest) {
 
 struct AmcReader::Impl {
     Impl(const std::string& file_path, const Skeleton& skeleton)
-        : path(file_path), lines(file_path, "AMC file"), offsets(dof_offsets(skeleton)), seen_in_frame(skeleton.bones.size(), 0),
+        : path(file_path), lines(file_path, "AMC file"), offsets(dof_offsets(skeleton)), degrees(skeleton.degrees),
+          seen_in_frame(skeleton.bones.size(), 0),
           in_first_frame(skeleton.bones.size(), false), converted(skeleton.bones.size(), 1) {
         for (const Bone& bone : skeleton.bones) names.push_back(bone.name);
         for (std::size_t b = 0; b < names.size(); ++b) by_name.emplace_back(names[b], static_cast<int>(b));
@@ -262,7 +263,7 @@ struct AmcReader::Impl {
     std::vector<std::string> names;                        // skeleton bone names, by index
     std::vector<std::pair<std::string_view, int>> by_name;  // views into `names`, sorted
     std::vector<int> offsets;                              // as AmcFrame::offsets
-    bool degrees = true;
+    bool degrees;                  // the ASF's angle unit unless the file says :DEGREES or :RADIANS
     std::vector<int> frame_order;  // bones in the order of the first frame's lines
     std::vector<int> present;      // the same bones in skeleton order
     std::vector<long> seen_in_frame;

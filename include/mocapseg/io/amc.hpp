@@ -27,7 +27,8 @@ namespace mocapseg {
 
 /// One frame of motion. `values` holds every bone's dof values back to back in skeleton bone order
 /// (bone b's values start at `offsets[b]` and there are `skeleton.bones[b].dofs.size()` of them).
-/// Angles are as written in the file (degrees unless the file says `:RADIANS`).
+/// Angles are as written in the file: in the unit its `:DEGREES` / `:RADIANS` keyword says, or without
+/// one in the ASF's `:units angle`.
 struct AmcFrame {
     long number = 0;                 // the frame number written in the file (1-based in CMU data)
     std::vector<double> values;
@@ -56,7 +57,7 @@ public:
     /// that is read, or if the size is unknown): an upper bound to reserve memory by.
     std::size_t max_frames() const;
 
-    /// True unless the file says `:RADIANS`.
+    /// The file's angle unit: its `:DEGREES` / `:RADIANS` keyword, or without one the ASF's `:units angle`.
     bool degrees() const;
     /// Bones present in every frame (indices into the skeleton), known once the first frame is read.
     const std::vector<int>& bones_present() const;
