@@ -156,37 +156,34 @@ TEST_CASE("quaternion_from_euler rejects an axis outside 0..2") {
 TEST_CASE("for_amc maps each joint to its bone's rotational dofs in the AMC layout") {
     const mocapseg::Skeleton skeleton = hand_built_skeleton();
     const auto extractor = mocapseg::FeatureExtractor::for_amc(
-        skeleton, kAllBones, true, {"root", "lowerback", "lhipjoint", "rradius", "thorax", "rclavicle"});
-    REQUIRE(extractor.dimension() == 24);
+        skeleton, kAllBones, true, {"root", "lowerback", "rradius", "thorax", "rclavicle"});
+    REQUIRE(extractor.dimension() == 20);
     const auto& joints = extractor.joints();
-    REQUIRE(joints.size() == 6);
+    REQUIRE(joints.size() == 5);
     CHECK(joints[0].name == "root");
     CHECK(joints[0].value_index == std::vector<int>{3, 4, 5});   // translations skipped
     CHECK(joints[0].axes == std::vector<int>{0, 1, 2});
     CHECK(joints[1].value_index == std::vector<int>{6, 7, 8});
     CHECK(joints[1].axes == std::vector<int>{0, 1, 2});
-    CHECK(joints[2].value_index.empty());   // no dofs: always the identity
-    CHECK(joints[2].axes.empty());
-    CHECK(joints[3].value_index == std::vector<int>{9});
-    CHECK(joints[3].axes == std::vector<int>{0});
-    CHECK(joints[4].value_index == std::vector<int>{10, 11});
-    CHECK(joints[4].axes == std::vector<int>{2, 0});
-    CHECK(joints[5].value_index == std::vector<int>{16});   // the length dof is not a rotation
-    CHECK(joints[5].axes == std::vector<int>{1});
+    CHECK(joints[2].value_index == std::vector<int>{9});
+    CHECK(joints[2].axes == std::vector<int>{0});
+    CHECK(joints[3].value_index == std::vector<int>{10, 11});
+    CHECK(joints[3].axes == std::vector<int>{2, 0});
+    CHECK(joints[4].value_index == std::vector<int>{16});   // the length dof is not a rotation
+    CHECK(joints[4].axes == std::vector<int>{1});
 }
 
 TEST_CASE("for_amc extracts hand-computed quaternions, ignoring translations") {
     const mocapseg::Skeleton skeleton = hand_built_skeleton();
     const auto extractor =
-        mocapseg::FeatureExtractor::for_amc(skeleton, kAllBones, true, {"root", "lhipjoint", "rradius", "thorax"});
+        mocapseg::FeatureExtractor::for_amc(skeleton, kAllBones, true, {"root", "rradius", "thorax"});
     //                          tx     ty    tz    rx  ry  rz  lowerback   rradius thorax(rz rx) lfemur   rcl
     const double frame[17] = {1e3, -2e3, 5e2, 90, 90, 0, 1, 2, 3, 90, 90, 90, 4, 5, 6, 7, 8};
-    double out[16];
+    double out[12];
     extractor.extract(frame, out);
     require_quaternion(out, 0.5, 0.5, 0.5, -0.5);                // rx then ry: Ry(90) Rx(90)
-    require_quaternion(out + 4, 1, 0, 0, 0);                     // no dofs
-    require_quaternion(out + 8, kHalfRoot2, kHalfRoot2, 0, 0);   // only rx, 90 degrees
-    require_quaternion(out + 12, 0.5, 0.5, -0.5, 0.5);           // rz then rx: Rx(90) Rz(90)
+    require_quaternion(out + 4, kHalfRoot2, kHalfRoot2, 0, 0);   // only rx, 90 degrees
+    require_quaternion(out + 8, 0.5, 0.5, -0.5, 0.5);            // rz then rx: Rx(90) Rz(90)
 }
 
 TEST_CASE("extract_all gives one row per frame") {
@@ -247,10 +244,14 @@ TEST_CASE("for_amc rejects a joint with rotational dofs but no values in the mot
     REQUIRE_THROWS_WITH(mocapseg::FeatureExtractor::for_amc(hand_built_skeleton(), without_rradius, true,
                                                             {"rradius"}, "walk.amc"),
                         Catch::StartsWith("walk.amc: ") && Catch::Contains("'rradius'"));
-    // A bone without dofs needs no values.
-    const std::vector<int> without_lhipjoint = {0, 1, 3, 4, 5, 6};
-    REQUIRE_NOTHROW(
-        mocapseg::FeatureExtractor::for_amc(hand_built_skeleton(), without_lhipjoint, true, {"lhipjoint"}));
+}
+
+TEST_CASE("for_amc rejects a joint without rotational dofs, as for_bvh rejects one without rotation channels") {
+    // lhipjoint has no dofs: its features would be the identity in every frame.
+    REQUIRE_THROWS_WITH(mocapseg::FeatureExtractor::for_amc(hand_built_skeleton(), kAllBones, true,
+                                                            {"lowerback", "lhipjoint"}, "walk.amc"),
+                        Catch::StartsWith("walk.amc: ") && Catch::Contains("'lhipjoint'") &&
+                            Catch::Contains("no rotational dofs"));
 }
 
 TEST_CASE("for_bvh applies the last-listed rotation channel first") {

@@ -125,9 +125,13 @@ FeatureExtractor FeatureExtractor::for_amc(const Skeleton& skeleton, const std::
             joint.value_index.push_back(offsets[static_cast<std::size_t>(bone_index)] + static_cast<int>(d));
             joint.axes.push_back(axis);
         }
+        // A bone without rotations would give constant features, as a BVH joint without rotation channels would.
+        if (joint.axes.empty())
+            throw Error(source, "feature joint " + text::in_quotes(name) + " has no rotational dofs in skeleton '" +
+                                    text::shown(skeleton.name) + "'; choose joints that rotate");
         const bool present =
             std::find(bones_present.begin(), bones_present.end(), bone_index) != bones_present.end();
-        if (!joint.axes.empty() && !present)
+        if (!present)
             throw Error(source, "feature joint " + text::in_quotes(name) + " has rotational dofs but no values in the motion");
         channels.push_back(std::move(joint));
     }
@@ -145,7 +149,7 @@ FeatureExtractor FeatureExtractor::for_bvh(const BvhHierarchy& hierarchy, const 
         const int joint_index = hierarchy.find(mapped->second);
         if (joint_index < 0)
             throw Error(source, "BVH joint " + text::in_quotes(mapped->second) + " (for feature joint " + text::in_quotes(name) +
-                                    "') is not in the hierarchy");
+                                    ") is not in the hierarchy");
         const BvhJoint& bvh_joint = hierarchy.joints[static_cast<std::size_t>(joint_index)];
         JointChannels joint{name, {}, {}};
         // BVH lists the outermost rotation first, so the last-listed one is applied first.
@@ -157,7 +161,7 @@ FeatureExtractor FeatureExtractor::for_bvh(const BvhHierarchy& hierarchy, const 
         }
         if (joint.axes.empty())
             throw Error(source, "BVH joint " + text::in_quotes(mapped->second) + " (for feature joint " + text::in_quotes(name) +
-                                    "') has no rotation channels");
+                                    ") has no rotation channels");
         channels.push_back(std::move(joint));
     }
     return FeatureExtractor(std::move(channels), true);   // BVH angles are always degrees
