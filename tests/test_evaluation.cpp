@@ -756,15 +756,21 @@ TEST_CASE("issue 13.12: truth frames up to LONG_MAX and huge tolerances do not o
         CHECK(m.strict.mean_offset_frames == Approx(399.0));
         CHECK(m.accuracy == Approx(1.0));
     }
-    // A cut far past the end: no hit within any tolerance below 2^62 frames, and a finite miss.
+    // A cut far past the end is another recording's: refused, not scored as a huge miss.
     const TrialTruth beyond = truth_with_cuts({{huge, huge, huge, "x"}, {huge - 1, huge, huge, "y"}}, 1000);
-    const TrialMetrics m = mocapseg::evaluate_trial(prediction_with_cuts({900}, 1000), beyond, endless);
-    CHECK(m.strict.hits == 0);
-    CHECK(m.tolerant.hits == 0);
-    CHECK(m.strict.recall == 0.0);
-    CHECK(m.false_alarm == Approx(static_cast<double>(huge - 1 - 899) / 1000.0));
-    CHECK(m.missed == Approx(static_cast<double>(huge - 899) / 1000.0));
-    CHECK(std::isfinite(m.accuracy));
+    CHECK_THROWS_WITH(mocapseg::evaluate_trial(prediction_with_cuts({900}, 1000), beyond, endless),
+                      Contains("truth cut 1") && Contains("past the recording's 1000 frames"));
+}
+
+TEST_CASE("cut truth lying past the end of the recording is refused, as a label table's frame count is", "[evaluation]") {
+    // The cut table gives no frame count; its second interval is [500, 600]. A 1000-frame take is
+    // fine, so is a 550-frame one (the interval starts inside), a 400-frame one is another recording.
+    TrialTruth cuts_only = two_cuts();
+    cuts_only.frames = 0;
+    CHECK_NOTHROW(mocapseg::evaluate_trial(prediction_with_cuts({151}, 1000), cuts_only));
+    CHECK_NOTHROW(mocapseg::evaluate_trial(prediction_with_cuts({151}, 550), cuts_only));
+    CHECK_THROWS_WITH(mocapseg::evaluate_trial(prediction_with_cuts({151}, 400), cuts_only),
+                      Contains("truth cut 2 (frames 500 to 600)") && Contains("400 frames"));
 }
 
 TEST_CASE("issue 13.14: truth files: a byte order mark is skipped, a NUL in a label is an error", "[evaluation][read]") {

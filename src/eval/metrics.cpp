@@ -274,6 +274,13 @@ long frame_count(const Prediction& prediction, const TrialTruth& truth) {
                     std::to_string(truth.frames));
     const long frames = prediction.frames > 0 ? prediction.frames : truth.frames;
     if (frames <= 0) throw Error("the frame count is unknown: expected it from the prediction or the truth");
+    // Cut-only truth gives no frame count to compare, but its cuts must lie within the recording:
+    // wholly past its end they are another (longer) take's, and would be scored as misses at the end.
+    for (std::size_t c = 0; c < truth.cuts.size(); ++c)
+        if (truth.cuts[c].first() > frames)
+            throw Error("truth cut " + std::to_string(c + 1) + " (frames " + std::to_string(truth.cuts[c].first()) + " to " +
+                        std::to_string(truth.cuts[c].last()) + ") lies past the recording's " + std::to_string(frames) +
+                        " frames: is it the truth of another take?");
     return frames;
 }
 

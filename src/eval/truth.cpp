@@ -2,6 +2,7 @@
 #include "mocapseg/eval/truth.hpp"
 
 #include "mocapseg/error.hpp"
+#include "detail/paths.hpp"
 #include "detail/text_scan.hpp"
 #include "io/line_reader.hpp"
 
@@ -264,6 +265,7 @@ TruthSet read_truth(std::istream& in, const std::string& name) {
 }
 
 TruthSet read_truth(const std::string& path) {
+    detail::require_not_directory(path, "ground-truth file");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw Error(path, "cannot open the ground-truth file");
     try {

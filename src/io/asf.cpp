@@ -2,6 +2,7 @@
 #include "mocapseg/io/asf.hpp"
 
 #include "mocapseg/error.hpp"
+#include "detail/paths.hpp"
 #include "io/line_reader.hpp"
 #include "detail/text_scan.hpp"
 
@@ -366,6 +367,7 @@ Skeleton parse_asf(std::istream& in, const std::string& source_name) {
 }
 
 Skeleton read_asf(const std::string& path) {
+    detail::require_not_directory(path, "ASF file");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw Error(path, std::string("cannot open ASF file: ") + std::strerror(errno));
     return parse_asf(in, path);

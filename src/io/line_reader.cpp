@@ -2,6 +2,7 @@
 #include "io/line_reader.hpp"
 
 #include "mocapseg/error.hpp"
+#include "detail/paths.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -22,6 +23,7 @@ LineReader::LineReader(const std::string& path, const std::string& what, std::si
     : name_(path), what_(what), file_(std::fopen(path.c_str(), "rb"), &std::fclose), max_line_(max_line),
       capacity_(std::min(chunk_size, max_line)), buffer_(new char[capacity_ + 1 + padding]) {
     if (!file_) throw Error(path, "cannot open " + what + ": " + std::strerror(errno));
+    detail::require_not_directory(path, what);
 }
 
 LineReader::LineReader(std::istream& in, const std::string& name, std::size_t max_line)

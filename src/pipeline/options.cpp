@@ -23,8 +23,8 @@ KernelClips kernel_clips(const Options& options, double fps) {
     KernelClips c;
     // At least 2 frames, so that a clip has a direction of motion for Algorithm 1.
     const double frames = std::round(k.clip_duration * fps);
-    if (!(frames <= 1e5)) throw Error("a clip of " + detail::shortest(k.clip_duration) + " s at " +
-                                            detail::shortest(fps) + " fps is longer than 100000 frames");
+    if (!(frames <= 1e5)) throw Error("a clip of " + detail::exact(k.clip_duration) + " s at " +
+                                            detail::exact(fps) + " fps is longer than 100000 frames");
     c.clip_length = std::max(2, static_cast<int>(frames));
     c.clip_seconds = c.clip_length / fps;
     c.pose_window = std::max(1, clips_of(k.pose_window, c.clip_seconds));
@@ -41,7 +41,7 @@ KernelClips kernel_clips(const Options& options, double fps) {
     const Eigen::Index width = std::max<Eigen::Index>(c.change_points.max_clips - 1, 2 * c.score.window - 1);
     // The band holds clips x width floats: 100000 is far beyond any use (a 3600 s segment at 0.125 s clips is 28800).
     if (width > 100000)
-        throw Error("the longest segment (" + detail::shortest(p.max_segment) +
+        throw Error("the longest segment (" + detail::exact(p.max_segment) +
                           " s) or score window is more than 100000 clips of " + detail::shortest(c.clip_seconds) + " s");
     c.band_width = static_cast<int>(width);
     return c;

@@ -32,7 +32,7 @@ namespace detail {
 
 template <class T>
 std::string option_value_text(T value) {
-    if constexpr (std::is_floating_point_v<T>) return shortest(static_cast<double>(value));
+    if constexpr (std::is_floating_point_v<T>) return exact(static_cast<double>(value));
     else return std::to_string(value);
 }
 

@@ -121,8 +121,8 @@ struct TrialMetrics {
     }
 };
 
-/// Throws mocapseg::Error if the prediction and the truth disagree on the frame count, or neither
-/// knows it.
+/// Throws mocapseg::Error if the prediction and the truth disagree on the frame count, neither knows
+/// it, or a truth cut lies wholly past the recording's end (truth of another take).
 TrialMetrics evaluate_trial(const Prediction& prediction, const TrialTruth& truth, const EvalOptions& options = {});
 
 struct TrialEvaluation {
