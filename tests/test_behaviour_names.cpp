@@ -83,3 +83,35 @@ TEST_CASE("malformed names files are refused naming the file and line") {
     refused("B0x walk\n", "1: expected 'B<id> name'");
     CHECK_THROWS_WITH(mocapseg::read_behaviour_names("/no/such/names.txt"), Catch::Contains("/no/such/names.txt"));
 }
+
+TEST_CASE("a name must be printable UTF-8: Latin-1 bytes and control characters are refused with their line") {
+    const auto refused = [](const std::string& text, const std::string& message) {
+        const std::string path = names_file(text);
+        INFO(text);
+        CHECK_THROWS_WITH(mocapseg::read_behaviour_names(path),
+                          Catch::Contains(path + ":" + message) && Catch::Contains("printable UTF-8"));
+        std::filesystem::remove(path);
+    };
+    refused("B0 walk\nB1 \xc4" "bung\n", "2: ");    // Latin-1 "Übung"
+    refused("B0 a\tb\n", "1: ");                     // a TAB would split a label track's fields
+    refused("B0 \x1b[31mred\n", "1: ");              // ESC, BEL and CR would reach a terminal raw
+    refused("B0 bell\x07\n", "1: ");
+    refused("B0 car\rriage\n", "1: ");
+    const std::string path = names_file("B0 \xc3\x9c" "bung\nB1 \xe8\xb7\xb3\n");   // UTF-8 "Übung", a CJK name
+    CHECK(mocapseg::read_behaviour_names(path) == std::vector<std::string>{"\xc3\x9c" "bung", "\xe8\xb7\xb3"});
+    std::filesystem::remove(path);
+}
+
+TEST_CASE("errors quote at most the first 80 characters of a long line or name") {
+    const std::string long_text(500000, 'x');
+    for (const std::string& text : {long_text + "\n", "B0 " + long_text + "\nB0 " + long_text + "\n"}) {
+        const std::string path = names_file(text);
+        try {
+            mocapseg::read_behaviour_names(path);
+            FAIL("accepted");
+        } catch (const mocapseg::Error& e) {
+            CHECK(std::string(e.what()).size() < path.size() + 400);
+        }
+        std::filesystem::remove(path);
+    }
+}

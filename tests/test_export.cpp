@@ -5,6 +5,7 @@
 #include "cli_run.hpp"
 #include "test_support.hpp"
 #include "xml_reader.hpp"
+#include "detail/text_scan.hpp"
 
 #include <mocapseg/error.hpp>
 #include <mocapseg/outputs/atomic_file.hpp>
@@ -126,6 +127,22 @@ TEST_CASE("EAF document: ELAN 3.0 structure linked to the media file") {
         entries.push_back(value->text);
     }
     CHECK(entries == std::vector<std::string>{"label 0", "label 2", "label 1"});
+}
+
+TEST_CASE("EAF of a media path and behaviour names that are not UTF-8 is UTF-8 XML") {
+    mocapseg::Segmentation s = three_segments();
+    s.behaviour_names = {"B0 \xc4" "bung"};   // what an unchecked Latin-1 names file would give
+    for (mocapseg::Segment& g : s.segments) g.behaviour = 0;
+    const std::string eaf = mocapseg::to_eaf(s, "/data/\xc4" "bung\x01.mp4", "2024-01-02T03:04:05Z");
+    for (std::size_t i = 0; i < eaf.size();) {   // every byte belongs to a well-formed UTF-8 character
+        const std::size_t length = static_cast<unsigned char>(eaf[i]) < 0x80 ? 1 : mocapseg::text::printable_length(
+                                                                                      std::string_view(eaf).substr(i));
+        REQUIRE(length > 0);
+        i += length;
+    }
+    const Document d = xml_reader::parse(eaf);
+    CHECK(d.named("MEDIA_DESCRIPTOR").at(0)->attribute("MEDIA_URL").find("%C4bung") != std::string::npos);
+    CHECK(d.named("CVE_VALUE").at(0)->text == "B0 \xef\xbf\xbd" "bung");
 }
 
 TEST_CASE("EAF without media links nothing") {

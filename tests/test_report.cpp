@@ -310,6 +310,13 @@ TEST_CASE("report escapes the file name") {
     CHECK(visible_title(svg).rfind("a&b <1>.amc | ", 0) == 0);
 }
 
+TEST_CASE("report of a file name that is not UTF-8 is still well-formed XML") {
+    const std::string name = "runs/\xc4" "bung\xff\xef\xbf\xbe.amc";   // Latin-1, a stray byte, U+FFFE
+    const std::string text = to_svg(small_result(), small_options(), name);
+    const Document svg = xml_reader::parse(text);
+    CHECK(document_title(svg).rfind("runs/\xef\xbf\xbd" "bung\xef\xbf\xbd\xef\xbf\xbd.amc | ", 0) == 0);
+}
+
 TEST_CASE("report of a one-hour recording stays small") {
     // 432,000 frames at 120 fps in 28,800 clips of 15, with realistic run lengths per row.
     const long frames = 432000;
