@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <optional>
 #include <string_view>
 
@@ -266,7 +267,41 @@ std::string segment_file_name(const std::string& input, const Segmentation& segm
     std::string name = file_name_part(segment_name(segmentation, segment),
                                       std::min(max_name_part, rest < max_file_name ? max_file_name - rest : 0));
     if (name.empty()) name = "B" + std::to_string(segment.behaviour);   // a given name of only punctuation
+    if (rest + name.size() > max_file_name)
+        throw Error(input, "cannot split: its pieces' names (" + text::in_quotes(before + name + after) + ") would be longer than " +
+                               std::to_string(max_file_name) + " bytes; give the input a shorter name");
     return before + name + after;
+}
+
+void check_splittable(const std::string& input) {
+    format_of(input);
+    // The shortest piece name: two-digit segment number, a one-byte behaviour, six-digit frames.
+    const std::size_t shortest = trial_name(input).size() + std::string("_seg01_B_000001-000001").size() +
+                                 fs::path(input).extension().string().size();
+    if (shortest > max_file_name)
+        throw Error(input, "cannot split: its pieces' names (" + trial_name(input).substr(0, 20) +
+                               "..._seg01_...) would be longer than " + std::to_string(max_file_name) +
+                               " bytes; give the input a name of at most " +
+                               std::to_string(max_file_name - (shortest - trial_name(input).size())) + " bytes");
+}
+
+std::vector<std::string> split_skeletons(const std::vector<std::string>& inputs, const std::vector<std::string>& skeletons,
+                                         const std::string& directory) {
+    std::vector<std::string> copies(inputs.size());
+    std::map<std::string, std::size_t> first_for;   // skeleton copy path -> the first input copying there
+    for (std::size_t i = 0; i < inputs.size(); ++i) {
+        if (skeletons[i].empty()) continue;
+        const auto [first, added] = first_for.emplace(split_skeleton_path(inputs[i], directory), i);
+        if (added) {
+            copies[i] = skeletons[i];
+            continue;
+        }
+        const std::string& other = skeletons[first->second];
+        if (!same_file(other, skeletons[i]) && read_file(other, "skeleton") != read_file(skeletons[i], "skeleton"))
+            throw Error(first->first, "would be the skeleton of " + inputs[first->second] + " (" + other + ") and of " +
+                                          inputs[i] + " (" + skeletons[i] + "), which differ; split them into separate folders");
+    }
+    return copies;
 }
 
 std::vector<std::string> split_paths(const std::string& input, const Segmentation& segmentation,

@@ -32,9 +32,23 @@ namespace mocapseg {
 /// behaviour is the segment's name (segment_name: "B2", the name behaviour_names gives, or "label 2"
 /// for segments not grouped) made safe for any file system: ASCII letters and digits and non-ASCII
 /// UTF-8 characters are kept, every other run of characters (spaces, '_', '/', '.', controls,
-/// bytes that are not UTF-8) becomes one '-', none at either end, at most 64 bytes; a name with
-/// nothing left is "B<id>".
+/// bytes that are not UTF-8) becomes one '-', none at either end, at most 64 bytes and fewer when the
+/// whole name would pass 255 bytes; a name with nothing left is "B<id>". Throws mocapseg::Error if
+/// the name is longer than 255 bytes even so (a very long trial name).
 std::string segment_file_name(const std::string& input, const Segmentation& segmentation, std::size_t index);
+
+/// Throws mocapseg::Error naming `input` if it cannot be split whatever its segments: not a .amc or
+/// .bvh file, or a trial name too long for its pieces' names to stay within 255 bytes. For a check
+/// before the work; segment_file_name throws for the rest (so many segments or frames that a name
+/// would be longer).
+void check_splittable(const std::string& input);
+
+/// For AMC inputs split into one `directory`: the skeleton (`skeletons[i]`, empty for BVH) each input's
+/// split copies as split_skeleton_path, empty where an earlier input copies the same skeleton to the
+/// same place. Throws mocapseg::Error naming that place if two inputs would need different skeletons
+/// there (a/86_01.amc with a/86.asf and b/86_09.amc with another b/86.asf).
+std::vector<std::string> split_skeletons(const std::vector<std::string>& inputs, const std::vector<std::string>& skeletons,
+                                         const std::string& directory);
 
 /// The paths split_motion_file writes for the segments of `input`, in segment order.
 std::vector<std::string> split_paths(const std::string& input, const Segmentation& segmentation,
