@@ -177,7 +177,7 @@ TEST_CASE("the CLI names options by their flags where the library names them by 
     CHECK(bad.err.find("invalid --median-window (median window): must be odd") != std::string::npos);
     CHECK(bad.err.find("option '") == std::string::npos);
     const Run too_many = cli("--method paper --m 500 " + sample());
-    CHECK(too_many.err.find("use a smaller --m or a shorter --k") != std::string::npos);
+    CHECK(too_many.err.find("use a smaller --m or --min-segment, or a shorter --k") != std::string::npos);
     const Run kernel = cli("--penalty-s -1 " + sample());   // key penalty_s, flag --penalty-s
     CHECK(kernel.status == 2);
     CHECK(kernel.err.find("invalid --penalty-s ") != std::string::npos);

@@ -5,6 +5,8 @@
 #include <mocapseg/error.hpp>
 #include <mocapseg/stages/cut_score.hpp>
 
+#include <algorithm>
+
 namespace {
 
 // Blocks of alike clips (kernel 1 inside) with kernel `across` between blocks.
@@ -53,4 +55,33 @@ TEST_CASE("cuts below the floor are dropped weakest first, and their neighbours 
     CHECK(all.scores[1] == Approx(0.0).margin(1e-6));
     CHECK(all.scores[2] == Approx(0.2));
     CHECK_THROWS_AS(mocapseg::score_cuts(k, {10}, {21, 0.5}), mocapseg::Error);   // 2 x 21 - 1 > band width 39
+}
+
+TEST_CASE("segments shorter than the minimum in frames lose their weaker cut, or their only one at an end") {
+    // Blocks 0-9 | 10-19 | 20-21 | 22-39 (clips of 10 frames, 395 frames: the last clip has 5). The
+    // cut at 20 separates alike blocks (kernel 0.9 across), the one at 22 unlike ones (0.2).
+    const auto block = [](Eigen::Index i) { return i < 10 ? 0 : i < 20 ? 1 : i < 22 ? 2 : 3; };
+    const mocapseg::KernelBand k = test_support::make_kernel(40, 39, [&](Eigen::Index i, int d) {
+        const int a = block(i), b = block(i + d);
+        return a == b ? 1.0 : (std::min(a, b) == 1 && std::max(a, b) == 2) ? 0.9 : 0.2;
+    });
+    // Segment 20-21 is 20 frames: below 30, the weaker of its cuts (20) goes.
+    CHECK(mocapseg::drop_short_segments(k, {10, 20, 22}, 8, 30, 10, 395) == std::vector<Eigen::Index>{10, 22});
+    // 20 frames is enough.
+    CHECK(mocapseg::drop_short_segments(k, {10, 20, 22}, 8, 20, 10, 395) == std::vector<Eigen::Index>{10, 20, 22});
+    // The last segment, clips 38-39, is 15 frames (the last clip has 5): below 20, its only cut goes.
+    CHECK(mocapseg::drop_short_segments(k, {10, 38}, 8, 20, 10, 395) == std::vector<Eigen::Index>{10});
+    // The first segment, clip 0, is 10 frames: its only cut goes, and clips 0-1 are 20.
+    CHECK(mocapseg::drop_short_segments(k, {1, 2}, 8, 15, 10, 395) == std::vector<Eigen::Index>{2});
+    CHECK(mocapseg::drop_short_segments(k, {1, 2}, 8, 25, 10, 395).empty());
+    // Every segment at least the minimum, whatever the cuts.
+    for (long minimum : {1L, 25L, 60L, 200L}) {
+        const std::vector<Eigen::Index> kept = mocapseg::drop_short_segments(k, {3, 5, 10, 11, 20, 22, 30, 39}, 8, minimum, 10, 395);
+        long start = 0;
+        for (std::size_t s = 0; s <= kept.size(); ++s) {
+            const long end = s == kept.size() ? 395 : static_cast<long>(kept[s]) * 10;
+            CHECK(end - start >= std::min(minimum, 395L));
+            start = end;
+        }
+    }
 }

@@ -148,11 +148,14 @@ bool segments_validly(const Eigen::MatrixXd& features, const mocapseg::Options& 
                                             std::to_string(clips) + " clip(s)"));
         return false;
     }
-    if (options.method == mocapseg::Method::paper && options.kmeans.clusters > clips) {
+    const long needed = static_cast<long>(options.kmeans.clusters) * options.filters.min_segment;
+    if (options.method == mocapseg::Method::paper && needed > clips) {
         REQUIRE_THROWS_AS(mocapseg::segment(features, 120.0, options), mocapseg::Error);
         REQUIRE_THROWS_WITH(mocapseg::segment(features, 120.0, options),
                             Catch::Contains("clusters m = " + std::to_string(options.kmeans.clusters) +
-                                            " is larger than the number of clips (" + std::to_string(clips) + ")"));
+                                            " need at least m x min_segment = " + std::to_string(needed) +
+                                            " clips (one segment of option 'min_segment' clips each), found " +
+                                            std::to_string(clips)));
         return false;
     }
     const invariants::Traced r = invariants::traced_segment(features, 120.0, options);
@@ -201,7 +204,7 @@ TEST_CASE("the edges of the clip arithmetic, by hand") {
     CHECK(invariants::result_violation(r, options).empty());
     options.kmeans.clusters = 3;
     REQUIRE_THROWS_WITH(mocapseg::segment(features(30), 120.0, options),
-                        Catch::Contains("clusters m = 3 is larger than the number of clips (2)"));
+                        Catch::Contains("clusters m = 3 need at least m x min_segment = 3 clips") && Catch::Contains("found 2"));
     CHECK(invariants::result_violation(invariants::traced_segment(features(31), 120.0, options), options).empty());
 }
 

@@ -258,3 +258,52 @@ TEST_CASE("kernel method: durations follow the frame rate") {
     REQUIRE(a.cuts.size() == b.cuts.size());
     for (std::size_t c = 0; c < a.cuts.size(); ++c) CHECK(std::abs(a.cuts[c].time_s - b.cuts[c].time_s) <= 0.25);
 }
+
+TEST_CASE("kernel method: durations longer than the recording cost the recording's band, not theirs, with the same cuts") {
+    // 2,700 frames (180 clips) of three behaviours. A longest segment, score window or shortest
+    // segment of an hour asks for a band of 28,800 clips; the recording can use 179.
+    struct BandWidth : mocapseg::Observer {
+        int width = 0;
+        void on_band(const mocapseg::SimilarityBand& band, int) override { width = band.width; }
+    };
+    const Eigen::MatrixXd x = quaternion_behaviours({900, 720, 1080}, 120.0);
+    const auto cuts_of = [&](const mocapseg::Options& o, BandWidth& band) {
+        std::vector<long> frames;
+        for (const mocapseg::Cut& cut : mocapseg::segment(x, 120.0, o, &band).cuts) frames.push_back(cut.frame);
+        return frames;
+    };
+    mocapseg::Options whole;   // a longest segment and score windows as long as the recording: the same search
+    whole.change_points.max_segment = 180 * 0.125;
+    whole.score.window = 180 * 0.125;
+    BandWidth whole_band;
+    const std::vector<long> expected = cuts_of(whole, whole_band);
+    REQUIRE(expected.size() == 2);
+    mocapseg::Options hour = whole;
+    hour.change_points.max_segment = 3600;
+    hour.score.window = 3600;
+    BandWidth hour_band;
+    CHECK(cuts_of(hour, hour_band) == expected);
+    CHECK(hour_band.width == 179);
+    mocapseg::Options shortest;   // a shortest segment of an hour: one segment, in the same small band
+    shortest.change_points.min_segment = 3600;
+    BandWidth shortest_band;
+    CHECK(cuts_of(shortest, shortest_band).empty());
+    CHECK(shortest_band.width == 179);
+}
+
+TEST_CASE("kernel method: no segment is shorter than the minimum, in frames, whatever moves the cuts") {
+    // Three behaviours whose last ends in a short clip (2,707 frames: 180 clips of 15 and one of 7);
+    // placement that moves every cut; minimums around the segment lengths.
+    const Eigen::MatrixXd x = quaternion_behaviours({900, 720, 1087}, 120.0);
+    for (const double minimum : {0.5, 2.0, 5.9, 7.5, 9.0, 12.0}) {
+        mocapseg::Options o;
+        o.change_points.min_segment = minimum;
+        o.change_points.penalty = 0.1;     // many cuts offered
+        o.placement.separation = 0.0;      // every cut moves
+        o.score.floor = 0.0;
+        const mocapseg::Segmentation s = mocapseg::segment(x, 120.0, o);
+        INFO("minimum " << minimum << " s");
+        for (const mocapseg::Segment& g : s.segments)
+            CHECK(g.end_frame - g.start_frame + 1 >= std::min<long>(x.rows(), static_cast<long>(std::ceil(minimum * 120.0))));
+    }
+}

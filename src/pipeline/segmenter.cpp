@@ -70,9 +70,9 @@ Segmenter::Segmenter(const Options& options, int dimension, double fps, Observer
       kernel_(kernel_clips(options, fps)),
       clip_length_(options.method == Method::paper ? options.clips.length : kernel_.clip_length), observer_(observer),
       means_(options.method == Method::kernel ? dimension : 0), clip_(clip_length_, std::max(dimension, 1)),
-      // The paper's band follows the recording (a huge sigma costs nothing); the kernel's is read at its full width.
-      band_(options.method == Method::paper ? band_width(options.graph.sigma) : kernel_.band_width, /*compact=*/true,
-            /*fit_to_clips=*/options.method == Method::paper),
+      // Both bands follow the recording: offsets past its end hold nothing, so a huge sigma or a
+      // segment, score window or band longer than the recording costs nothing.
+      band_(options.method == Method::paper ? band_width(options.graph.sigma) : kernel_.band_width, /*compact=*/true),
       summariser_(std::max(dimension, 1), clip_length_) {
     if (dimension < 1) throw Error("segmenter: feature dimension must be at least 1");
 }
@@ -148,9 +148,13 @@ Fit Segmenter::fit() {
 void Segmenter::fit_paper(Observer& observer, Fit& fit) {
     const Eigen::Index clips = band_.clips();
     const int clusters = options_.kmeans.clusters;
-    if (clusters > clips)
-        throw Error("clusters m = " + std::to_string(clusters) + " is larger than the number of clips (" +
-                    std::to_string(clips) + "); use a smaller option 'm' or a shorter option 'k'");
+    // Each cluster must be able to hold one segment the filters keep (min_segment clips): more
+    // clusters cannot all appear, and k-means and the embedding would cost clips x m^2 for nothing.
+    const long needed = static_cast<long>(clusters) * options_.filters.min_segment;
+    if (needed > clips)
+        throw Error("clusters m = " + std::to_string(clusters) + " need at least m x min_segment = " + std::to_string(needed) +
+                    " clips (one segment of option 'min_segment' clips each), found " + std::to_string(clips) +
+                    "; use a smaller option 'm' or 'min_segment', or a shorter option 'k'");
     Eigen::SparseMatrix<double> laplacian;   // W is not needed past the graph, L not past its factorisation
     {
         StageTimer timer(times_[Stage::graph]);
@@ -176,7 +180,12 @@ void Segmenter::fit_kernel(Observer& observer, Fit& fit) {
         }
         StageTimer timer(times_[Stage::change_points]);
         const std::vector<Eigen::Index> found = change_points(kernel, kernel_.change_points);
-        cuts = score_cuts(kernel, place_cuts(means_, found, kernel_.placement), kernel_.score);
+        // The shortest segment holds in frames, after placement and with a short last clip.
+        const long min_frames = static_cast<long>(std::ceil(options_.change_points.min_segment * fps_ - 1e-9));
+        cuts = score_cuts(kernel,
+                          drop_short_segments(kernel, place_cuts(means_, found, kernel_.placement), kernel_.score.window,
+                                              min_frames, clip_length_, frames_),
+                          kernel_.score);
     }
     // Each segment its own label: the search finds changes, it does not group behaviours.
     fit.labels_.assign(static_cast<std::size_t>(clips), 0);

@@ -3,6 +3,7 @@
 
 #include "mocapseg/error.hpp"
 
+#include <algorithm>
 #include <limits>
 #include <string>
 
@@ -13,7 +14,8 @@ std::vector<Eigen::Index> change_points(const KernelBand& kernel, const ChangePo
     const Eigen::Index lo = settings.min_clips;
     const Eigen::Index hi = settings.max_clips;
     if (lo < 1) throw Error("change points: the minimum segment must be at least one clip");
-    if (hi > kernel.width + 1)
+    // No segment is longer than the recording, so a band as wide as the recording serves any longer maximum.
+    if (std::min(hi, n) > kernel.width + 1)
         throw Error("change points: segments of " + std::to_string(hi) + " clips do not fit a band of width " +
                     std::to_string(kernel.width));
     if (n < 2 * lo || hi < lo) return {};

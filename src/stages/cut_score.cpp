@@ -19,8 +19,31 @@ double cut_score(const KernelBand& kernel, Eigen::Index before, Eigen::Index cut
     return std::max(0.0, score);   // a float rounding below 0 is a perfect match
 }
 
+std::vector<Eigen::Index> drop_short_segments(const KernelBand& kernel, std::vector<Eigen::Index> cuts, Eigen::Index window,
+                                              long min_frames, int clip_length, long frames) {
+    const auto start = [&](std::size_t s) { return s == 0 ? 0L : static_cast<long>(cuts[s - 1]) * clip_length; };
+    const auto end = [&](std::size_t s) { return s == cuts.size() ? frames : static_cast<long>(cuts[s]) * clip_length; };
+    const auto score_of = [&](std::size_t k) {
+        const Eigen::Index before = k == 0 ? 0 : cuts[k - 1];
+        const Eigen::Index after = k + 1 == cuts.size() ? kernel.clips : cuts[k + 1];
+        return cut_score(kernel, before, cuts[k], after, window);
+    };
+    for (std::size_t s = 0; s <= cuts.size() && !cuts.empty();) {   // segment s lies between cuts s - 1 and s
+        if (end(s) - start(s) >= min_frames) {
+            ++s;
+            continue;
+        }
+        std::size_t drop = s == cuts.size() ? s - 1 : s;   // the last segment has only the cut before it
+        if (s > 0 && s < cuts.size() && score_of(s - 1) < score_of(s)) drop = s - 1;
+        cuts.erase(cuts.begin() + static_cast<std::ptrdiff_t>(drop));
+        s = drop;   // the merged segment is looked at again; those before it are unchanged
+    }
+    return cuts;
+}
+
 ScoredCuts score_cuts(const KernelBand& kernel, const std::vector<Eigen::Index>& cuts, const CutScoreClips& settings) {
-    if (settings.window < 1 || 2 * settings.window - 1 > kernel.width)
+    // A window reaches no further than the recording: a band as wide as the recording serves any larger one.
+    if (settings.window < 1 || std::min(2 * settings.window - 1, kernel.clips - 1) > kernel.width)
         throw Error("cut score: a window of " + std::to_string(settings.window) + " clips either side does not fit a band of width " +
                     std::to_string(kernel.width));
     ScoredCuts s;

@@ -29,7 +29,7 @@ namespace mocapseg {
 /// The change-point stage's settings, in seconds (turned into clips with the clip duration).
 struct ChangePointOptions {
     double penalty = 1.25;        // s: cost of one cut, in seconds of full dissimilarity
-    double min_segment = 1.0;     // s: no segment shorter
+    double min_segment = 1.0;     // s: no segment shorter, in frames (ceil(min_segment x fps)), cut placement included
     double max_segment = 20.0;    // s: longest segment the search sees whole (the kernel band's width)
 
     template <class Self, class Visit>
@@ -53,7 +53,8 @@ struct ChangePointClips {
 
 /// Cut clips (first clip of each new segment), increasing; empty when one segment is best or the
 /// recording is shorter than two minimum segments. Ties go to the earliest start, so the result is
-/// deterministic. Throws mocapseg::Error if max_clips exceeds the band or min_clips < 1.
+/// deterministic. Throws mocapseg::Error if min_clips < 1, or max_clips exceeds the band and the band
+/// does not span the recording (a band as wide as the recording serves any longer maximum).
 std::vector<Eigen::Index> change_points(const KernelBand& kernel, const ChangePointClips& settings);
 
 /// The segmentation cost (sum of C over segments, without penalty) of `cuts`; for tests and reports.

@@ -52,8 +52,16 @@ struct ScoredCuts {
 /// The score of a cut at clip `cut` whose neighbours are `before` and `after` (cuts or the ends).
 double cut_score(const KernelBand& kernel, Eigen::Index before, Eigen::Index cut, Eigen::Index after, Eigen::Index window);
 
+/// `cuts` without those that leave a segment shorter than `min_frames` frames (clips of `clip_length`
+/// frames in a recording of `frames`, so the last clip may be shorter): while one is, the lower-scoring
+/// (window as for score_cuts) of its two cuts goes, or its only one at either end. The search keeps
+/// whole clips of the minimum, but cut placement may move a cut closer, and a short last clip is
+/// fewer frames; this makes the minimum hold in frames.
+std::vector<Eigen::Index> drop_short_segments(const KernelBand& kernel, std::vector<Eigen::Index> cuts, Eigen::Index window,
+                                              long min_frames, int clip_length, long frames);
+
 /// Drops cuts below the floor (weakest first) and scores the rest. `window` must fit the band
-/// (2 window - 1 <= kernel.width), else mocapseg::Error.
+/// (2 window - 1 <= kernel.width, or the band spans the whole recording), else mocapseg::Error.
 ScoredCuts score_cuts(const KernelBand& kernel, const std::vector<Eigen::Index>& cuts, const CutScoreClips& settings);
 
 }  // namespace mocapseg

@@ -23,8 +23,9 @@ struct KMeansOptions {
 
     template <class Self, class Visit>
     static void fields(Self& self, Visit&& visit) {
-        visit(self.clusters, OptionField{"m", "m", "number of clusters (eigenvectors)", "clusters m", "from 1 to 100000",
-                                         1, 100000});
+        // The recording bounds it further: at most clips / min_segment (Segmenter::fit says so).
+        visit(self.clusters, OptionField{"m", "m", "number of clusters (eigenvectors), at most clips / min_segment",
+                                         "clusters m", "from 1 to 100000", 1, 100000});
         visit(self.restarts, OptionField{"restarts", "restarts", "k-means++ restarts", "k-means restarts",
                                          "from 1 to 10000", 1, 10000});
         visit(self.seed, OptionField{"seed", "seed", "k-means++ seed", "seed", "", 0, 0, false, false, false});
