@@ -5,6 +5,9 @@
 #include "test_support.hpp"
 
 #include <cmath>
+#include <limits>
+#include <map>
+#include <random>
 
 namespace {
 
@@ -286,4 +289,126 @@ TEST_CASE("group_behaviours on segmentations sets every segment's behaviour from
     second.segments.resize(2);
     CHECK_THROWS_WITH(mocapseg::group_behaviours({&first, &second}),
                       Catch::Contains("expected one summary per segment, found 3 summaries for 2 segments (recording 2)"));
+}
+
+namespace {
+
+// Average linkage by its definition, for the test below: clusters as lists of items, the closest pair
+// (mean of `distance` over their members' pairs, from scratch every time) merged first while that mean
+// is at most `limit`. O(n^4); only for small n.
+template <class Distance>
+std::vector<std::vector<std::size_t>> average_linkage(std::vector<std::vector<std::size_t>> clusters, Distance distance,
+                                                      double limit) {
+    for (;;) {
+        double least = std::numeric_limits<double>::infinity();
+        std::size_t best_a = 0, best_b = 0;
+        for (std::size_t a = 0; a < clusters.size(); ++a)
+            for (std::size_t b = a + 1; b < clusters.size(); ++b) {
+                double sum = 0.0;
+                for (std::size_t i : clusters[a])
+                    for (std::size_t j : clusters[b]) sum += distance(i, j);
+                const double mean = sum / static_cast<double>(clusters[a].size() * clusters[b].size());
+                if (mean < least) {
+                    least = mean;
+                    best_a = a;
+                    best_b = b;
+                }
+            }
+        if (!(least <= limit)) return clusters;
+        clusters[best_a].insert(clusters[best_a].end(), clusters[best_b].begin(), clusters[best_b].end());
+        clusters.erase(clusters.begin() + static_cast<std::ptrdiff_t>(best_b));
+    }
+}
+
+}  // namespace
+
+TEST_CASE("grouping gives the clusters of average linkage by its definition, on random summaries") {
+    std::mt19937_64 random(2026);
+    std::uniform_real_distribution<double> uniform(0.0, 1.0);
+    const auto unit = [&](std::size_t size, bool positive) {
+        std::vector<float> v(size);
+        double norm = 0.0;
+        for (float& x : v) {
+            x = static_cast<float>(positive ? uniform(random) : uniform(random) - 0.5);
+            norm += static_cast<double>(x) * x;
+        }
+        for (float& x : v) x = static_cast<float>(x / std::sqrt(norm));
+        return v;
+    };
+    mocapseg::BehaviourOptions options;
+    options.motion_scale = 0.5;
+    options.pose_scale = 0.6;
+    options.cross_threshold = 0.3;
+    for (int trial = 0; trial < 30; ++trial) {
+        const std::size_t recordings = 1 + static_cast<std::size_t>(trial % 5);
+        std::vector<std::vector<mocapseg::SegmentSummary>> batch(recordings);
+        for (auto& recording : batch)
+            for (std::size_t i = 0, n = 1 + static_cast<std::size_t>(uniform(random) * 12); i < n; ++i) {
+                std::vector<float> pose = unit(4, false);
+                for (float& x : pose) x *= static_cast<float>(uniform(random));
+                recording.push_back(summary(pose, unit(4, false), unit(11, true)));   // 4 x 5 / 2 + 1 subspace values
+            }
+        const std::vector<std::vector<int>> ids = mocapseg::group_summaries(batch, options);
+        // Step 1 by definition, then step 2 on its groups (a group spans the recordings of its members).
+        std::vector<std::vector<std::size_t>> groups;   // items as (recording << 16) | segment
+        for (std::size_t r = 0; r < recordings; ++r) {
+            std::vector<std::vector<std::size_t>> singles;
+            for (std::size_t i = 0; i < batch[r].size(); ++i) singles.push_back({i});
+            for (const auto& cluster : average_linkage(singles, [&](std::size_t i, std::size_t j) {
+                     return mocapseg::within_dissimilarity(batch[r][i], batch[r][j], options);
+                 }, 1.0)) {
+                std::vector<std::size_t> items;
+                for (std::size_t i : cluster) items.push_back((r << 16) | i);
+                groups.push_back(items);
+            }
+        }
+        const auto item = [&](std::size_t key) -> const mocapseg::SegmentSummary& { return batch[key >> 16][key & 0xFFFF]; };
+        std::vector<std::vector<std::size_t>> singles_of_groups;   // step 2 clusters groups: items are group indices
+        for (std::size_t g = 0; g < groups.size(); ++g) singles_of_groups.push_back({g});
+        const auto share = [&](std::size_t a, std::size_t b) {
+            for (std::size_t x : groups[a])
+                for (std::size_t y : groups[b])
+                    if ((x >> 16) == (y >> 16)) return true;
+            return false;
+        };
+        // Between groups the linkage is the mean over their segments' pairs; groups sharing a recording never merge.
+        std::vector<std::vector<std::size_t>> merged = singles_of_groups;
+        for (;;) {
+            double least = std::numeric_limits<double>::infinity();
+            std::size_t best_a = 0, best_b = 0;
+            for (std::size_t a = 0; a < merged.size(); ++a)
+                for (std::size_t b = a + 1; b < merged.size(); ++b) {
+                    bool shared = false;
+                    double sum = 0.0, pairs = 0.0;
+                    for (std::size_t ga : merged[a])
+                        for (std::size_t gb : merged[b]) {
+                            shared = shared || share(ga, gb);
+                            for (std::size_t x : groups[ga])
+                                for (std::size_t y : groups[gb]) {
+                                    sum += mocapseg::subspace_distance(item(x), item(y));
+                                    pairs += 1.0;
+                                }
+                        }
+                    if (!shared && sum / pairs < least) {
+                        least = sum / pairs;
+                        best_a = a;
+                        best_b = b;
+                    }
+                }
+            if (!(least <= options.cross_threshold)) break;
+            merged[best_a].insert(merged[best_a].end(), merged[best_b].begin(), merged[best_b].end());
+            merged.erase(merged.begin() + static_cast<std::ptrdiff_t>(best_b));
+        }
+        // The same partition of every segment of the batch.
+        std::map<std::size_t, std::size_t> expected;   // item -> its final cluster
+        for (std::size_t c = 0; c < merged.size(); ++c)
+            for (std::size_t g : merged[c])
+                for (std::size_t x : groups[g]) expected[x] = c;
+        INFO("trial " << trial);
+        for (std::size_t r = 0; r < recordings; ++r)
+            for (std::size_t i = 0; i < batch[r].size(); ++i)
+                for (std::size_t s = 0; s < recordings; ++s)
+                    for (std::size_t j = 0; j < batch[s].size(); ++j)
+                        CHECK((ids[r][i] == ids[s][j]) == (expected[(r << 16) | i] == expected[(s << 16) | j]));
+    }
 }

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <string>
@@ -15,54 +16,61 @@ namespace {
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 const float kSqrt2 = static_cast<float>(std::sqrt(2.0));   // off-diagonal weight of a packed Frobenius product
 
-// Agglomerative clustering with a nearest-neighbour cache: `score(a, b)` (a < b, both active) is the
+// Agglomerative clustering by nearest-neighbour chains: `score(a, b)` (a < b, both open) is the
 // linkage of two current clusters, normalised so that 1 is the largest that may merge; `merge(a, b)`
-// folds cluster b into a. Each merge rescans only the clusters whose nearest neighbour was one of the
-// two, so n items take about n^2 score calls in practice. Returns, per item, the slot of its final
-// cluster. Ties go to the lowest indices, so the result is deterministic.
+// folds cluster b into a. Both linkages used here are reducible (a merged cluster is no nearer to a
+// third than the nearer of its parts), so merging mutual nearest neighbours, in whatever order, gives
+// the clusters that merging the globally closest pair first gives, with O(n^2) score calls in all
+// rather than a rescan of every cluster that pointed at a merged one; and a cluster whose nearest is
+// above 1 can never merge again, so it leaves the search. Returns, per item, the slot of its final
+// cluster. Ties go to the previous link of the chain, then to the lowest index, so the result is
+// deterministic.
 template <class Score, class Merge>
 std::vector<std::size_t> agglomerate(std::size_t n, Score score, Merge merge) {
     constexpr std::size_t none = std::numeric_limits<std::size_t>::max();
-    std::vector<std::size_t> slot(n), nearest(n, none);
-    for (std::size_t i = 0; i < n; ++i) slot[i] = i;
-    std::vector<char> active(n, 1);
-    std::vector<double> nearest_score(n, kInfinity);
+    std::vector<std::size_t> parent(n);
+    for (std::size_t i = 0; i < n; ++i) parent[i] = i;
+    std::vector<char> open(n, 1);
     const auto pair_score = [&](std::size_t a, std::size_t b) { return a < b ? score(a, b) : score(b, a); };
-    const auto rescan = [&](std::size_t i) {
-        nearest[i] = none;
-        nearest_score[i] = kInfinity;
+    std::vector<std::size_t> chain;
+    for (std::size_t first_open = 0;;) {
+        if (chain.empty()) {
+            while (first_open < n && !open[first_open]) ++first_open;
+            if (first_open == n) break;
+            chain.push_back(first_open);
+        }
+        const std::size_t top = chain.back();
+        const std::size_t previous = chain.size() > 1 ? chain[chain.size() - 2] : none;
+        std::size_t nearest = previous;
+        double least = previous == none ? kInfinity : pair_score(top, previous);
         for (std::size_t j = 0; j < n; ++j) {
-            if (j == i || !active[j]) continue;
-            const double s = pair_score(i, j);
-            if (s < nearest_score[i]) {
-                nearest_score[i] = s;
-                nearest[i] = j;
+            if (j == top || j == previous || !open[j]) continue;
+            const double s = pair_score(top, j);
+            if (s < least || (s == least && nearest != previous && j < nearest)) {
+                least = s;
+                nearest = j;
             }
         }
-    };
-    for (std::size_t i = 0; i < n; ++i) rescan(i);
-    for (;;) {
-        std::size_t best = none;
-        for (std::size_t i = 0; i < n; ++i)
-            if (active[i] && nearest[i] != none && (best == none || nearest_score[i] < nearest_score[best])) best = i;
-        if (best == none || !(nearest_score[best] <= 1.0)) break;
-        const std::size_t a = std::min(best, nearest[best]), b = std::max(best, nearest[best]);
+        if (nearest == none || !(least <= 1.0)) {   // nothing it may merge with, now or later
+            open[top] = 0;
+            chain.pop_back();
+            continue;
+        }
+        if (nearest != previous) {
+            chain.push_back(nearest);
+            continue;
+        }
+        chain.resize(chain.size() - 2);   // mutual nearest neighbours
+        const std::size_t a = std::min(top, previous), b = std::max(top, previous);
         merge(a, b);
-        active[b] = 0;
-        std::replace(slot.begin(), slot.end(), b, a);
-        for (std::size_t z = 0; z < n; ++z) {
-            if (z == a || !active[z]) continue;
-            if (nearest[z] == a || nearest[z] == b) {
-                rescan(z);
-                continue;
-            }
-            const double s = pair_score(z, a);
-            if (s < nearest_score[z] || (s == nearest_score[z] && a < nearest[z])) {
-                nearest_score[z] = s;
-                nearest[z] = a;
-            }
-        }
-        rescan(a);
+        open[b] = 0;
+        parent[b] = a;
+    }
+    std::vector<std::size_t> slot(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        std::size_t root = i;
+        while (parent[root] != root) root = parent[root];
+        slot[i] = root;
     }
     return slot;
 }
@@ -103,6 +111,15 @@ void require_size(const std::vector<float>& values, std::size_t expected, const 
         throw Error("group_summaries: expected a " + std::string(what) + " of " + std::to_string(expected) +
                     " values in every summary, found " + std::to_string(values.size()) + " (recording " +
                     std::to_string(recording + 1) + ", segment " + std::to_string(segment + 1) + ")");
+}
+
+// Whether two sorted lists have an element in common, in one walk.
+bool share_any(const std::vector<std::size_t>& a, const std::vector<std::size_t>& b) {
+    for (std::size_t i = 0, j = 0; i < a.size() && j < b.size();) {
+        if (a[i] == b[j]) return true;
+        a[i] < b[j] ? ++i : ++j;
+    }
+    return false;
 }
 
 double dot(const std::vector<float>& a, const std::vector<float>& b) {
@@ -309,8 +326,7 @@ std::vector<std::vector<int>> group_summaries(const std::vector<std::vector<Segm
         [&](std::size_t a, std::size_t b) {
             const Group& x = groups[a];
             const Group& y = groups[b];
-            for (std::size_t r : x.recordings)
-                if (std::find(y.recordings.begin(), y.recordings.end(), r) != y.recordings.end()) return kInfinity;
+            if (share_any(x.recordings, y.recordings)) return kInfinity;
             double product = 0.0;
             for (std::size_t k = 0; k < x.subspace_sum.size(); ++k) product += x.subspace_sum[k] * y.subspace_sum[k];
             return std::clamp(1.0 - product / (x.segments * y.segments), 0.0, 1.0) / threshold;
@@ -318,7 +334,10 @@ std::vector<std::vector<int>> group_summaries(const std::vector<std::vector<Segm
         [&](std::size_t a, std::size_t b) {
             Group& x = groups[a];
             Group& y = groups[b];
-            x.recordings.insert(x.recordings.end(), y.recordings.begin(), y.recordings.end());
+            std::vector<std::size_t> both;   // kept sorted for share_any
+            std::merge(x.recordings.begin(), x.recordings.end(), y.recordings.begin(), y.recordings.end(),
+                       std::back_inserter(both));
+            x.recordings.swap(both);
             x.segments += y.segments;
             for (std::size_t k = 0; k < x.subspace_sum.size(); ++k) x.subspace_sum[k] += y.subspace_sum[k];
         }));
