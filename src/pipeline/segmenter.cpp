@@ -154,7 +154,7 @@ void Segmenter::fit_paper(Observer& observer, Fit& fit) {
     if (needed > clips)
         throw Error("clusters m = " + std::to_string(clusters) + " need at least m x min_segment = " + std::to_string(needed) +
                     " clips (one segment of option 'min_segment' clips each), found " + std::to_string(clips) +
-                    "; use a smaller option 'm' or 'min_segment', or a shorter option 'k'");
+                    "; use a smaller option 'm' or option 'min_segment', or a shorter option 'k'");
     Eigen::SparseMatrix<double> laplacian;   // W is not needed past the graph, L not past its factorisation
     {
         StageTimer timer(times_[Stage::graph]);
