@@ -241,11 +241,11 @@ TEST_CASE("a directory as input is one clean error") {
     const Run amc = cli({"--asf", sample_asf(), (dir / "take.amc").string()});
     CHECK(amc.status == 1);
     CHECK(lines(amc.err) == 1);
-    CHECK(amc.err.find((dir / "take.amc").string() + ":1: cannot read AMC file: Is a directory") != std::string::npos);
+    CHECK(amc.err.find((dir / "take.amc").string() + ": cannot read AMC file: it is a directory") != std::string::npos);
     const Run bvh = cli({(dir / "take.bvh").string()});
     CHECK(bvh.status == 1);
     CHECK(lines(bvh.err) == 1);
-    CHECK(bvh.err.find((dir / "take.bvh").string() + ":1: cannot read file: Is a directory") != std::string::npos);
+    CHECK(bvh.err.find((dir / "take.bvh").string() + ": cannot read file: it is a directory") != std::string::npos);
     const Run plain = cli({(dir / "take").string()});
     CHECK(plain.status == 1);
     CHECK(plain.err.find("unknown motion file type") != std::string::npos);
@@ -425,7 +425,7 @@ TEST_CASE("a batch of good and bad files: the good ones give results, exit 1, on
     CHECK(lines(r.err) == 4);
     CHECK(invariants::clean_text(r.err));
     CHECK(r.err.find(missing.string() + ": cannot open AMC file: No such file or directory") != std::string::npos);
-    CHECK(r.err.find(folder.string() + ":1: cannot read AMC file: Is a directory") != std::string::npos);
+    CHECK(r.err.find(folder.string() + ": cannot read AMC file: it is a directory") != std::string::npos);
     CHECK(r.err.find(nul.string() + ":4: expected text, found a NUL byte") != std::string::npos);
     CHECK(r.err.find(truncated.string() + ":2: end of file before the first frame") != std::string::npos);
     const auto results = nlohmann::json::parse(r.out);
@@ -483,8 +483,10 @@ TEST_CASE("a 2 GB sparse file of zeros is rejected at once, in bounded memory") 
         }
         fs::resize_file(zeros, two_gb);  // truncate(2): sparse, so it costs no disk space
         REQUIRE(fs::file_size(zeros) == two_gb);
-        const std::vector<std::string> args = name == "x.asf" ? std::vector<std::string>{"--asf", zeros.string(), sample_amc()}
-                                                             : std::vector<std::string>{"--asf", sample_asf(), zeros.string()};
+        // --asf only with AMC input: with a BVH it would be a usage error.
+        const std::vector<std::string> args = name == "x.asf"   ? std::vector<std::string>{"--asf", zeros.string(), sample_amc()}
+                                              : name == "x.amc" ? std::vector<std::string>{"--asf", sample_asf(), zeros.string()}
+                                                                : std::vector<std::string>{zeros.string()};
         const Run r = cli(args);
         INFO(name << ": " << r.err << " in " << r.seconds << " s, " << r.max_rss_kb << " kB");
         CHECK(r.status == 1);
@@ -743,7 +745,7 @@ TEST_CASE("issue 13.8: option values do not drive memory or time without bound")
         {{"--k", "100000"}, sample, 1, "too few frames to segment: 3600 frames make 1 clip(s) of 100000"},
         {{"--neighbours", "100000"}, recording.string(), 0, ""},
         {{"--k", "46800"}, recording.string(), 1, "too few frames to segment: 46800 frames make 1 clip(s) of 46800"},
-        {{"--k", "20000", "--m", "2"}, recording.string(), 0, ""},   // 3 clips of up to 20,000 frames: PCA O(k d^2)
+        {{"--k", "20000", "--m", "2", "--min-segment", "1"}, recording.string(), 0, ""},   // 3 clips of up to 20,000 frames: PCA O(k d^2)
     };
     for (const Case& c : cases) {
         std::vector<std::string> args{"--asf", asf, "--method", "paper"};   // sigma, K and k are its options
@@ -932,7 +934,7 @@ TEST_CASE("issue 13.11: a motionless recording is one segment (identical frames,
     for (int f = 0; f < 10000; ++f) still_bvh += line + "\n";
     spit(dir / "still.bvh", still_bvh);
     for (const std::string name : {"still.amc", "zeros.amc", "still.bvh"}) {
-        const Run r = cli({"--asf", sample_asf(), (dir / name).string()});
+        const Run r = name == "still.bvh" ? cli({(dir / name).string()}) : cli({"--asf", sample_asf(), (dir / name).string()});
         INFO(name << ": " << r.err);
         REQUIRE(r.status == 0);
         const auto result = nlohmann::json::parse(r.out);
