@@ -172,11 +172,183 @@ TEST_CASE("every other option error exits 2 too") {
           "--report-cells 0 --report x.svg " + sample(), "--media m.mp4 " + sample(),
           "--force " + sample(), "--no-such-flag " + sample(), "--joints " + sample(),
           "eval --truth " + truth() + " --tolerance -1 " + sample(), "eval --truth " + truth() + " --format xml " + sample(),
-          "eval --truth " + truth() + " --fps 0 " + sample(), "eval " + sample(), "eval --truth " + truth()}) {
+          "eval --truth " + truth() + " --fps 0 " + sample(), "eval " + sample(), "eval --truth " + truth(),
+          // Values a conversion or a range check would let through: NaN, an unsigned -1, 2^64.
+          "--fps nan " + sample(), "--fps NaN " + sample(), "eval --truth " + truth() + " --tolerance nan " + sample(),
+          "--seed -1 " + sample(), "--seed 18446744073709551616 " + sample(), "--k 99999999999 " + sample(),
+          // A joint twice would weigh it twice.
+          "--joints lfemur,rfemur,lfemur " + sample()}) {
         const Run r = cli(args);
         INFO(args << " -> " << r.err);
         CHECK(r.status == 2);
         CHECK(lines(r.err) == 1);
         CHECK(r.out.empty());
     }
+}
+
+TEST_CASE("the largest seed is taken as given") {
+    const Run r = cli("--method paper --seed 18446744073709551615 " + sample());
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    CHECK(json::parse(r.out).at("parameters").at("seed") == 18446744073709551615ULL);
+}
+
+TEST_CASE("an option that does not apply to the input is a usage error naming what it does not apply to") {
+    const fs::path dir = cli_run::scratch("cli-options-not-applied");
+    const std::string bvh = quoted(test_support::test_data("tiny.bvh"));
+    std::ofstream(dir / "empty.asf") << "";
+    std::ofstream(dir / "bad.map") << "only_one_field\n";
+    struct Case {
+        std::string args;
+        std::string message;
+    };
+    for (const Case& c : std::vector<Case>{
+             {"--asf " + quoted((dir / "empty.asf").string()) + " " + bvh, "--asf"},
+             {"--joint-map " + quoted((dir / "bad.map").string()) + " " + sample(), "--joint-map"},
+             {"--timing --format csv " + sample(), "--timing"},
+             {"--timing --format labels " + sample(), "--timing"},
+             {"eval --truth " + truth() + " --joint-map " + quoted((dir / "bad.map").string()) + " " + sample(), "--joint-map"},
+         }) {
+        const Run r = cli(c.args);
+        INFO(c.args << " -> " << r.err);
+        CHECK(r.status == 2);
+        CHECK(lines(r.err) == 1);
+        CHECK(r.err.find(c.message) != std::string::npos);
+        CHECK(r.out.empty());
+    }
+    // Refused before standard input is read: there is none here, and no wait for it.
+    const Run piped = cli("--input-format bvh --asf " + quoted((dir / "empty.asf").string()) + " - </dev/null");
+    CHECK(piped.status == 2);
+    CHECK(piped.err.find("<stdin>: --asf") != std::string::npos);
+}
+
+TEST_CASE("option --joints on AMC input refuses a bone without rotations, as on BVH input") {
+    const Run r = cli("--joints lhipjoint,rhipjoint " + sample());
+    CHECK(r.status == 1);
+    CHECK(lines(r.err) == 1);
+    CHECK(r.err.find("'lhipjoint' has no rotational dofs") != std::string::npos);
+    CHECK(r.out.empty());
+}
+
+TEST_CASE("- as an output is standard output") {
+    const fs::path dir = cli_run::scratch("cli-options-dash");
+    const Run plain = cli(sample());
+    REQUIRE(plain.status == 0);
+    const Run dash = cli("-o - " + sample());
+    CHECK(dash.status == 0);
+    CHECK(dash.out == plain.out);
+    const Run report = cli("--report - -o " + quoted((dir / "cuts.json").string()) + " " + sample());
+    INFO(report.err);
+    CHECK(report.status == 0);
+    CHECK(report.out.rfind("<?xml", 0) == 0);
+    CHECK(report.out.find("</svg>") != std::string::npos);
+    CHECK(cli_run::slurp(dir / "cuts.json") == plain.out);
+    const Run both = cli("--report - " + sample());   // both would go to stdout
+    CHECK(both.status == 2);
+    CHECK(both.out.empty());
+    const Run eval = cli("eval -o - --truth " + truth() + " " + sample());
+    CHECK(eval.status == 0);
+    CHECK(eval.out.find("sample") != std::string::npos);
+    CHECK_FALSE(fs::exists("-"));
+}
+
+TEST_CASE("an output that is a symbolic link is written through it, the link kept") {
+    const fs::path dir = cli_run::scratch("cli-options-link");
+    fs::create_directories(dir / "results");
+    std::ofstream(dir / "results" / "cuts.json") << "stale\n";
+    fs::create_symlink(fs::path("results") / "cuts.json", dir / "link.json");
+    fs::create_symlink(dir / "results" / "new.json", dir / "dangling.json");
+    const Run plain = cli(sample());
+    REQUIRE(plain.status == 0);
+    for (const char* link : {"link.json", "dangling.json"}) {
+        const Run r = cli("-o " + quoted((dir / link).string()) + " " + sample());
+        INFO(link << ": " << r.err);
+        CHECK(r.status == 0);
+        CHECK(fs::is_symlink(dir / link));
+        CHECK(cli_run::slurp(dir / link) == plain.out);
+    }
+    CHECK(cli_run::slurp(dir / "results" / "cuts.json") == plain.out);
+    CHECK(cli_run::slurp(dir / "results" / "new.json") == plain.out);
+    // No temporary file is left beside either.
+    std::size_t files = 0;
+    for (const auto& entry : fs::directory_iterator(dir / "results")) files += entry.is_regular_file() ? 1 : 0;
+    CHECK(files == 2);
+}
+
+TEST_CASE("eval refuses two predictions for one trial instead of keeping one") {
+    const fs::path dir = cli_run::scratch("cli-options-eval-twice");
+    fs::create_directories(dir / "other");
+    fs::copy_file(test_support::sample_data("sample.amc"), dir / "other" / "sample.amc");
+    fs::copy_file(test_support::sample_data("sample.asf"), dir / "other" / "sample.asf");
+    std::ofstream(dir / "sample.txt") << "601\n";
+    const Run batch = cli(sample() + " " + quoted((dir / "other" / "sample.amc").string()));
+    REQUIRE(batch.status == 0);
+    std::ofstream(dir / "batch.json") << batch.out;
+    for (const std::string& inputs :
+         {quoted((dir / "sample.txt").string()) + " " + sample(),                       // a cut list and a motion file
+          sample() + " " + quoted((dir / "other" / "sample.amc").string()),             // two folders' sample.amc
+          quoted((dir / "batch.json").string()),                                         // a batch of both
+          quoted((dir / "sample.txt").string()) + " " + quoted((dir / "sample.txt").string())}) {
+        const Run r = cli("eval --truth " + truth() + " " + inputs);
+        INFO(inputs << " -> " << r.err);
+        CHECK(r.status == 2);
+        CHECK(lines(r.err) == 1);
+        CHECK(r.err.find("two predictions for trial 'sample'") != std::string::npos);
+        CHECK(r.out.empty());
+    }
+}
+
+TEST_CASE("eval scores a batch's results and reports the entry of a file that failed") {
+    const fs::path dir = cli_run::scratch("cli-options-eval-failed");
+    const Run one = cli(sample());
+    REQUIRE(one.status == 0);
+    std::ofstream(dir / "batch.json") << "[\n" << one.out << ",\n{\"input\": \"/data/86_01.amc\", \"error\": \"/data/86_01.amc:7: bad\"}\n]\n";
+    const Run r = cli("eval --format json --truth " + truth() + " " + quoted((dir / "batch.json").string()));
+    CHECK(r.status == 1);
+    CHECK(lines(r.err) == 1);
+    CHECK(r.err.find("/data/86_01.amc failed: /data/86_01.amc:7: bad") != std::string::npos);
+    const json scored = json::parse(r.out);
+    REQUIRE(scored.at("trials").size() == 1);
+    CHECK(scored["trials"][0].at("trial") == "sample");
+    CHECK(scored["trials"][0].at("A").get<double>() > 0.9);
+}
+
+TEST_CASE("eval refuses cut truth that lies past the end of the recording") {
+    const fs::path dir = cli_run::scratch("cli-options-eval-past-end");
+    std::ofstream(dir / "cuts.tsv") << "trial\tcut_index\tearliest\tmost_likely\tlatest\tlabel_before_cut\n"
+                                       "sample\t1\t500\t550\t600\twalk\nsample\t2\t5000\t5050\t5100\tjump\n";
+    const Run r = cli("eval --truth " + quoted((dir / "cuts.tsv").string()) + " " + sample());
+    CHECK(r.status == 1);
+    CHECK(r.err.find("truth cut 2 (frames 5000 to 5100) lies past the recording's 3600 frames") != std::string::npos);
+    std::ofstream(dir / "sample.txt") << "601\n";   // a cut list of trial "sample", which gives no frame count
+    const Run short_frames = cli("eval --frames 100 --truth " + quoted((dir / "cuts.tsv").string()) + " " +
+                                 quoted((dir / "sample.txt").string()));
+    CHECK(short_frames.status == 1);
+    CHECK(short_frames.err.find("lies past the recording's 100 frames") != std::string::npos);
+}
+
+TEST_CASE("a directory where a file is expected is named as one") {
+    const fs::path dir = cli_run::scratch("cli-options-directory");
+    struct Case {
+        std::string args;
+        std::string message;
+    };
+    for (const Case& c : std::vector<Case>{
+             {"eval --truth " + quoted(dir.string()) + " " + sample(), dir.string() + ": cannot read ground-truth file: it is a directory"},
+             {"--asf " + quoted(dir.string()) + " " + sample(), dir.string() + ": cannot read ASF file: it is a directory"},
+             {"eval --truth " + truth() + " " + quoted(dir.string()), dir.string() + ": is a directory"},
+             {"--behaviour-names " + quoted(dir.string()) + " " + sample(), dir.string() + ": cannot read behaviour names file: it is a directory"},
+         }) {
+        const Run r = cli(c.args);
+        INFO(c.args << " -> " << r.err);
+        CHECK(r.status == 1);
+        CHECK(lines(r.err) == 1);
+        CHECK(r.err.find(c.message) != std::string::npos);
+    }
+}
+
+TEST_CASE("an option error quotes the value as given") {
+    const Run r = cli("--penalty-s 1000001 " + sample());
+    CHECK(r.status == 2);
+    CHECK(r.err.find("got 1000001") != std::string::npos);
 }

@@ -481,3 +481,63 @@ TEST_CASE("issue 13.5: split refuses an input that changed after it was segmente
     as_read.expected = mocapseg::stamp_of(input.string());
     CHECK(mocapseg::split_motion_file(input.string(), split_of(segments), pieces.string(), as_read).size() == 2);
 }
+
+TEST_CASE("a trial name too long for its pieces' names is refused before anything is written") {
+    const std::string long_trial(239, 't');
+    CHECK_THROWS_WITH(mocapseg::check_splittable("/data/" + long_trial + ".amc"),
+                      Catch::Contains("longer than 255 bytes") && Catch::Contains("at most 233 bytes"));
+    CHECK_NOTHROW(mocapseg::check_splittable("/data/" + std::string(233, 't') + ".amc"));
+    CHECK_THROWS_WITH(mocapseg::segment_file_name(long_trial + ".amc", split_of({segment(1, 2, 0, 0)}), 0),
+                      Catch::Contains("longer than 255 bytes"));
+    CHECK_THROWS_WITH(mocapseg::check_splittable("notes.txt"), Catch::Contains("expected a .amc or .bvh file"));
+
+    const auto dir = cli_run::scratch("split-long-name");
+    const fs::path input = dir / (long_trial + ".amc");
+    fs::copy_file(test_support::sample_data("sample.amc"), input);
+    fs::copy_file(test_support::sample_data("sample.asf"), dir / "sample.asf");
+    const cli_run::Run r = cli_run::cli("--split " + cli_run::quoted((dir / "pieces").string()) + " " +
+                                        cli_run::quoted(input.string()));
+    CHECK(r.status == 1);
+    CHECK(r.err.find("longer than 255 bytes") != std::string::npos);
+    CHECK(r.out.empty());
+    CHECK_FALSE(fs::exists(dir / "pieces"));
+}
+
+TEST_CASE("--split of two inputs whose skeletons differ but would share one copy is refused, writing nothing") {
+    const auto dir = cli_run::scratch("split-two-skeletons");
+    for (const char* sub : {"a", "b"}) {
+        fs::create_directories(dir / sub);
+        fs::copy_file(test_support::sample_data("sample.amc"), dir / sub / (std::string(sub) == "a" ? "86_01.amc" : "86_09.amc"));
+        fs::copy_file(test_support::sample_data("sample.asf"), dir / sub / "86.asf");
+    }
+    const std::string inputs = cli_run::quoted((dir / "a" / "86_01.amc").string()) + " " +
+                               cli_run::quoted((dir / "b" / "86_09.amc").string());
+    // The same skeleton twice: one copy, and both sets of pieces read with it.
+    const cli_run::Run same = cli_run::cli("--split " + cli_run::quoted((dir / "same").string()) + " " + inputs);
+    INFO(same.err);
+    CHECK(same.status == 0);
+    CHECK(slurp((dir / "same" / "86.asf").string()) == slurp(test_support::sample_data("sample.asf")));
+    // b's skeleton changed (a longer bone): its pieces beside a's skeleton would read wrongly.
+    { std::ofstream(dir / "b" / "86.asf", std::ios::app) << "\n"; }
+    std::string changed = slurp((dir / "b" / "86.asf").string());
+    changed.replace(changed.find("length"), 6, "length 2.0 #");
+    { std::ofstream(dir / "b" / "86.asf", std::ios::trunc) << changed; }
+    const cli_run::Run differ = cli_run::cli("--split " + cli_run::quoted((dir / "differ").string()) + " " + inputs);
+    CHECK(differ.status == 1);
+    CHECK(differ.err.find("86.asf: would be the skeleton of") != std::string::npos);
+    CHECK(differ.err.find("which differ") != std::string::npos);
+    CHECK(differ.out.empty());
+    CHECK_FALSE(fs::exists(dir / "differ"));
+}
+
+TEST_CASE("--split of standard input is refused before it is read") {
+    const auto dir = cli_run::scratch("split-stdin");
+    const cli_run::Run r = cli_run::cli("--split " + cli_run::quoted((dir / "pieces").string()) +
+                                        " --input-format amc --asf " +
+                                        cli_run::quoted(test_support::sample_data("sample.asf")) + " - < " +
+                                        cli_run::quoted(test_support::sample_data("sample.amc")));
+    CHECK(r.status == 2);
+    CHECK(r.err.find("standard input") != std::string::npos);
+    CHECK(r.err.find("extension") == std::string::npos);
+    CHECK_FALSE(fs::exists(dir / "pieces"));
+}

@@ -83,6 +83,11 @@ std::string with_flags(const std::string& message);
 std::vector<std::string> files_read(const std::vector<std::string>& files, const mocapseg::InputOptions& input,
                                     const std::vector<std::string>& truth_files);
 
+/// Gives the pages of memory freed so far back to the system (glibc's malloc_trim), called by a
+/// worker between files: otherwise what one worker frees stays in its heap, fragmented, where the
+/// other worker's next file cannot use it, and a batch's peak grows with its number of files.
+void release_freed_memory();
+
 /// Runs `task(i)` for i in [0, count) on up to `jobs` threads (0: all cores), taking i in order.
 void parallel_for(std::size_t count, int jobs, const std::function<void(std::size_t)>& task);
 

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "commands.hpp"
+#include "number_checks.hpp"
 
 #include <mocapseg/detail/format.hpp>
 #include <mocapseg/error.hpp>
@@ -15,6 +16,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <optional>
@@ -25,6 +27,22 @@ namespace cli {
 namespace {
 
 using Predictions = std::map<std::string, mocapseg::Prediction>;
+
+// Where each trial's prediction came from, so that a second one for the same trial is refused rather
+// than replacing the first without a word.
+class Origins {
+public:
+    /// Throws UsageError if `trial` already has a prediction.
+    void add(const std::string& trial, const std::string& where) {
+        const auto [known, added] = origins_.emplace(trial, where);
+        if (!added)
+            throw UsageError("two predictions for trial '" + trial + "': " + known->second + " and " + where +
+                             "; evaluate them in separate runs");
+    }
+
+private:
+    std::map<std::string, std::string> origins_;
+};
 
 // The cut frames of a result: numbers, or objects with a "frame" (as mocapseg-cli writes them).
 std::vector<long> cuts_from_json(const nlohmann::json& cuts, const std::string& where) {
@@ -92,8 +110,13 @@ mocapseg::Prediction prediction_from_text(std::istream& in, const std::string& f
 
 // Reads a file of predicted cuts: a mocapseg-cli result (one JSON object or an array of them), JSON
 // with only "cuts" (e.g. from ruptures), or a text list of cut frames. A result's trial is the name of
-// its "input", else the file's name.
-void read_results(const std::string& file, Predictions& predictions, const ResultDefaults& defaults) {
+// its "input", else the file's name. A batch's entry for a file that failed ({"input", "error"}) is
+// added to `failures` as "WHERE: INPUT failed: ERROR".
+void read_results(const std::string& file, Predictions& predictions, Origins& origins, std::vector<std::string>& failures,
+                  const ResultDefaults& defaults) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(file, ec))
+        throw mocapseg::Error(file, "is a directory; expected a result file or a motion file (.amc, .bvh)");
     std::ifstream in(file);
     if (!in) throw mocapseg::Error(file, "cannot open result file");
     char first = 0;
@@ -101,13 +124,22 @@ void read_results(const std::string& file, Predictions& predictions, const Resul
     in.clear();
     in.seekg(0);
     if (first != '{' && first != '[') {
+        origins.add(mocapseg::trial_name(file), file);
         predictions[mocapseg::trial_name(file)] = prediction_from_text(in, file, defaults);
         return;
     }
     try {
         const nlohmann::json document = nlohmann::json::parse(in);
         const auto add = [&](const nlohmann::json& result, const std::string& where) {
-            const std::string input = result.is_object() ? result.value("input", file) : file;
+            const std::string input = result.is_object() && result.contains("input") && result["input"].is_string()
+                                          ? result["input"].get<std::string>()
+                                          : file;
+            if (result.is_object() && result.contains("error") && !result.contains("cuts")) {
+                const nlohmann::json& error = result["error"];
+                failures.push_back(where + ": " + input + " failed: " + (error.is_string() ? error.get<std::string>() : error.dump()));
+                return;
+            }
+            origins.add(mocapseg::trial_name(input), where + (input != file ? " (" + input + ")" : ""));
             predictions[mocapseg::trial_name(input)] = prediction_from_json(result, where, defaults);
         };
         if (document.is_array() && !document.empty() && !document.front().is_number())
@@ -188,11 +220,11 @@ void EvalCommand::add_to(CLI::App& app) {
     command_->add_option("--truth", truth_files_, "truth file(s): barbic2004.tsv, aca_labels.tsv or ACA's mocap.txt; several are merged")
         ->required()->allow_extra_args(false);
     command_->add_option("--tolerance", tolerance_s_, "seconds a truth interval is widened by for the tolerant F1")
-        ->capture_default_str()->check(CLI::Range(0.0, 3600.0));
+        ->capture_default_str()->check(a_number)->check(CLI::Range(0.0, 3600.0));
     command_->add_option("--format", format_, "output format")->capture_default_str()->check(CLI::IsMember({"table", "json"}));
     command_->add_option("--frames", frames_, "frame count of results that give none (default: the truth's)")
         ->check(CLI::Range(1L, 1L << 40));
-    command_->add_option("-o,--output", output_, "write the output to FILE (atomically) instead of stdout");
+    command_->add_option("-o,--output", output_, "write the output to FILE (atomically) instead of stdout (-)");
     command_->add_option("-j,--jobs", jobs_, "motion files segmented in parallel (default: all cores)")->check(CLI::Range(1, 1024));
     command_->add_option("predictions", predictions_,
                          "mocapseg-cli JSON results, JSON {\"cuts\": [frames]}, text lists of cut frames, or .amc/.bvh "
@@ -204,6 +236,9 @@ bool EvalCommand::selected() const { return command_ != nullptr && command_->par
 
 int EvalCommand::run() {
     mocapseg::validate(options_);
+    mocapseg::validate(input_);
+    if (output_ == "-") output_.clear();   // "-" is standard output
+    for (const std::string& file : predictions_) mocapseg::check_applies(input_, mocapseg::motion_format(file), file);
     mocapseg::TruthSet truth;
     Predictions predictions;
     bool failed = false;
@@ -211,10 +246,15 @@ int EvalCommand::run() {
         if (!output_.empty()) mocapseg::check_outputs(files_read(predictions_, input_, truth_files_), {output_});
         for (const std::string& file : truth_files_) truth = mocapseg::merge_truth(std::move(truth), mocapseg::read_truth(file));
         std::vector<std::string> motions;
+        Origins origins;
+        std::vector<std::string> failures;   // a batch's entries for files that failed
         for (const std::string& file : predictions_) {
             if (mocapseg::motion_format(file)) motions.push_back(file);
-            else read_results(file, predictions, {frames_, input_.fps > 0 ? input_.fps : 120.0});
+            else read_results(file, predictions, origins, failures, {frames_, input_.fps > 0 ? input_.fps : 120.0});
         }
+        for (const std::string& motion : motions) origins.add(mocapseg::trial_name(motion), motion);   // before the work
+        for (const std::string& failure : failures) std::cerr << "mocapseg-cli: " << failure << "\n";
+        failed = !failures.empty();
         std::vector<std::optional<mocapseg::Prediction>> segmented(motions.size());
         std::vector<std::string> errors(motions.size());
         parallel_for(motions.size(), jobs_, [&](std::size_t i) {
@@ -225,6 +265,7 @@ int EvalCommand::run() {
             } catch (const std::exception& e) {  // e.g. std::bad_alloc: still name the file
                 errors[i] = motions[i] + ": " + e.what();
             }
+            release_freed_memory();
         });
         for (std::size_t i = 0; i < motions.size(); ++i) {
             if (segmented[i]) predictions[mocapseg::trial_name(motions[i])] = *segmented[i];

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "commands.hpp"
+#include "number_checks.hpp"
 
 #include <mocapseg/error.hpp>
 #include <mocapseg/eval/truth.hpp>
@@ -23,9 +24,12 @@
 #include <map>
 #include <mutex>
 #include <optional>
-#include <set>
 #include <sstream>
 #include <thread>
+
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 namespace cli {
 
@@ -39,9 +43,12 @@ void add_pipeline_options(CLI::App& app, mocapseg::Options& o, mocapseg::InputOp
     // One flag per field of the options' one list; validate() checks the values (exit 2 if one cannot work).
     mocapseg::Options::fields(o, [&app](auto& value, const mocapseg::OptionField& field) {
         const std::string rule = *field.rule ? std::string(" (") + field.rule + ")" : "";
-        app.add_option(std::string("--") + field.flag, value, field.help + rule)->capture_default_str();
+        CLI::Option* option = app.add_option(std::string("--") + field.flag, value, field.help + rule)->capture_default_str();
+        using T = std::decay_t<decltype(value)>;
+        if constexpr (std::is_integral_v<T>) option->check(whole_number<T>());
     });
-    app.add_option("--fps", input.fps, "frame rate override (AMC default 120, BVH from Frame Time)")->check(CLI::Range(1e-6, 1e6));
+    app.add_option("--fps", input.fps, "frame rate override (AMC default 120, BVH from Frame Time)")
+        ->check(a_number)->check(CLI::Range(mocapseg::min_fps_override, mocapseg::max_fps_override));
     app.add_option("--asf", input.asf, "ASF skeleton for AMC input (default: SS.asf beside SS_TT.amc)");
     app.add_option("--joint-map", input.joint_map, "BVH joint map file: lines 'feature_joint bvh_joint'");
     // One argument (a list spread over several would swallow the input files after it), split at
@@ -78,6 +85,12 @@ std::string with_flags(const std::string& message) {
         from = end + 1;
     }
     return out + message.substr(from);
+}
+
+void release_freed_memory() {
+#ifdef __GLIBC__
+    malloc_trim(0);
+#endif
 }
 
 void parallel_for(std::size_t count, int jobs, const std::function<void(std::size_t)>& task) {
@@ -217,21 +230,24 @@ void stage_splits(const std::vector<std::string>& files, const Segments& segment
     if (twice != sorted.end())
         throw mocapseg::Error(*twice, "would be written for two inputs; split inputs with the same trial name separately");
     targets.insert(targets.end(), pieces.begin(), pieces.end());
+    // The skeleton goes beside AMC pieces, so each one segments as it is; once per subject.
+    std::vector<std::string> split, skeletons;
+    for (std::size_t i = 0; i < files.size(); ++i)
+        if (segments[i]) {
+            const bool amc = mocapseg::motion_format(files[i]) == mocapseg::MotionFormat::amc;
+            split.push_back(files[i]);
+            skeletons.push_back(!amc ? "" : asf.empty() ? mocapseg::find_skeleton(files[i]) : asf);
+        }
+    skeletons = mocapseg::split_skeletons(split, skeletons, folder);
     std::error_code ec;
     std::filesystem::create_directories(folder, ec);   // checked to be creatable before the work
     if (ec) throw mocapseg::Error(folder, "cannot create output directory: " + ec.message());
     mocapseg::check_outputs(read, targets);
-    std::set<std::string> skeleton_copies;
-    for (std::size_t i = 0; i < files.size(); ++i)
-        if (segments[i]) {
-            // The skeleton goes beside AMC pieces, so each one segments as it is; once per subject.
-            const bool amc = mocapseg::motion_format(files[i]) == mocapseg::MotionFormat::amc;
-            std::string skeleton = !amc ? "" : asf.empty() ? mocapseg::find_skeleton(files[i]) : asf;
-            if (amc && !skeleton_copies.insert(mocapseg::split_skeleton_path(files[i], folder)).second) skeleton.clear();
+    for (std::size_t i = 0, piece = 0; i < files.size(); ++i)
+        if (segments[i])
             for (mocapseg::AtomicFile& file :
-                 mocapseg::stage_split(files[i], *segments[i], folder, {force, skeleton, stamps[i]}))
+                 mocapseg::stage_split(files[i], *segments[i], folder, {force, skeletons[piece++], stamps[i]}))
                 outputs.add(std::move(file));
-        }
 }
 
 }  // namespace
@@ -244,7 +260,7 @@ void SegmentCommand::add_to(CLI::App& app) {
         ->capture_default_str()->check(CLI::IsMember({"json", "csv", "text", "eaf", "labels"}));
     app.add_option("--media", media_, "with --format eaf: the video or audio the document links to (default: none)")
         ->type_name("FILE");
-    CLI::Option* report = app.add_option("--report", report_, "also write an SVG report of the (one) input file to FILE")
+    CLI::Option* report = app.add_option("--report", report_, "also write an SVG report of the (one) input file to FILE (- for stdout, with -o FILE)")
         ->type_name("FILE");
     app.add_option("--report-cells", report_options_.max_cells, "with --report: heat-map cells per side, at most")
         ->capture_default_str()->needs(report)->check(CLI::Range(1, 2000));
@@ -259,7 +275,7 @@ void SegmentCommand::add_to(CLI::App& app) {
                  "name the behaviours of all input files in one space (B3 is the same motion in every file)");
     app.add_option("--behaviour-names", behaviour_names_, "name behaviours from FILE (lines 'B<id> name') instead of B0, B1 ...")
         ->type_name("FILE");
-    app.add_option("-o,--output", output_, "write the output to FILE (atomically) instead of stdout");
+    app.add_option("-o,--output", output_, "write the output to FILE (atomically) instead of stdout (-)");
     app.add_flag("--timing", timing_, "add per-stage wall times (ms) to the JSON output");
     app.add_option("-j,--jobs", jobs_, "files processed in parallel (default: all cores)")->check(CLI::Range(1, 1024));
 }
@@ -272,6 +288,12 @@ int SegmentCommand::run() {
     if (dashes == 1 && input_format_ == "amc" && input_.asf.empty())
         throw UsageError("reading AMC from standard input (-) needs --asf FILE: no folder to find the skeleton in");
     if (dashes == 0 && !input_format_.empty()) throw UsageError("--input-format only applies to standard input (-)");
+    if (dashes == 1 && !split_folder_.empty())
+        throw UsageError("--split reads its input again for the pieces, which standard input (-) cannot be; save it to a file first");
+    mocapseg::validate(input_);
+    for (const std::string& file : files_)   // before standard input is read
+        mocapseg::check_applies(input_, mocapseg::motion_format(file == "-" ? "-." + input_format_ : file),
+                                file == "-" ? "<stdin>" : file);
     std::optional<StdinCopy> stdin_copy;
     std::vector<std::string> paths = files_;   // what is read: "-" is its copy
     for (std::string& path : paths)
@@ -286,6 +308,11 @@ int SegmentCommand::run() {
     if (several && !report_.empty())
         throw UsageError("--report draws one recording, got " + std::to_string(files_.size()) + " input files");
     if (!media_.empty() && format_ != "eaf") throw UsageError("--media only applies to --format eaf");
+    if (output_ == "-") output_.clear();   // "-" is standard output, as it is standard input for inputs
+    const bool report_to_stdout = report_ == "-";
+    if (report_to_stdout && output_.empty())
+        throw UsageError("--report - and the results would both go to standard output; write the results with -o FILE");
+    if (timing_ && format_ != "json") throw UsageError("--timing only applies to --format json, got --format " + format_);
     mocapseg::validate(options_);
     // No output may replace a file the run reads, or another output, and every output's folder must
     // take it: all checked before anything is read, so that a refusal costs nothing and writes nothing.
@@ -293,7 +320,7 @@ int SegmentCommand::run() {
     if (!behaviour_names_.empty()) read.push_back(behaviour_names_);
     std::vector<std::string> targets;
     for (const std::string* target : {&output_, &report_})
-        if (!target->empty()) targets.push_back(*target);
+        if (!target->empty() && *target != "-") targets.push_back(*target);
     std::vector<std::optional<mocapseg::FileStamp>> stamps(files_.size());   // for --split: the files as read
     std::vector<std::string> names;
     try {
@@ -301,6 +328,7 @@ int SegmentCommand::run() {
         if (!split_folder_.empty()) {
             mocapseg::check_output_directory(split_folder_);
             for (std::size_t i = 0; i < files_.size(); ++i) {
+                mocapseg::check_splittable(files_[i]);
                 try {
                     stamps[i] = mocapseg::stamp_of(files_[i]);
                 } catch (const mocapseg::Error&) {  // reading it will say why
@@ -389,6 +417,7 @@ int SegmentCommand::run() {
         } catch (const std::exception& e) {
             d.error = files_[i] + ": " + e.what();
         }
+        release_freed_memory();
         const std::lock_guard<std::mutex> lock(mutex);
         done[i] = std::move(d);
         done[i].ready = true;
@@ -416,11 +445,13 @@ int SegmentCommand::run() {
         // failure anywhere leaves them all as they were.
         mocapseg::OutputSet outputs;
         if (!split_folder_.empty()) stage_splits(files_, segments, stamps, split_folder_, force_, input_.asf, read, targets, outputs);
-        if (!report_.empty())
-            outputs.add(report_, mocapseg::to_svg(*first, report_trace, parameters, files_.front(), report_options_));
+        std::string svg;
+        if (!report_.empty()) svg = mocapseg::to_svg(*first, report_trace, parameters, files_.front(), report_options_);
+        if (!report_.empty() && !report_to_stdout) outputs.add(report_, std::move(svg));
         if (!output_.empty()) outputs.add(output_, out);
         outputs.commit();
         if (output_.empty()) write_output(output_, out);
+        if (report_to_stdout) write_output("", svg);
     } catch (const mocapseg::Error& e) {
         std::cerr << "mocapseg-cli: " << with_flags(e.what()) << "\n";
         return exit_failed;

@@ -45,6 +45,9 @@ _OPTIONS_DOC = "\n".join(
     for name, (default, meaning, rule) in OPTIONS.items()
 )
 
+#: The options given in seconds: the frame rate turns them into clips.
+_SECONDS_OPTIONS = ", ".join(name for name in OPTIONS if name.endswith("_s"))
+
 PathLike = Union[str, "os.PathLike[str]"]
 
 
@@ -204,8 +207,12 @@ def _fit(X_or_path: Any, fps: Optional[float], options: Dict[str, Any], asf, joi
     if isinstance(X_or_path, (str, os.PathLike)):
         path = os.fspath(X_or_path)
         return _core.fit_file(path, options, _path(asf), _path(joint_map), _joints(joints), fps), path
+    given = [k for k, v in (("asf", asf), ("joint_map", joint_map), ("joints", joints)) if v is not None]
+    if given:   # features already made: these would be ignored
+        what = "a Motion (read() took them)" if isinstance(X_or_path, Motion) else "an array of features"
+        raise TypeError(f"{', '.join(given)} apply to motion files only, not to {what}")
     if isinstance(X_or_path, Motion):
-        X_or_path, fps, name = X_or_path.features, fps or X_or_path.fps, X_or_path.path
+        X_or_path, fps, name = X_or_path.features, X_or_path.fps if fps is None else fps, X_or_path.path
     else:
         name = None
     return _core.fit_rows(_rows(X_or_path), 120.0 if fps is None else float(fps), options), name
@@ -227,8 +234,10 @@ def _input_name(X_or_path: Any) -> Optional[str]:
 segment.__doc__ = f"""Segments a motion file (.amc or .bvh), a :class:`Motion`, or an array of
 frames x features (any float array; C-contiguous float64 is read in place, without a copy).
 
-fps: the frame rate (files: from the file, AMC 120; arrays: 120 unless given); it only sets the
-times in seconds, the options count clips of k frames. asf, joint_map, joints: as for :func:`read`.
+fps: the frame rate (files: from the file, AMC 120; arrays: 120 unless given). With the default
+kernel method the options in seconds ({_SECONDS_OPTIONS}) become clips at this rate, so fps changes the
+cuts; with method="paper" the options count clips of k frames and fps only sets the times in seconds.
+asf, joint_map, joints: as for :func:`read` (files only; a TypeError with an array or a Motion).
 Options (keywords, the same names as the C++ Options fields and the CLI flags):
 
 {_OPTIONS_DOC}

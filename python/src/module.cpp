@@ -13,6 +13,7 @@
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/vector.h>
 
+#include <limits>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -67,7 +68,13 @@ mocapseg::Options options_from(nb::dict given) {
         } else {
             if (!PyLong_Check(given.ptr()))
                 throw nb::type_error((std::string("option ") + field.key + " must be an integer").c_str());
-            value = nb::cast<T>(given);
+            // nb::cast would raise a bare std::bad_cast for -1 as an unsigned seed or 2**40 as an int.
+            if (!nb::try_cast<T>(given, value))
+                throw mocapseg::OptionError("invalid option '" + std::string(field.key) + "' (" + field.name +
+                                            "): must be a whole number from " +
+                                            std::to_string(std::numeric_limits<T>::min()) + " to " +
+                                            std::to_string(std::numeric_limits<T>::max()) + ", got " +
+                                            nb::cast<std::string>(nb::str(given)));
         }
         PyDict_DelItemString(kwargs.ptr(), field.key);
     });

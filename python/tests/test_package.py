@@ -152,6 +152,50 @@ def test_errors_carry_file_line_and_message(tmp_path):
         mocapseg.read(tmp_path / "missing.amc")
 
 
+def test_odd_option_values_are_errors_not_defaults():
+    # A rate that cannot be is refused, not replaced by the file's 120 fps.
+    for fps in (-5.0, float("nan"), float("inf")):
+        with pytest.raises(mocapseg.Error, match="option 'fps'"):
+            mocapseg.segment(SAMPLE, fps=fps)
+    motion = mocapseg.read(SAMPLE)
+    for fps in (0.0, -5.0, float("nan")):
+        with pytest.raises(mocapseg.Error, match="frame rate"):
+            mocapseg.segment(motion, fps=fps)
+    # Integers a field cannot hold are mocapseg.Error naming the field, not std::bad_cast.
+    with pytest.raises(mocapseg.Error, match="option 'seed'.*from 0 to 18446744073709551615, got -1"):
+        mocapseg.segment(SAMPLE, seed=-1)
+    with pytest.raises(mocapseg.Error, match="option 'k'.*got 1099511627776"):
+        mocapseg.segment(SAMPLE, k=2**40)
+    with pytest.raises(mocapseg.Error, match="option 'joints'.*'lfemur' twice"):
+        mocapseg.segment(SAMPLE, joints="lfemur,rfemur,lfemur")
+
+
+def test_file_options_with_features_are_type_errors():
+    motion = mocapseg.read(SAMPLE)
+    for given in (dict(joints="lfemur"), dict(asf=SAMPLE.with_suffix(".asf")), dict(joint_map="user.map")):
+        with pytest.raises(TypeError, match="motion files only"):
+            mocapseg.segment(motion.features, **given)
+        with pytest.raises(TypeError, match="motion files only"):
+            mocapseg.segment(motion, **given)
+        with pytest.raises(TypeError, match="motion files only"):
+            mocapseg.Segmenter(**given).fit(motion.features, motion.fps)
+    with pytest.raises(mocapseg.Error, match="option 'joint_map'.*AMC"):
+        mocapseg.segment(SAMPLE, joint_map=SAMPLE)
+
+
+def test_help_says_what_fps_changes():
+    doc = " ".join(mocapseg.segment.__doc__.split())
+    seconds = [name for name in mocapseg.OPTIONS if name.endswith("_s")]
+    assert seconds and all(name in doc for name in seconds)
+    assert "fps changes the cuts" in doc
+    # What it says: with the default method the rate changes the cuts, with the paper's only the times.
+    motion = mocapseg.read(SAMPLE)
+    assert mocapseg.segment(motion, fps=30).cuts.tolist() != mocapseg.segment(motion, fps=120).cuts.tolist()
+    paper = dict(method="paper", m=6)
+    assert (mocapseg.segment(motion, fps=30, **paper).cuts.tolist() ==
+            mocapseg.segment(motion, fps=120, **paper).cuts.tolist())
+
+
 def test_two_threads_give_the_serial_results():
     motion = mocapseg.read(SAMPLE)
     expected = [mocapseg.segment(SAMPLE).cuts.tolist(), mocapseg.segment(motion.features, m=6).cuts.tolist()]

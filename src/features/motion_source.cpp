@@ -1,12 +1,14 @@
 // SPDX-License-Identifier: MIT
 #include "mocapseg/features/motion_source.hpp"
 
+#include "mocapseg/detail/format.hpp"
 #include "mocapseg/error.hpp"
 #include "mocapseg/io/amc.hpp"
 #include "mocapseg/io/asf.hpp"
 #include "mocapseg/io/bvh.hpp"
 #include "mocapseg/io/motion_format.hpp"
 #include "detail/paths.hpp"
+#include "detail/text_scan.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -43,6 +45,25 @@ std::string find_skeleton(const std::string& amc_path) {
                                                    " or one .asf file in that folder; name one with option 'asf'"
                                              : "several .asf files beside it and none named " + subject.filename().string() +
                                                    "; name one with option 'asf'");
+}
+
+void validate(const InputOptions& input) {
+    if (!(input.fps == 0.0 || (input.fps >= min_fps_override && input.fps <= max_fps_override)))
+        throw OptionError("invalid option 'fps' (frame rate): must be 0 (the file's) or from 1e-06 to 1e+06, got " +
+                          detail::exact(input.fps));
+    if (input.joints.empty()) throw OptionError("invalid option 'joints': expected at least one joint name");
+    std::vector<std::string> sorted = input.joints;
+    std::sort(sorted.begin(), sorted.end());
+    const auto twice = std::adjacent_find(sorted.begin(), sorted.end());
+    if (twice != sorted.end())
+        throw OptionError("invalid option 'joints': expected each joint once, found " + text::in_quotes(*twice) + " twice");
+}
+
+void check_applies(const InputOptions& input, std::optional<MotionFormat> format, const std::string& input_name) {
+    if (format == MotionFormat::bvh && !input.asf.empty())
+        throw OptionError(input_name, "option 'asf' (an ASF skeleton) applies to AMC input only, and this is BVH");
+    if (format == MotionFormat::amc && !input.joint_map.empty())
+        throw OptionError(input_name, "option 'joint_map' (a BVH joint map) applies to BVH input only, and this is AMC");
 }
 
 // Frames are read, then turned into features, a batch at a time: timing each step per batch
@@ -93,10 +114,12 @@ struct MotionSource::Impl {
 };
 
 MotionSource::MotionSource(const std::string& path, const InputOptions& options) : impl_(std::make_unique<Impl>()) {
+    const std::optional<MotionFormat> format = motion_format(path);
+    validate(options);
+    check_applies(options, format, path);
     Impl& m = *impl_;
     m.path = path;
     const auto start = std::chrono::steady_clock::now();
-    const std::optional<MotionFormat> format = motion_format(path);
     if (format == MotionFormat::amc) {
         const std::string asf = options.asf.empty() ? find_skeleton(path) : options.asf;
         m.skeleton = read_asf(asf);

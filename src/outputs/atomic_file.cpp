@@ -123,8 +123,28 @@ TemporaryFolder::~TemporaryFolder() {
     }
 }
 
+namespace {
+
+// `path` with the symbolic links of its last part followed (a dangling link: where it leads), so that
+// a rename replaces the file the link leads to rather than the link itself.
+std::filesystem::path followed_links(const std::string& path) {
+    namespace fs = std::filesystem;
+    fs::path target(path);
+    std::error_code ec;
+    for (int hops = 0; fs::is_symlink(fs::symlink_status(target, ec)); ++hops) {
+        if (hops == 40) throw Error(path, "too many levels of symbolic links");   // the kernel's own limit
+        const fs::path next = fs::read_symlink(target, ec);
+        if (ec) throw Error(path, "cannot read symbolic link: " + ec.message());
+        target = next.is_absolute() ? next : target.parent_path() / next;
+    }
+    return target;
+}
+
+}  // namespace
+
 AtomicFile::AtomicFile(const std::string& path) : path_(path) {
-    const std::filesystem::path target(path);
+    const std::filesystem::path target = followed_links(path);
+    target_ = target.string();
     const std::filesystem::path folder = target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
     std::string temp = (folder / ("." + target.filename().string() + ".XXXXXX")).string();
     TemporaryFiles& files = temporary_files();
@@ -138,13 +158,14 @@ AtomicFile::AtomicFile(const std::string& path) : path_(path) {
 AtomicFile::~AtomicFile() { discard(); }
 
 AtomicFile::AtomicFile(AtomicFile&& other) noexcept
-    : path_(std::move(other.path_)), temp_(std::exchange(other.temp_, {})), fd_(std::exchange(other.fd_, -1)),
-      buffer_(std::move(other.buffer_)) {}
+    : path_(std::move(other.path_)), target_(std::move(other.target_)), temp_(std::exchange(other.temp_, {})),
+      fd_(std::exchange(other.fd_, -1)), buffer_(std::move(other.buffer_)) {}
 
 AtomicFile& AtomicFile::operator=(AtomicFile&& other) noexcept {
     if (this != &other) {
         discard();
         path_ = std::move(other.path_);
+        target_ = std::move(other.target_);
         temp_ = std::exchange(other.temp_, {});
         fd_ = std::exchange(other.fd_, -1);
         buffer_ = std::move(other.buffer_);
@@ -193,7 +214,7 @@ void AtomicFile::commit() {
     // mkstemp creates the file 0600. A file replaced keeps its permissions (a private 0600 result
     // stays private); a new one gets those the umask allows.
     struct stat existing {};
-    if (::stat(path_.c_str(), &existing) == 0 && S_ISREG(existing.st_mode)) {
+    if (::stat(target_.c_str(), &existing) == 0 && S_ISREG(existing.st_mode)) {
         ::chmod(temp_.c_str(), existing.st_mode & 07777);
     } else {
         const mode_t mask = ::umask(0);
@@ -202,7 +223,7 @@ void AtomicFile::commit() {
     }
     TemporaryFiles& files = temporary_files();
     const std::lock_guard<std::mutex> lock(files.mutex);  // renamed and forgotten together
-    if (std::rename(temp_.c_str(), path_.c_str()) != 0) throw Error(path_, system_error("cannot replace output file"));
+    if (std::rename(temp_.c_str(), target_.c_str()) != 0) throw Error(path_, system_error("cannot replace output file"));
     files.paths.erase(temp_);
     temp_.clear();
 }

@@ -8,8 +8,10 @@
 //   while (source.next(row.data())) { ... }
 //   double fps = source.fps();
 #include "mocapseg/features/extractor.hpp"
+#include "mocapseg/io/motion_format.hpp"
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,9 +20,21 @@ namespace mocapseg {
 struct InputOptions {
     std::string asf;                                   // skeleton for an AMC; empty: find_skeleton()
     std::string joint_map;                             // BVH joint map file; empty: the built-in maps
-    double fps = 0.0;                                  // > 0 overrides the file's rate (AMC: 120, BVH: 1 / Frame Time)
-    std::vector<std::string> joints = default_joints();
+    double fps = 0.0;                                  // 0: the file's rate (AMC: 120, BVH: 1 / Frame Time); else it
+    std::vector<std::string> joints = default_joints();   // distinct names
 };
+
+/// The rates option 'fps' may override a file's with (0 keeps the file's).
+constexpr double min_fps_override = 1e-6;
+constexpr double max_fps_override = 1e6;
+
+/// Throws mocapseg::OptionError naming option 'fps' unless it is 0 or from 1e-6 to 1e6 (NaN is neither),
+/// or option 'joints' if it is empty or names a joint twice (a repeat would weigh that joint twice).
+void validate(const InputOptions& input);
+
+/// Throws mocapseg::OptionError naming `input_name` if `input` sets what a motion file of `format` cannot
+/// use: option 'asf' (a skeleton) for BVH, option 'joint_map' for AMC. Nothing for an unknown format.
+void check_applies(const InputOptions& input, std::optional<MotionFormat> format, const std::string& input_name);
 
 /// The skeleton for `amc_path`: `SS.asf` beside `SS_TT.amc`, else the only .asf in that folder.
 /// Throws mocapseg::Error saying how to name one (option 'asf') when neither exists.
@@ -28,6 +42,8 @@ std::string find_skeleton(const std::string& amc_path);
 
 class MotionSource {
 public:
+    /// Throws mocapseg::OptionError as validate() and check_applies() do, mocapseg::Error for a file
+    /// that cannot be read.
     explicit MotionSource(const std::string& path, const InputOptions& options = {});
     ~MotionSource();
     MotionSource(MotionSource&&) noexcept;

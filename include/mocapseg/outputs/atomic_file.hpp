@@ -32,7 +32,9 @@ void remove_uncommitted_files() noexcept;
 
 /// write_file_atomically for content produced piece by piece (bounded memory): a temporary file
 /// beside `path` that only commit() renames over `path`. Destroying an uncommitted AtomicFile
-/// removes the temporary file, so on any failure `path` is absent/unchanged.
+/// removes the temporary file, so on any failure `path` is absent/unchanged. A `path` that is a
+/// symbolic link is written through: the file it leads to is replaced (the temporary file is made
+/// in that file's folder) and the link stays, as editors and `install` do.
 ///
 ///   mocapseg::AtomicFile out("piece.amc");
 ///   out.write(header); out.write(frame_block); ...
@@ -59,6 +61,7 @@ private:
     void discard() noexcept;
 
     std::string path_;
+    std::string target_;   // path_ with its symbolic links followed: what commit() replaces
     std::string temp_;
     int fd_ = -1;
     std::string buffer_;
