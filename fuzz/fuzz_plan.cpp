@@ -7,9 +7,14 @@
 //
 // Input: byte 0 says how many of the paths are inputs (low 2 bits + 1) and whether option values
 // follow (bit 7); then up to 12 paths separated by '\n' and ended by an empty line; then, with bit
-// 7, 8 bytes per option field and one byte for the number of frames.
+// 7, 8 bytes per option field, one byte for the number of frames, one for the run's shape (frame
+// rate, a long recording, how many recordings share behaviours) and the rest as feature joints.
+// The shapes are those that found unbounded costs before: durations of an hour (a band longer than
+// the recording), many tiny segments (a rate of 0.001 fps, a minimum of 1e-9 s), many recordings
+// sharing behaviours, a joint listed many times.
 #include "fuzz_support.hpp"
 
+#include <mocapseg/features/motion_source.hpp>
 #include <mocapseg/outputs/output_plan.hpp>
 #include <mocapseg/pipeline/segmenter.hpp>
 
@@ -78,6 +83,8 @@ T from_bytes(const std::uint8_t* bytes) {
     }
 }
 
+void check_joints(const std::uint8_t* data, std::size_t size);
+
 void check_options(const std::uint8_t* data, std::size_t size) {
     mocapseg::Options options;
     std::size_t used = 0;
@@ -91,10 +98,15 @@ void check_options(const std::uint8_t* data, std::size_t size) {
     options.kmeans.restarts = std::min(options.kmeans.restarts, 4);
     options.kmeans.clusters = std::min(options.kmeans.clusters, 8);
     options.kmeans.max_iterations = std::min(options.kmeans.max_iterations, 300);
-    const int frames = used < size ? data[used] * 4 : 0;
+    const std::uint8_t shape = used + 1 < size ? data[used + 1] : 0;
+    constexpr double rates[] = {120.0, 30.0, 1.0, 1e-3, 1e-6, 1e6, 240.0, 7.5};
+    const double fps = rates[shape & 7];
+    const int frames = (used < size ? data[used] * 4 : 0) * ((shape & 8) != 0 ? 16 : 1);   // up to 16,320
+    const std::size_t recordings = 1 + ((shape >> 4) & 15);                                 // sharing behaviours
+    if (used + 2 < size) check_joints(data + used + 2, size - used - 2);
     fuzz::expect_only_mocapseg_errors([&] {
         constexpr int dimension = 4;
-        mocapseg::Segmenter segmenter(options, dimension, 120.0);   // validates the options
+        mocapseg::Segmenter segmenter(options, dimension, fps);   // validates the options
         segmenter.reserve(frames);
         double frame[dimension];
         for (int f = 0; f < frames; ++f) {
@@ -103,7 +115,36 @@ void check_options(const std::uint8_t* data, std::size_t size) {
         }
         const mocapseg::Segmentation s = segmenter.finish();
         fuzz::check(!s.segments.empty() && s.segments.back().end_frame == frames, "segments that do not cover the frames");
+        std::vector<mocapseg::Segmentation> batch(recordings, s);
+        std::vector<mocapseg::Segmentation*> shared;
+        for (mocapseg::Segmentation& r : batch) shared.push_back(&r);
+        mocapseg::group_behaviours(shared, options.behaviours);
+        for (const mocapseg::Segmentation& r : batch)
+            for (std::size_t g = 0; g < r.segments.size(); ++g)
+                fuzz::check(r.segments[g].behaviour >= 0, "a segment without a behaviour after grouping");
     });
+}
+
+// Feature joints, one byte each (an index into the default joints): a list that names one twice is
+// refused as an option error, any other is accepted.
+void check_joints(const std::uint8_t* data, std::size_t size) {
+    const std::vector<std::string>& known = mocapseg::default_joints();
+    mocapseg::InputOptions input;
+    input.joints.clear();
+    for (std::size_t i = 0; i < std::min<std::size_t>(size, 5000); ++i) input.joints.push_back(known[data[i] % known.size()]);
+    std::vector<std::string> sorted = input.joints;
+    std::sort(sorted.begin(), sorted.end());
+    const bool repeated = std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end();
+    bool refused = false;
+    fuzz::expect_only_mocapseg_errors([&] {
+        try {
+            mocapseg::validate(input);
+        } catch (const mocapseg::OptionError&) {
+            refused = true;
+            throw;
+        }
+    });
+    fuzz::check(refused == (repeated || input.joints.empty()), "a joint list with repeats accepted, or one without refused");
 }
 
 }  // namespace
