@@ -101,8 +101,10 @@ void check_options(const std::uint8_t* data, std::size_t size) {
     const std::uint8_t shape = used + 1 < size ? data[used + 1] : 0;
     constexpr double rates[] = {120.0, 30.0, 1.0, 1e-3, 1e-6, 1e6, 240.0, 7.5};
     const double fps = rates[shape & 7];
-    const int frames = (used < size ? data[used] * 4 : 0) * ((shape & 8) != 0 ? 16 : 1);   // up to 16,320
-    const std::size_t recordings = 1 + ((shape >> 4) & 15);                                 // sharing behaviours
+    // Up to 4,080 frames and 8 recordings: the behaviours stage is still quadratic in the segments of
+    // a recording (2,040 at 0.001 fps), and each recording's are grouped again when they are shared.
+    const int frames = (used < size ? data[used] * 4 : 0) * ((shape & 8) != 0 ? 4 : 1);
+    const std::size_t recordings = 1 + ((shape >> 4) & 7);
     if (used + 2 < size) check_joints(data + used + 2, size - used - 2);
     fuzz::expect_only_mocapseg_errors([&] {
         constexpr int dimension = 4;
