@@ -10,7 +10,9 @@
 // that parsing is timed too. Every figure is for one thread: the pipeline is single-threaded and the
 // benchmark checks that no other thread appears. Each size of the sweep runs in a fresh process (this
 // binary re-executed with the hidden --child option) so that its peak resident memory is its own.
+#include "batch_memory.hpp"
 #include "bench_input.hpp"
+#include "shared_behaviours.hpp"
 
 #include "mocapseg/detail/format.hpp"
 #include "mocapseg/error.hpp"
@@ -357,6 +359,9 @@ int main(int argc, char** argv) {
     std::string temp_parent = std::filesystem::temp_directory_path().string();
     std::string child_amc;
     std::string child_asf;
+    std::vector<int> batch_files{1, 2, 4, 8, 16};
+    std::vector<int> shared_counts{100, 200, 400, 800};
+    long batch_frames = kMemoryTargetFrames;
 
     CLI::App app{"Benchmarks the mocapseg pipeline (default options, one thread): the 10,616-frame case end to "
                  "end and stage by stage, then a scaling sweep with each size in a fresh process."};
@@ -370,6 +375,12 @@ int main(int argc, char** argv) {
     app.add_option("--json", json_path, "Also write a machine-readable report to FILE");
     app.add_option("--tmp", temp_parent, "Where the temporary AMC files go (1e6 frames take about 800 MB)")
         ->capture_default_str();
+    app.add_option("--batch-files", batch_files, "File counts of the batch-memory runs (mocapseg-cli -j 2; none: skip)")
+        ->delimiter(',')->check(CLI::Range(1, 1000))->capture_default_str();
+    app.add_option("--batch-frames", batch_frames, "Frames of the batch-memory runs' file")->check(CLI::Range(30L, 100000000L))
+        ->capture_default_str();
+    app.add_option("--shared-recordings", shared_counts, "Recordings of the --shared-behaviours timing (none: skip)")
+        ->delimiter(',')->check(CLI::Range(1, 100000))->capture_default_str();
     app.add_option("--child", child_amc, "internal: run one size of the sweep on this AMC")->group("");
     app.add_option("--child-asf", child_asf, "internal: the child's skeleton")->group("");
     CLI11_PARSE(app, argc, argv);
@@ -495,6 +506,35 @@ int main(int argc, char** argv) {
                     report["targets"]["peak_rss_mb_max"] = kMemoryTargetMb;
                     report["targets"]["peak_rss_met"] = rss <= kMemoryTargetMb;
                 }
+        }
+
+        if (!shared_counts.empty()) {   // near n^2 in the segments of all recordings, not n^3
+            const json rows = bench::shared_behaviours_scaling(mocapseg::segment_file(case_file.amc, options, input_for(case_file)),
+                                                               shared_counts);
+            std::cout << "--shared-behaviours over copies of the case:\n";
+            for (const json& row : rows)
+                std::cout << pad(std::to_string(row["recordings"].get<int>()), 7) << " recordings "
+                          << pad(std::to_string(row["segments"].get<int>()), 7) << " segments "
+                          << pad(fixed(row["ms"].get<double>(), 1), 10) << " ms\n";
+            report["shared_behaviours"] = rows;
+        }
+        if (!batch_files.empty()) {   // the batch's peak may grow to two pipelines, not with the files
+            const bench::MotionFile long_file = writer.write("batch", batch_frames);
+            const json rows = bench::batch_memory(MOCAPSEG_BENCH_CLI, long_file, batch_files);
+            std::filesystem::remove(long_file.amc);
+            double worst = 0.0;
+            std::cout << "batch peak resident memory, mocapseg-cli -j 2, files of " << batch_frames << " frames:\n";
+            for (const json& row : rows) {
+                std::cout << pad(std::to_string(row["files"].get<int>()), 6) << " files "
+                          << pad(fixed(row["peak_rss_mb"].get<double>(), 1), 8) << " MB "
+                          << pad(fixed(row["over_one_file"].get<double>(), 2), 6) << "x one file\n";
+                worst = std::max(worst, row["over_one_file"].get<double>());
+            }
+            std::cout << "batch peak over one file's: " << fixed(worst, 2) << "x; target <= "
+                      << fixed(bench::kBatchMemoryTarget, 1) << "x: " << verdict(worst <= bench::kBatchMemoryTarget) << '\n';
+            report["batch_memory"] = rows;
+            report["targets"]["batch_memory_max"] = bench::kBatchMemoryTarget;
+            report["targets"]["batch_memory_met"] = worst <= bench::kBatchMemoryTarget;
         }
 
         if (!json_path.empty()) {

@@ -14,7 +14,18 @@
 
 #include <iostream>
 
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
+
 int main(int argc, char** argv) {
+#ifdef __GLIBC__
+    // Blocks of 32 kB and more come from the system and go back to it when freed (glibc would raise
+    // this threshold as large blocks are freed and then serve them from a heap that fragments between
+    // the workers of a batch): with release_freed_memory between files, a batch's peak stays at two
+    // pipelines whatever its number of files (mocapseg-bench measures it).
+    mallopt(M_MMAP_THRESHOLD, 32 * 1024);
+#endif
     cli::remove_partial_outputs_on_termination();
     // Named, so usage lines say mocapseg-cli rather than the path it was started by.
     CLI::App app{"mocapseg-cli: cut motion-capture recordings (ASF/AMC, BVH) into distinct behaviours", "mocapseg-cli"};
