@@ -54,7 +54,11 @@ TEST_CASE("cuts below the floor are dropped weakest first, and their neighbours 
     CHECK(all.cuts.size() == 4);
     CHECK(all.scores[1] == Approx(0.0).margin(1e-6));
     CHECK(all.scores[2] == Approx(0.2));
-    CHECK_THROWS_AS(mocapseg::score_cuts(k, {10}, {21, 0.5}), mocapseg::Error);   // 2 x 21 - 1 > band width 39
+    // The band of 39 spans the 40 clips: any window fits. A narrower band than the recording does not.
+    CHECK_NOTHROW(mocapseg::score_cuts(k, {10}, {21, 0.5}));
+    const mocapseg::KernelBand narrow = test_support::make_kernel(40, 20, [](Eigen::Index, int) { return 1.0; });
+    CHECK_THROWS_AS(mocapseg::score_cuts(narrow, {10}, {11, 0.5}), mocapseg::Error);   // 2 x 11 - 1 > band width 20
+    CHECK_NOTHROW(mocapseg::score_cuts(narrow, {10}, {10, 0.5}));
 }
 
 TEST_CASE("segments shorter than the minimum in frames lose their weaker cut, or their only one at an end") {
