@@ -102,10 +102,10 @@ TEST_CASE("input that cannot be segmented is refused with a clear error") {
     SECTION("a single clip") {
         REQUIRE_THROWS_WITH(mocapseg::segment(two_behaviours(15, 15), 120.0, o), Contains("too few frames") && Contains("1 clip"));
     }
-    SECTION("more clusters than clips") {
+    SECTION("more clusters than the clips hold a minimum segment for") {
         o.kmeans.clusters = 11;
         REQUIRE_THROWS_WITH(mocapseg::segment(two_behaviours(150, 75), 120.0, o),
-                            Contains("clusters m = 11") && Contains("number of clips (10)"));
+                            Contains("clusters m = 11 need at least") && Contains("found 10"));
     }
     SECTION("NaN in the features") {
         Eigen::MatrixXd x = two_behaviours(300, 150);
@@ -158,7 +158,7 @@ TEST_CASE("library errors name options by their one name, never by a command-lin
         mocapseg::segment(two_behaviours(150, 75), 120.0, o);
         FAIL("expected an error");
     } catch (const mocapseg::Error& e) {
-        CHECK(std::string(e.what()).find("use a smaller option 'm' or a shorter option 'k'") != std::string::npos);
+        CHECK(std::string(e.what()).find("use a smaller option 'm' or option 'min_segment', or a shorter option 'k'") != std::string::npos);
         CHECK(std::string(e.what()).find("--") == std::string::npos);
     }
     CHECK_THROWS_WITH(mocapseg::find_skeleton("/nonexistent/x_01.amc"), Catch::Contains("name one with option 'asf'"));
