@@ -230,7 +230,7 @@ TEST_CASE("option --joints on AMC input refuses a bone without rotations, as on 
     CHECK(r.out.empty());
 }
 
-TEST_CASE("- as an output is standard output") {
+TEST_CASE("an output named - is standard output") {
     const fs::path dir = cli_run::scratch("cli-options-dash");
     const Run plain = cli(sample());
     REQUIRE(plain.status == 0);

@@ -288,6 +288,7 @@ TEST_CASE("streaming and in-memory segmentation agree, and every run is the same
     for (int trial = 0; trial < 4; ++trial) {
         mocapseg::Options options = random_options(random);
         options.kmeans.clusters = std::min(options.kmeans.clusters, 4);
+        options.filters.min_segment = std::min(options.filters.min_segment, 2);   // m x min_segment <= 8 clips
         const long frames = random.between(8 * frames_per_clip(options), 40 * frames_per_clip(options));
         const Eigen::MatrixXd features = features_of(motion_angles(random, frames, 30.0));
         const invariants::Traced whole = invariants::traced_segment(features, 120.0, options);

@@ -485,8 +485,8 @@ TEST_CASE("issue 13.5: split refuses an input that changed after it was segmente
 TEST_CASE("a trial name too long for its pieces' names is refused before anything is written") {
     const std::string long_trial(239, 't');
     CHECK_THROWS_WITH(mocapseg::check_splittable("/data/" + long_trial + ".amc"),
-                      Catch::Contains("longer than 255 bytes") && Catch::Contains("at most 233 bytes"));
-    CHECK_NOTHROW(mocapseg::check_splittable("/data/" + std::string(233, 't') + ".amc"));
+                      Catch::Contains("longer than 255 bytes") && Catch::Contains("at most 229 bytes"));
+    CHECK_NOTHROW(mocapseg::check_splittable("/data/" + std::string(229, 't') + ".amc"));
     CHECK_THROWS_WITH(mocapseg::segment_file_name(long_trial + ".amc", split_of({segment(1, 2, 0, 0)}), 0),
                       Catch::Contains("longer than 255 bytes"));
     CHECK_THROWS_WITH(mocapseg::check_splittable("notes.txt"), Catch::Contains("expected a .amc or .bvh file"));
@@ -503,7 +503,7 @@ TEST_CASE("a trial name too long for its pieces' names is refused before anythin
     CHECK_FALSE(fs::exists(dir / "pieces"));
 }
 
-TEST_CASE("--split of two inputs whose skeletons differ but would share one copy is refused, writing nothing") {
+TEST_CASE("split of two inputs whose skeletons differ but would share one copy is refused, writing nothing") {
     const auto dir = cli_run::scratch("split-two-skeletons");
     for (const char* sub : {"a", "b"}) {
         fs::create_directories(dir / sub);
@@ -530,7 +530,7 @@ TEST_CASE("--split of two inputs whose skeletons differ but would share one copy
     CHECK_FALSE(fs::exists(dir / "differ"));
 }
 
-TEST_CASE("--split of standard input is refused before it is read") {
+TEST_CASE("split of standard input is refused before it is read") {
     const auto dir = cli_run::scratch("split-stdin");
     const cli_run::Run r = cli_run::cli("--split " + cli_run::quoted((dir / "pieces").string()) +
                                         " --input-format amc --asf " +
