@@ -149,11 +149,14 @@ bool segments_validly(const Eigen::MatrixXd& features, const mocapseg::Options& 
                                             std::to_string(clips) + " clip(s)"));
         return false;
     }
-    if (options.method == mocapseg::Method::paper && options.kmeans.clusters > clips) {
+    const long needed = static_cast<long>(options.kmeans.clusters) * options.filters.min_segment;
+    if (options.method == mocapseg::Method::paper && needed > clips) {
         REQUIRE_THROWS_AS(mocapseg::segment(features, 120.0, options), mocapseg::Error);
         REQUIRE_THROWS_WITH(mocapseg::segment(features, 120.0, options),
                             Catch::Contains("clusters m = " + std::to_string(options.kmeans.clusters) +
-                                            " is larger than the number of clips (" + std::to_string(clips) + ")"));
+                                            " need at least m x min_segment = " + std::to_string(needed) +
+                                            " clips (one segment of option 'min_segment' clips each), found " +
+                                            std::to_string(clips)));
         return false;
     }
     const invariants::Traced r = invariants::traced_segment(features, 120.0, options);
@@ -202,7 +205,7 @@ TEST_CASE("the edges of the clip arithmetic, by hand") {
     CHECK(invariants::result_violation(r, options).empty());
     options.kmeans.clusters = 3;
     REQUIRE_THROWS_WITH(mocapseg::segment(features(30), 120.0, options),
-                        Catch::Contains("clusters m = 3 is larger than the number of clips (2)"));
+                        Catch::Contains("clusters m = 3 need at least m x min_segment = 3 clips") && Catch::Contains("found 2"));
     CHECK(invariants::result_violation(invariants::traced_segment(features(31), 120.0, options), options).empty());
 }
 
@@ -291,7 +294,10 @@ TEST_CASE("streaming and in-memory segmentation agree, and every run is the same
     Random random(11);
     for (int trial = 0; trial < 4; ++trial) {
         mocapseg::Options options = random_options(random);
-        if (options.method == mocapseg::Method::paper) options.kmeans.clusters = std::min(options.kmeans.clusters, 4);
+        if (options.method == mocapseg::Method::paper) {
+            options.kmeans.clusters = std::min(options.kmeans.clusters, 4);
+            options.filters.min_segment = std::min(options.filters.min_segment, 2);   // m x min_segment <= 8 clips
+        }
         const long frames = random.between(8 * frames_per_clip(options), 40 * frames_per_clip(options));
         const Eigen::MatrixXd features = features_of(motion_angles(random, frames, 30.0));
         const invariants::Traced whole = invariants::traced_segment(features, 120.0, options);

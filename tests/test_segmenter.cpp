@@ -102,10 +102,10 @@ TEST_CASE("input that cannot be segmented is refused with a clear error") {
     SECTION("a single clip") {
         REQUIRE_THROWS_WITH(mocapseg::segment(two_behaviours(15, 15), 120.0, o), Contains("too few frames") && Contains("1 clip"));
     }
-    SECTION("more clusters than clips") {
+    SECTION("more clusters than the clips hold a minimum segment for") {
         o.kmeans.clusters = 11;
         REQUIRE_THROWS_WITH(mocapseg::segment(two_behaviours(150, 75), 120.0, o),
-                            Contains("clusters m = 11") && Contains("number of clips (10)"));
+                            Contains("clusters m = 11 need at least") && Contains("found 10"));
     }
     SECTION("NaN in the features") {
         Eigen::MatrixXd x = two_behaviours(300, 150);
@@ -161,7 +161,7 @@ TEST_CASE("library errors name options by their one name, never by a command-lin
         mocapseg::segment(two_behaviours(150, 75), 120.0, o);
         FAIL("expected an error");
     } catch (const mocapseg::Error& e) {
-        CHECK(std::string(e.what()).find("use a smaller option 'm' or a shorter option 'k'") != std::string::npos);
+        CHECK(std::string(e.what()).find("use a smaller option 'm' or option 'min_segment', or a shorter option 'k'") != std::string::npos);
         CHECK(std::string(e.what()).find("--") == std::string::npos);
     }
     CHECK_THROWS_WITH(mocapseg::find_skeleton("/nonexistent/x_01.amc"), Catch::Contains("name one with option 'asf'"));
@@ -332,4 +332,53 @@ TEST_CASE("a fit gives the kernel method's clip means and the paper method's emb
     CHECK(paper.embedding().vectors.rows() == paper.clips());
     CHECK(paper.embedding().vectors.cols() == 2);   // m
     CHECK_THROWS_WITH(paper.clip_means(), Catch::Contains("the paper's method keeps no clip means"));
+}
+
+TEST_CASE("kernel method: durations longer than the recording cost the recording's band, not theirs, with the same cuts") {
+    // 2,700 frames (180 clips) of three behaviours. A longest segment, score window or shortest
+    // segment of an hour asks for a band of 28,800 clips; the recording can use 179.
+    struct BandWidth : mocapseg::Observer {
+        int width = 0;
+        void on_kernel(const mocapseg::KernelBand& kernel, int) override { width = kernel.width; }
+    };
+    const Eigen::MatrixXd x = quaternion_behaviours({900, 720, 1080}, 120.0);
+    const auto cuts_of = [&](const mocapseg::Options& o, BandWidth& band) {
+        std::vector<long> frames;
+        for (const mocapseg::Cut& cut : mocapseg::segment(x, 120.0, o, &band).cuts) frames.push_back(cut.frame);
+        return frames;
+    };
+    mocapseg::Options whole;   // a longest segment and score windows as long as the recording: the same search
+    whole.change_points.max_segment = 180 * 0.125;
+    whole.score.window = 180 * 0.125;
+    BandWidth whole_band;
+    const std::vector<long> expected = cuts_of(whole, whole_band);
+    REQUIRE(expected.size() == 2);
+    mocapseg::Options hour = whole;
+    hour.change_points.max_segment = 3600;
+    hour.score.window = 3600;
+    BandWidth hour_band;
+    CHECK(cuts_of(hour, hour_band) == expected);
+    CHECK(hour_band.width == 179);
+    mocapseg::Options shortest;   // a shortest segment of an hour: one segment, in the same small band
+    shortest.change_points.min_segment = 3600;
+    BandWidth shortest_band;
+    CHECK(cuts_of(shortest, shortest_band).empty());
+    CHECK(shortest_band.width == 179);
+}
+
+TEST_CASE("kernel method: no segment is shorter than the minimum, in frames, whatever moves the cuts") {
+    // Three behaviours whose last ends in a short clip (2,707 frames: 180 clips of 15 and one of 7);
+    // placement that moves every cut; minimums around the segment lengths.
+    const Eigen::MatrixXd x = quaternion_behaviours({900, 720, 1087}, 120.0);
+    for (const double minimum : {0.5, 2.0, 5.9, 7.5, 9.0, 12.0}) {
+        mocapseg::Options o;
+        o.change_points.min_segment = minimum;
+        o.change_points.penalty = 0.1;     // many cuts offered
+        o.placement.separation = 0.0;      // every cut moves
+        o.score.floor = 0.0;
+        const mocapseg::Segmentation s = mocapseg::segment(x, 120.0, o);
+        INFO("minimum " << minimum << " s");
+        for (const mocapseg::Segment& g : s.segments)
+            CHECK(g.end_frame - g.start_frame + 1 >= std::min<long>(x.rows(), static_cast<long>(std::ceil(minimum * 120.0))));
+    }
 }
