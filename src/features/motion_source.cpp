@@ -7,6 +7,7 @@
 #include "mocapseg/io/bvh.hpp"
 #include "mocapseg/io/motion_format.hpp"
 #include "detail/paths.hpp"
+#include "io/memory_stream.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -24,25 +25,37 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// CMU names trials SS_TT.amc after the subject's SS.asf, in the same folder.
+fs::path subject_skeleton(const fs::path& amc) {
+    const std::string stem = amc.stem().string();
+    return (amc.has_parent_path() ? amc.parent_path() : fs::path(".")) / (stem.substr(0, stem.find('_')) + ".asf");
+}
+
 }  // namespace
 
-std::string find_skeleton(const std::string& amc_path) {
-    const fs::path amc(amc_path);
-    const fs::path folder = amc.has_parent_path() ? amc.parent_path() : fs::path(".");
-    // CMU names trials SS_TT.amc after the subject's SS.asf.
-    const std::string stem = amc.stem().string();
-    const fs::path subject = folder / (stem.substr(0, stem.find('_')) + ".asf");
-    std::error_code ec;
-    if (fs::is_regular_file(subject, ec)) return subject.string();
-
-    std::vector<fs::path> candidates;
-    for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec))
-        if (detail::lowercase_extension(it->path().string()) == ".asf" && it->is_regular_file(ec)) candidates.push_back(it->path());
-    if (candidates.size() == 1) return candidates.front().string();
+std::string choose_skeleton(const std::string& amc_path, const std::vector<std::string>& folder_files) {
+    const fs::path subject = subject_skeleton(amc_path);
+    std::vector<std::string> candidates;
+    for (const std::string& file : folder_files) {
+        const std::string name = fs::path(file).filename().string();
+        if (name == subject.filename().string()) return subject.string();
+        if (detail::lowercase_extension(name) == ".asf") candidates.push_back(name);
+    }
+    if (candidates.size() == 1) return (subject.parent_path() / candidates.front()).string();
     throw Error(amc_path, candidates.empty() ? "no skeleton found: expected " + subject.string() +
                                                    " or one .asf file in that folder; name one with option 'asf'"
                                              : "several .asf files beside it and none named " + subject.filename().string() +
                                                    "; name one with option 'asf'");
+}
+
+std::string find_skeleton(const std::string& amc_path) {
+    const fs::path subject = subject_skeleton(amc_path);
+    std::error_code ec;
+    if (fs::is_regular_file(subject, ec)) return subject.string();   // the usual case, without listing the folder
+    std::vector<std::string> files;
+    for (fs::directory_iterator it(subject.parent_path(), ec), end; !ec && it != end; it.increment(ec))
+        if (it->is_regular_file(ec)) files.push_back(it->path().filename().string());
+    return choose_skeleton(amc_path, files);
 }
 
 // Frames are read, then turned into features, a batch at a time: timing each step per batch
@@ -51,6 +64,8 @@ constexpr std::size_t kBatchFrames = 64;
 
 struct MotionSource::Impl {
     std::string path;
+    std::optional<io::MemoryStream> memory;   // bytes given in memory, as a stream
+    std::optional<std::uintmax_t> bytes;      // the input's size, if known
     double fps = 0.0;
     std::optional<Skeleton> skeleton;   // AMC only; the reader refers to it
     std::optional<AmcReader> amc;
@@ -64,6 +79,8 @@ struct MotionSource::Impl {
     std::size_t next_row = 0;
     double read_seconds = 0.0;
     double feature_seconds = 0.0;
+
+    void open(std::istream* in, MotionFormat format, const InputOptions& options);
 
     bool read_values(std::size_t slot) {
         if (amc) {
@@ -92,33 +109,58 @@ struct MotionSource::Impl {
     }
 };
 
-MotionSource::MotionSource(const std::string& path, const InputOptions& options) : impl_(std::make_unique<Impl>()) {
-    Impl& m = *impl_;
-    m.path = path;
+// Opens the readers on `in`, or on the file at `path` when `in` is null.
+void MotionSource::Impl::open(std::istream* in, MotionFormat format, const InputOptions& options) {
     const auto start = std::chrono::steady_clock::now();
-    const std::optional<MotionFormat> format = motion_format(path);
     if (format == MotionFormat::amc) {
-        const std::string asf = options.asf.empty() ? find_skeleton(path) : options.asf;
-        m.skeleton = read_asf(asf);
-        m.amc.emplace(path, *m.skeleton);
-        m.amc_frame_pending = m.amc->next(m.amc_frames[0]);
-        if (!m.amc_frame_pending) throw Error(path, "no frames");
-        m.features = FeatureExtractor::for_amc(*m.skeleton, m.amc->bones_present(), m.amc->degrees(), options.joints, path);
+        if (options.skeleton && !options.asf.empty())
+            throw OptionError("give an AMC's skeleton as option 'asf' or as a skeleton already read, not both");
+        if (options.skeleton) skeleton = *options.skeleton;
+        else if (!options.asf.empty()) skeleton = read_asf(options.asf);
+        else if (in) throw Error(path, "an AMC that is not a file needs its skeleton: give one with option 'asf'");
+        else skeleton = read_asf(find_skeleton(path));
+        if (in) amc.emplace(*in, path, *skeleton);
+        else amc.emplace(path, *skeleton);
+        amc_frame_pending = amc->next(amc_frames[0]);
+        if (!amc_frame_pending) throw Error(path, "no frames");
+        features = FeatureExtractor::for_amc(*skeleton, amc->bones_present(), amc->degrees(), options.joints, path);
         std::vector<int> feature_bones;   // the other bones' values are only checked, not converted
-        for (const std::string& joint : options.joints) feature_bones.push_back(m.skeleton->find(joint));
-        m.amc->convert_only(feature_bones);
-        m.fps = amc_default_fps;
-    } else if (format == MotionFormat::bvh) {
-        m.bvh.emplace(path);
-        const BvhJointMap map = options.joint_map.empty() ? builtin_bvh_joint_map(m.bvh->hierarchy(), path)
-                                                          : read_bvh_joint_map(options.joint_map);
-        m.features = FeatureExtractor::for_bvh(m.bvh->hierarchy(), map, options.joints, path);
-        m.fps = bvh_frame_rate(m.bvh->frame_time());
+        for (const std::string& joint : options.joints) feature_bones.push_back(skeleton->find(joint));
+        amc->convert_only(feature_bones);
+        fps = amc_default_fps;
     } else {
-        throw Error(path, "unknown motion file type '" + detail::lowercase_extension(path) + "': expected .amc or .bvh");
+        if (in) bvh.emplace(*in, path);
+        else bvh.emplace(path);
+        const BvhJointMap map = options.joint_map.empty() ? builtin_bvh_joint_map(bvh->hierarchy(), path)
+                                                          : read_bvh_joint_map(options.joint_map);
+        features = FeatureExtractor::for_bvh(bvh->hierarchy(), map, options.joints, path);
+        fps = bvh_frame_rate(bvh->frame_time());
     }
-    if (options.fps > 0.0) m.fps = options.fps;
-    m.read_seconds = seconds_since(start);
+    if (options.fps > 0.0) fps = options.fps;
+    read_seconds = seconds_since(start);
+}
+
+MotionSource::MotionSource(const std::string& path, const InputOptions& options) : impl_(std::make_unique<Impl>()) {
+    impl_->path = path;
+    const MotionFormat format = require_motion_format(path);
+    std::error_code no_size;   // e.g. a pipe
+    const std::uintmax_t size = fs::file_size(path, no_size);
+    if (!no_size) impl_->bytes = size;
+    impl_->open(nullptr, format, options);
+}
+
+MotionSource::MotionSource(std::istream& in, const std::string& name, MotionFormat format, const InputOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+    impl_->path = name;
+    impl_->bytes = io::stream_bytes(in);
+    impl_->open(&in, format, options);
+}
+
+MotionSource::MotionSource(std::string_view bytes, const std::string& name, MotionFormat format, const InputOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+    impl_->path = name;
+    impl_->bytes = bytes.size();
+    impl_->open(&impl_->memory.emplace(bytes), format, options);
 }
 
 MotionSource::~MotionSource() = default;
@@ -132,12 +174,13 @@ long MotionSource::max_frames() const {
     const Impl& m = *impl_;
     if (m.amc) return static_cast<long>(m.amc->max_frames());
     // Each value of a motion line takes at least a digit and a separator.
-    std::error_code error;
-    const std::uintmax_t file_bytes = fs::file_size(m.path, error);
     const auto channels = static_cast<std::uintmax_t>(std::max(1, m.bvh->hierarchy().channel_count));
-    const long by_size = error ? m.bvh->frame_count() : static_cast<long>(file_bytes / (2 * channels) + 1);
+    const long by_size = m.bytes ? static_cast<long>(*m.bytes / (2 * channels) + 1) : m.bvh->frame_count();
     return std::min(m.bvh->frame_count(), by_size);
 }
+
+std::optional<std::uintmax_t> MotionSource::input_bytes() const { return impl_->bytes; }
+std::uintmax_t MotionSource::bytes_read() const { return impl_->amc ? impl_->amc->bytes_read() : impl_->bvh->bytes_read(); }
 
 double MotionSource::read_seconds() const { return impl_->read_seconds; }
 double MotionSource::feature_seconds() const { return impl_->feature_seconds; }

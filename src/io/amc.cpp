@@ -3,6 +3,7 @@
 
 #include "mocapseg/error.hpp"
 #include "io/line_reader.hpp"
+#include "io/memory_stream.hpp"
 #include "detail/line_scan.hpp"
 #include "detail/text_scan.hpp"
 
@@ -43,8 +44,8 @@ std::size_t count_tokens(std::string_view rest) {
 }  // namespace
 
 struct AmcReader::Impl {
-    Impl(const std::string& file_path, const Skeleton& skeleton)
-        : path(file_path), lines(file_path, "AMC file"), offsets(dof_offsets(skeleton)), seen_in_frame(skeleton.bones.size(), 0),
+    Impl(io::LineReader reader, std::optional<std::uintmax_t> input_bytes, const Skeleton& skeleton)
+        : path(reader.name()), lines(std::move(reader)), bytes(input_bytes), offsets(dof_offsets(skeleton)), seen_in_frame(skeleton.bones.size(), 0),
           in_first_frame(skeleton.bones.size(), false), converted(skeleton.bones.size(), 1) {
         for (const Bone& bone : skeleton.bones) names.push_back(bone.name);
         for (std::size_t b = 0; b < names.size(); ++b) by_name.emplace_back(names[b], static_cast<int>(b));
@@ -259,6 +260,7 @@ struct AmcReader::Impl {
 
     std::string path;
     io::LineReader lines;
+    std::optional<std::uintmax_t> bytes;   // the input's size, if known
     std::vector<std::string> names;                        // skeleton bone names, by index
     std::vector<std::pair<std::string_view, int>> by_name;  // views into `names`, sorted
     std::vector<int> offsets;                              // as AmcFrame::offsets
@@ -275,8 +277,14 @@ struct AmcReader::Impl {
     long previous_number = 0;
 };
 
-AmcReader::AmcReader(const std::string& path, const Skeleton& skeleton)
-    : impl_(std::make_unique<Impl>(path, skeleton)) {}
+AmcReader::AmcReader(const std::string& path, const Skeleton& skeleton) {
+    io::LineReader lines(path, "AMC file");
+    std::error_code no_size;   // e.g. a pipe
+    const std::uintmax_t size = std::filesystem::file_size(path, no_size);
+    impl_ = std::make_unique<Impl>(std::move(lines), no_size ? std::nullopt : std::optional(size), skeleton);
+}
+AmcReader::AmcReader(std::istream& in, const std::string& name, const Skeleton& skeleton)
+    : impl_(std::make_unique<Impl>(io::LineReader(in, name), io::stream_bytes(in), skeleton)) {}
 AmcReader::~AmcReader() = default;
 AmcReader::AmcReader(AmcReader&&) noexcept = default;
 AmcReader& AmcReader::operator=(AmcReader&&) noexcept = default;
@@ -296,19 +304,18 @@ void AmcReader::convert_only(const std::vector<int>& bones) {
 bool AmcReader::degrees() const { return impl_->degrees; }
 const std::vector<int>& AmcReader::bones_present() const { return impl_->present; }
 const std::string& AmcReader::path() const { return impl_->path; }
+std::uintmax_t AmcReader::bytes_read() const { return impl_->lines.bytes_read(); }
 
 std::size_t AmcReader::max_frames() const {
     const Impl& m = *impl_;
-    std::error_code error;
-    const std::uintmax_t file_bytes = std::filesystem::file_size(m.path, error);
-    if (error || m.present.empty()) return 0;
+    if (!m.bytes || m.present.empty()) return 0;
     // A frame takes at least its number ("1\n") plus, per bone, the name, " v" per value and "\n".
     std::size_t min_frame_bytes = 2;
     for (const int bone : m.present) {
         const auto b = static_cast<std::size_t>(bone);
         min_frame_bytes += m.names[b].size() + 2 * static_cast<std::size_t>(m.offsets[b + 1] - m.offsets[b]) + 1;
     }
-    return static_cast<std::size_t>(file_bytes / min_frame_bytes) + 1;
+    return static_cast<std::size_t>(*m.bytes / min_frame_bytes) + 1;
 }
 
 AmcMotion read_amc(const std::string& path, const Skeleton& skeleton) {

@@ -3,6 +3,7 @@
 
 #include "mocapseg/error.hpp"
 #include "io/line_reader.hpp"
+#include "io/memory_stream.hpp"
 #include "detail/text_scan.hpp"
 
 #include <array>
@@ -363,6 +364,11 @@ private:
 
 Skeleton parse_asf(std::istream& in, const std::string& source_name) {
     return AsfParser(in, source_name).parse();
+}
+
+Skeleton parse_asf(std::string_view text, const std::string& source_name) {
+    io::MemoryStream in(text);
+    return parse_asf(in, source_name);
 }
 
 Skeleton read_asf(const std::string& path) {

@@ -270,7 +270,7 @@ private:
 }  // namespace
 
 struct BvhReader::Impl {
-    explicit Impl(const std::string& file) : path(file), lines(file, "file", io::max_bvh_line), header(HeaderParser(path, lines).parse()) {}
+    explicit Impl(io::LineReader reader) : path(reader.name()), lines(std::move(reader)), header(HeaderParser(path, lines).parse()) {}
 
     std::string path;
     io::LineReader lines;
@@ -327,7 +327,9 @@ struct BvhReader::Impl {
     }
 };
 
-BvhReader::BvhReader(const std::string& path) : impl_(std::make_unique<Impl>(path)) {}
+BvhReader::BvhReader(const std::string& path) : impl_(std::make_unique<Impl>(io::LineReader(path, "file", io::max_bvh_line))) {}
+BvhReader::BvhReader(std::istream& in, const std::string& name)
+    : impl_(std::make_unique<Impl>(io::LineReader(in, name, io::max_bvh_line))) {}
 BvhReader::~BvhReader() = default;
 BvhReader::BvhReader(BvhReader&&) noexcept = default;
 BvhReader& BvhReader::operator=(BvhReader&&) noexcept = default;
@@ -336,6 +338,7 @@ const BvhHierarchy& BvhReader::hierarchy() const { return impl_->header.hierarch
 long BvhReader::frame_count() const { return impl_->header.frame_count; }
 double BvhReader::frame_time() const { return impl_->header.frame_time; }
 const std::string& BvhReader::path() const { return impl_->path; }
+std::uintmax_t BvhReader::bytes_read() const { return impl_->lines.bytes_read(); }
 bool BvhReader::next(std::vector<double>& values) { return impl_->next(values); }
 
 BvhMotion read_bvh(const std::string& path) {

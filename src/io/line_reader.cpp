@@ -89,6 +89,7 @@ void LineReader::refill() {
         buffer_ = std::move(larger);
     }
     std::size_t read = read_some(buffer_.get() + end_, std::min(chunk_size, capacity_ - end_));
+    bytes_read_ += read;
     // A UTF-8 byte order mark (as Windows editors write) is not part of the first line.
     if (!started_ && read >= 3 && std::memcmp(buffer_.get(), "\xEF\xBB\xBF", 3) == 0) {
         std::memmove(buffer_.get(), buffer_.get() + 3, read - 3);

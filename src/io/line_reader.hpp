@@ -12,6 +12,7 @@
 //
 // A delivered line is a view into the reader's buffer, valid until the next call.
 #include <cstddef>
+#include <cstdint>
 #include <cstdio>
 #include <istream>
 #include <memory>
@@ -51,6 +52,8 @@ public:
 
     /// 1-based number of the line last delivered (0 before the first).
     long line_number() const { return line_; }
+    /// Bytes taken from the input so far (ahead of the lines delivered by at most a chunk).
+    std::uintmax_t bytes_read() const { return bytes_read_; }
     const std::string& name() const { return name_; }
 
 private:
@@ -72,6 +75,7 @@ private:
     bool at_end_ = false;
     bool added_newline_ = false;  // the input's last line had no line ending; buffer_[end_ - 1] is ours
     long line_ = 0;
+    std::uintmax_t bytes_read_ = 0;
 };
 
 }  // namespace mocapseg::io

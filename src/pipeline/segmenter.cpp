@@ -269,20 +269,35 @@ Segmentation segment(const Eigen::MatrixXd& features, double fps, const Options&
     return fit(features, fps, options, observer).segment(observer);
 }
 
-Fit fit_file(const std::string& path, const Options& options, const InputOptions& input, Observer* observer) {
+Fit fit_source(MotionSource& source, const Options& options, Observer* observer) {
     validate(options);
-    MotionSource source(path, input);
     std::vector<double> row(static_cast<std::size_t>(source.dimension()));
     try {
         Segmenter segmenter(options, source.dimension(), source.fps(), observer);
         segmenter.reserve(source.max_frames());
-        while (source.next(row.data())) segmenter.push(row.data());
+        const std::uintmax_t size = source.input_bytes().value_or(0);
+        while (source.next(row.data())) {
+            segmenter.push(row.data());
+            // A power of two: a mask, not a division, per frame.
+            if (observer && (segmenter.frames() & 4095) == 0) observer->on_input(segmenter.frames(), source.bytes_read(), size);
+        }
+        if (observer) observer->on_input(segmenter.frames(), source.bytes_read(), size);
         segmenter.add_input_times(1e3 * source.read_seconds(), 1e3 * source.feature_seconds());
         return segmenter.fit();
     } catch (const Error& e) {
         if (!e.file().empty()) throw;
-        throw Error(path, e.message());   // pipeline errors name the file they came from
+        throw Error(source.path(), e.message());   // pipeline errors name the input they came from
     }
+}
+
+Segmentation segment_source(MotionSource& source, const Options& options, Observer* observer) {
+    return fit_source(source, options, observer).segment(observer);
+}
+
+Fit fit_file(const std::string& path, const Options& options, const InputOptions& input, Observer* observer) {
+    validate(options);   // before the file is opened
+    MotionSource source(path, input);
+    return fit_source(source, options, observer);
 }
 
 Segmentation segment_file(const std::string& path, const Options& options, const InputOptions& input,

@@ -7,16 +7,27 @@
 //   Eigen::VectorXd row(source.dimension());
 //   while (source.next(row.data())) { ... }
 //   double fps = source.fps();
+//
+// The same from bytes in memory or a std::istream (object storage, archives, a network), streamed as
+// from a file, with the same bounds and one-line errors, naming the URL or name given:
+//   mocapseg::InputOptions input;
+//   input.skeleton = mocapseg::parse_asf(asf_text, "s3://lab/86/86.asf");   // or input.asf = a path
+//   mocapseg::MotionSource source(amc_text, "s3://lab/86/86_01.amc", mocapseg::MotionFormat::amc, input);
 #include "mocapseg/features/extractor.hpp"
+#include "mocapseg/io/motion_format.hpp"
 
+#include <istream>
 #include <memory>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace mocapseg {
 
 struct InputOptions {
-    std::string asf;                                   // skeleton for an AMC; empty: find_skeleton()
+    std::string asf;                                   // skeleton file for an AMC; empty: `skeleton`, else find_skeleton()
+    std::optional<Skeleton> skeleton;                  // an AMC's skeleton already read (parse_asf); not with `asf`
     std::string joint_map;                             // BVH joint map file; empty: the built-in maps
     double fps = 0.0;                                  // > 0 overrides the file's rate (AMC: 120, BVH: 1 / Frame Time)
     std::vector<std::string> joints = default_joints();
@@ -26,19 +37,34 @@ struct InputOptions {
 /// Throws mocapseg::Error saying how to name one (option 'asf') when neither exists.
 std::string find_skeleton(const std::string& amc_path);
 
+/// The rule of find_skeleton() on a listing of the AMC's folder, for storage that is not the local
+/// file system: `folder_files` are the names (or paths) of the files in `amc_path`'s folder; returns
+/// the skeleton's path, `amc_path`'s folder joined with its name. Throws as find_skeleton() does.
+std::string choose_skeleton(const std::string& amc_path, const std::vector<std::string>& folder_files);
+
 class MotionSource {
 public:
     explicit MotionSource(const std::string& path, const InputOptions& options = {});
+    /// Reads `format` from `in`, which must outlive the source; `name` (a URL, "<stdin>") is what
+    /// errors and path() name. An AMC's skeleton is options.skeleton or options.asf: nothing is
+    /// searched beside a stream.
+    MotionSource(std::istream& in, const std::string& name, MotionFormat format, const InputOptions& options = {});
+    /// The same over bytes in memory, read in place (they must outlive the source).
+    MotionSource(std::string_view bytes, const std::string& name, MotionFormat format, const InputOptions& options = {});
     ~MotionSource();
     MotionSource(MotionSource&&) noexcept;
     MotionSource& operator=(MotionSource&&) noexcept;
 
     double fps() const;
     int dimension() const;            // 4 x number of joints
-    const std::string& path() const;
-    /// At most how many frames next() will deliver, from the file's size (and for BVH its declared
-    /// frame count): an upper bound to reserve memory by.
+    const std::string& path() const;   // the path, or the name of a stream
+    /// At most how many frames next() will deliver, from the input's size (and for BVH its declared
+    /// frame count): an upper bound to reserve memory by (0 for an AMC stream of unknown size).
     long max_frames() const;
+    /// The input's size in bytes, if known (not for a pipe), and how much of it is read so far:
+    /// together, how far along the reading is.
+    std::optional<std::uintmax_t> input_bytes() const;
+    std::uintmax_t bytes_read() const;
     /// Writes the next frame's features to `out` (dimension() values); false at the end.
     bool next(double* out);
     /// Seconds spent so far reading and parsing text, and turning values into features.

@@ -19,6 +19,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <istream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -40,6 +41,9 @@ class AmcReader {
 public:
     /// Opens `path`; throws mocapseg::Error if it cannot be opened or its header is malformed.
     AmcReader(const std::string& path, const Skeleton& skeleton);
+    /// Reads AMC text from `in` (which must outlive the reader), as streaming as from a file; `name`
+    /// (a URL, "<stdin>") is the source errors name.
+    AmcReader(std::istream& in, const std::string& name, const Skeleton& skeleton);
     ~AmcReader();
     AmcReader(AmcReader&&) noexcept;
     AmcReader& operator=(AmcReader&&) noexcept;
@@ -61,6 +65,8 @@ public:
     /// Bones present in every frame (indices into the skeleton), known once the first frame is read.
     const std::vector<int>& bones_present() const;
     const std::string& path() const;
+    /// Bytes of the input read so far, for progress.
+    std::uintmax_t bytes_read() const;
 
 private:
     struct Impl;

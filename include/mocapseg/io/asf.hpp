@@ -11,6 +11,7 @@
 
 #include <istream>
 #include <string>
+#include <string_view>
 
 namespace mocapseg {
 
@@ -19,5 +20,8 @@ Skeleton read_asf(const std::string& path);
 
 /// Reads ASF text from `in`; `source_name` is the name used in error messages.
 Skeleton parse_asf(std::istream& in, const std::string& source_name);
+
+/// Reads ASF text held in memory (read in place, not copied); `source_name` as above.
+Skeleton parse_asf(std::string_view text, const std::string& source_name);
 
 }  // namespace mocapseg

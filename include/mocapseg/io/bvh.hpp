@@ -16,6 +16,8 @@
 
 #include <Eigen/Core>
 
+#include <cstdint>
+#include <istream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -25,6 +27,9 @@ namespace mocapseg {
 class BvhReader {
 public:
     explicit BvhReader(const std::string& path);   // reads HIERARCHY and the MOTION header
+    /// The same from `in` (which must outlive the reader); `name` (a URL, "<stdin>") is the source
+    /// errors name.
+    BvhReader(std::istream& in, const std::string& name);
     ~BvhReader();
     BvhReader(BvhReader&&) noexcept;
     BvhReader& operator=(BvhReader&&) noexcept;
@@ -33,6 +38,8 @@ public:
     long frame_count() const;          // as declared by `Frames:`
     double frame_time() const;         // seconds, from `Frame Time:`
     const std::string& path() const;
+    /// Bytes of the input read so far, for progress.
+    std::uintmax_t bytes_read() const;
 
     /// Reads the next motion line into `values` (resized to channel_count); false after the last.
     bool next(std::vector<double>& values);

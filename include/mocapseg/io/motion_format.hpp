@@ -13,4 +13,7 @@ enum class MotionFormat { amc, bvh };
 /// MotionFormat::amc for ".amc", MotionFormat::bvh for ".bvh" (any case); nullopt for anything else.
 std::optional<MotionFormat> motion_format(const std::string& path);
 
+/// The same, throwing mocapseg::Error naming `path` for anything but .amc or .bvh.
+MotionFormat require_motion_format(const std::string& path);
+
 }  // namespace mocapseg

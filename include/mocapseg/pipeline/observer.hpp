@@ -10,12 +10,14 @@
 //   trace.labels(mocapseg::LabelStage::clustered);          // one label per clip, from k-means
 //   trace.times[mocapseg::Stage::embedding];                // ms
 //
-// Calls come from the thread that runs the segmenter, in pipeline order: on_band, then on_labels
-// for each LabelStage in order, then on_stage_time for each Stage in order.
+// Calls come from the thread that runs the segmenter, in pipeline order: on_input while a file is
+// read (segment_file, segment_source), on_band, then on_labels for each LabelStage in order, then
+// on_stage_time for each Stage in order.
 #include "mocapseg/result.hpp"
 #include "mocapseg/stages/graph.hpp"
 
 #include <array>
+#include <cstdint>
 #include <vector>
 
 namespace mocapseg {
@@ -27,6 +29,11 @@ constexpr std::size_t label_stage_count = 4;
 class Observer {
 public:
     virtual ~Observer() = default;
+    /// While a motion source is read, every few thousand frames and at its end: the frames read so
+    /// far, the bytes read and the input's size (0 when unknown), for progress.
+    virtual void on_input(long frames, std::uintmax_t bytes_read, std::uintmax_t input_bytes) {
+        (void)frames, (void)bytes_read, (void)input_bytes;
+    }
     /// The raw clip similarities, before the graph is built from them; clips are `clip_length` frames.
     virtual void on_band(const SimilarityBand& band, int clip_length) { (void)band, (void)clip_length; }
     /// One label per clip: after k-means, the median filter, the mode filter, merging.

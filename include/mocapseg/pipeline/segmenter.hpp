@@ -16,6 +16,9 @@
 //   mocapseg::Segmenter segmenter(options, 56, 120.0);
 //   while (source.next(row)) segmenter.push(row);
 //   mocapseg::Segmentation s = segmenter.finish();
+// or, from any MotionSource (a file, bytes in memory, a std::istream):
+//   mocapseg::MotionSource source(bytes, "s3://lab/take.bvh", mocapseg::MotionFormat::bvh);
+//   mocapseg::Segmentation s = mocapseg::segment_source(source, options);
 //
 // The costly part (paper: up to the embedding) does not depend on how many segments come out; a
 // Fit keeps it, so the labelling can be repeated, e.g. with the number of cuts the caller wants:
@@ -124,6 +127,11 @@ Fit fit_file(const std::string& path, const Options& options, const InputOptions
 
 /// Segments feature rows (frames x dimension) recorded at `fps`.
 Segmentation segment(const Eigen::MatrixXd& features, double fps, const Options& options, Observer* observer = nullptr);
+
+/// Fits or segments what `source` delivers (a file, bytes in memory, a stream), streaming it; errors
+/// name source.path().
+Fit fit_source(MotionSource& source, const Options& options, Observer* observer = nullptr);
+Segmentation segment_source(MotionSource& source, const Options& options, Observer* observer = nullptr);
 
 /// Segments a motion file (.amc or .bvh), streaming it.
 Segmentation segment_file(const std::string& path, const Options& options, const InputOptions& input = {},
