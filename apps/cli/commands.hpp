@@ -5,6 +5,8 @@
 #include <mocapseg/pipeline/options.hpp>
 #include <mocapseg/features/motion_source.hpp>
 
+#include "progress.hpp"
+
 #include <CLI/CLI.hpp>
 
 #include <functional>
@@ -46,6 +48,7 @@ private:
     std::string input_format_;              // --input-format: of standard input (-)
     bool shared_behaviours_ = false;        // --shared-behaviours: one behaviour space for all inputs
     std::string behaviour_names_;           // --behaviour-names: FILE naming behaviour ids
+    ProgressMode progress_ = ProgressMode::automatic;   // --progress, --no-progress
 };
 
 /// `mocapseg-cli eval`: accuracy of predicted cuts against human ground truth.

@@ -262,6 +262,7 @@ void SegmentCommand::add_to(CLI::App& app) {
     app.add_option("-o,--output", output_, "write the output to FILE (atomically) instead of stdout");
     app.add_flag("--timing", timing_, "add per-stage wall times (ms) to the JSON output");
     app.add_option("-j,--jobs", jobs_, "files processed in parallel (default: all cores)")->check(CLI::Range(1, 1024));
+    add_progress_flags(app, progress_);
 }
 
 int SegmentCommand::run() {
@@ -331,6 +332,7 @@ int SegmentCommand::run() {
         std::string error;
     };
     std::vector<Done> done(files_.size());
+    Progress progress(progress_, input_sizes(paths), stderr_is_terminal());
     Segments segments(files_.size());          // for --split
     std::optional<mocapseg::Segmentation> first;  // for --report
     mocapseg::Trace report_trace;
@@ -346,7 +348,7 @@ int SegmentCommand::run() {
         Done& d = done[i];
         if (!d.segmentation) {
             const std::string error = with_flags(d.error);
-            std::cerr << "mocapseg-cli: " << error << "\n";
+            progress.print_line("mocapseg-cli: " + error);
             failed = true;
             if (several && format_ == "json") out += (placed_any ? ",\n" : "[\n") + json_error(files_[i], error);
             if (several && format_ == "csv") out += csv_error_row(files_[i], error, !placed_any);
@@ -380,21 +382,24 @@ int SegmentCommand::run() {
     parallel_for(files_.size(), jobs_, [&](std::size_t i) {
         Done d;
         mocapseg::Trace timing(/*keep_band=*/false);
-        mocapseg::Trace* observer = !report_.empty() ? &report_trace : timing_ ? &timing : nullptr;
+        mocapseg::Observer* observer = progress.watch(i, !report_.empty() ? &report_trace : timing_ ? &timing : nullptr);
         try {
             d.segmentation = mocapseg::segment_file(paths[i], options_, input_, observer);
-            if (observer) d.times = observer->times;
+            if (!report_.empty()) d.times = report_trace.times;
+            else if (timing_) d.times = timing.times;
         } catch (const mocapseg::Error& e) {
             d.error = stdin_copy ? stdin_copy->named(e.what()) : e.what();
         } catch (const std::exception& e) {
             d.error = files_[i] + ": " + e.what();
         }
+        progress.done(i);
         const std::lock_guard<std::mutex> lock(mutex);
         done[i] = std::move(d);
         done[i].ready = true;
         if (shared_behaviours_) return;
         while (next_out < files_.size() && done[next_out].ready) emit(next_out++);
         if (stream && !out.empty() && !stdout_failed) {
+            progress.clear_line();
             std::cout << out << std::flush;
             stdout_failed = !std::cout;
             out.clear();
