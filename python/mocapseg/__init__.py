@@ -17,7 +17,9 @@ clustering") and reports where one behaviour ends and the next begins::
 Options are keywords named as in the C++ ``Options`` fields and the CLI's flags (``median_window``
 here, ``--median-window`` there): see :data:`OPTIONS` and ``help(mocapseg.segment)``. Errors raise
 :class:`mocapseg.Error`, a ``ValueError`` with ``.file``, ``.line`` and ``.message``. The work runs
-in C++ with the GIL released, so threads segment in parallel.
+in C++ with the GIL released, so threads segment in parallel. Motion may also be given as bytes or a
+binary file object (``mocapseg.read(data, format="amc", asf=..., name=url)``); archives of many files
+on any storage go through :mod:`mocapseg.dask` (``pip install mocapseg[dask]``).
 """
 from __future__ import annotations
 
@@ -56,19 +58,59 @@ def _joints(joints: Union[None, str, Sequence[str]]) -> Optional[List[str]]:
     return list(joints)
 
 
-def read(path: PathLike, asf: Optional[PathLike] = None, *, joint_map: Optional[PathLike] = None,
+def read(path: Union[PathLike, bytes], asf: Union[None, PathLike, bytes] = None, *, format: Optional[str] = None,
+         name: Optional[str] = None, joint_map: Optional[PathLike] = None,
          joints: Union[None, str, Sequence[str]] = None, fps: Optional[float] = None) -> Motion:
-    """Reads a motion file (.amc or .bvh) into per-frame features.
+    """Reads a motion file (.amc or .bvh), or motion text held in bytes, into per-frame features.
 
     Returns a :class:`Motion`: ``.features`` (frames x 4·joints float64, unit quaternions w, x, y, z
     per joint, a view of the C++ buffer, no copy), ``.fps``, ``.frames``, ``.joints``.
 
-    asf: the skeleton of an AMC file (default: ``SS.asf`` beside ``SS_TT.amc``, else the only .asf in
-    its folder). joint_map: a BVH joint map file (lines ``feature_joint bvh_joint``). joints: the
-    feature joints (default: the paper's 14, :func:`mocapseg._core.default_joints`). fps: overrides
-    the file's rate (AMC: 120, BVH: 1 / Frame Time). Raises :class:`Error` naming file and line.
+    asf: the skeleton of an AMC, a path or its bytes (default for a file: ``SS.asf`` beside
+    ``SS_TT.amc``, else the only .asf in its folder). joint_map: a BVH joint map file (lines
+    ``feature_joint bvh_joint``). joints: the feature joints (default: the paper's 14,
+    :func:`mocapseg._core.default_joints`). fps: overrides the file's rate (AMC: 120, BVH: 1 / Frame
+    Time). Raises :class:`Error` naming file and line.
+
+    Bytes (``bytes``, ``bytearray``, ``memoryview``: from object storage, an archive, a network) or
+    a binary file object (``open(..., "rb")``, ``fsspec.open(url).open()``: read in chunks) are
+    streamed like a file, in place for ``bytes``, with no temporary file. ``format`` is ``"amc"`` or
+    ``"bvh"`` (default: by the extension of ``name``), an AMC needs ``asf``, and ``name`` (a URL;
+    default a file object's ``.path`` or ``.name``, else ``"<bytes>"``) is what errors and
+    ``Motion.path`` name::
+
+        >>> mocapseg.read(fs.cat("s3://lab/86_01.amc"), format="amc", asf=fs.cat("s3://lab/86.asf"),
+        ...               name="s3://lab/86_01.amc")
     """
+    if _is_bytes(path):
+        return _core.read_bytes(*_bytes_source(path, format, name, asf), _path(joint_map), _joints(joints), fps)
+    _no_format(format, name)
     return _core.read(os.fspath(path), _path(asf), _path(joint_map), _joints(joints), fps)
+
+
+def _is_bytes(data: Any) -> bool:
+    """Motion given as data rather than a path: bytes-like, or a binary file object."""
+    return isinstance(data, (bytes, bytearray, memoryview)) or hasattr(data, "read")
+
+
+def _bytes_source(data: Any, format: Optional[str], name: Optional[str], asf: Any) -> tuple:
+    """(data, name, format, asf, asf name) for _core's *_bytes functions."""
+    if name is None and hasattr(data, "read"):
+        name = getattr(data, "path", None) or getattr(data, "name", None)
+    if format is None and name is None:
+        raise TypeError('motion given as bytes or a file object needs format="amc" or "bvh", or a name= ending in .amc or .bvh')
+    if isinstance(asf, (bytes, bytearray, memoryview)):
+        asf, asf_name = bytes(asf), "<asf bytes>"
+    else:
+        asf, asf_name = _path(asf), None
+    if not hasattr(data, "read"):
+        data = bytes(data)   # no copy for bytes
+    return data, "<bytes>" if name is None else str(name), None if format is None else str(format).lower(), asf, asf_name
+
+
+def _no_format(format: Optional[str], name: Optional[str]) -> None:
+    if format is not None or name is not None:
+        raise TypeError("format= and name= are for motion given as bytes; a file's format comes from its extension")
 
 
 @dataclass(frozen=True)
@@ -199,8 +241,13 @@ def _rows(X: Any) -> np.ndarray:
     return rows
 
 
-def _fit(X_or_path: Any, fps: Optional[float], options: Dict[str, Any], asf, joint_map, joints):
-    """(fit, input name) for a path, a Motion or an array."""
+def _fit(X_or_path: Any, fps: Optional[float], options: Dict[str, Any], asf, joint_map, joints,
+         format: Optional[str] = None, name: Optional[str] = None):
+    """(fit, input name) for a path, bytes, a Motion or an array."""
+    if _is_bytes(X_or_path):
+        source = _bytes_source(X_or_path, format, name, asf)
+        return _core.fit_bytes(*source[:3], options, *source[3:], _path(joint_map), _joints(joints), fps), source[1]
+    _no_format(format, name)
     if isinstance(X_or_path, (str, os.PathLike)):
         path = os.fspath(X_or_path)
         return _core.fit_file(path, options, _path(asf), _path(joint_map), _joints(joints), fps), path
@@ -211,24 +258,19 @@ def _fit(X_or_path: Any, fps: Optional[float], options: Dict[str, Any], asf, joi
     return _core.fit_rows(_rows(X_or_path), 120.0 if fps is None else float(fps), options), name
 
 
-def segment(X_or_path: Any, fps: Optional[float] = None, *, asf: Optional[PathLike] = None,
+def segment(X_or_path: Any, fps: Optional[float] = None, *, asf: Union[None, PathLike, bytes] = None,
             joint_map: Optional[PathLike] = None, joints: Union[None, str, Sequence[str]] = None,
-            **options: Any) -> Result:
-    return Result(_fit(X_or_path, fps, options, asf, joint_map, joints)[0].segment(), options,
-                  _input_name(X_or_path))
+            format: Optional[str] = None, name: Optional[str] = None, **options: Any) -> Result:
+    fit, input_name = _fit(X_or_path, fps, options, asf, joint_map, joints, format, name)
+    return Result(fit.segment(), options, input_name)
 
 
-def _input_name(X_or_path: Any) -> Optional[str]:
-    if isinstance(X_or_path, (str, os.PathLike)):
-        return os.fspath(X_or_path)
-    return X_or_path.path if isinstance(X_or_path, Motion) else None
-
-
-segment.__doc__ = f"""Segments a motion file (.amc or .bvh), a :class:`Motion`, or an array of
-frames x features (any float array; C-contiguous float64 is read in place, without a copy).
+segment.__doc__ = f"""Segments a motion file (.amc or .bvh), motion text held in bytes, a :class:`Motion`, or an
+array of frames x features (any float array; C-contiguous float64 is read in place, without a copy).
 
 fps: the frame rate (files: from the file, AMC 120; arrays: 120 unless given); it only sets the
-times in seconds, the options count clips of k frames. asf, joint_map, joints: as for :func:`read`.
+times in seconds, the options count clips of k frames. asf, joint_map, joints, and for bytes
+format and name: as for :func:`read`.
 Options (keywords, the same names as the C++ Options fields and the CLI flags):
 
 {_OPTIONS_DOC}

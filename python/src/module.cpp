@@ -13,6 +13,9 @@
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/vector.h>
 
+#include <cstring>
+#include <istream>
+#include <streambuf>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -103,10 +106,9 @@ struct Motion {
     std::vector<std::string> joints;
 };
 
-Motion read_motion(const std::string& path, const mocapseg::InputOptions& input) {
-    mocapseg::MotionSource source(path, input);
+Motion read_motion(mocapseg::MotionSource& source, const mocapseg::InputOptions& input) {
     Motion m;
-    m.path = path;
+    m.path = source.path();
     m.dimension = source.dimension();
     m.fps = source.fps();
     m.joints = input.joints;
@@ -117,6 +119,124 @@ Motion read_motion(const std::string& path, const mocapseg::InputOptions& input)
     }
     m.features.shrink_to_fit();
     return m;
+}
+
+// A Python file object (anything with read(n) returning bytes: open(..., "rb"), fsspec files) as a
+// stream buffer, so that the readers stream it in chunks as they do a file. The GIL is taken only
+// around each read(), so other threads run meanwhile.
+class PythonFileBuffer : public std::streambuf {
+public:
+    PythonFileBuffer(nb::object file, std::string name) : file_(file), read_(file.attr("read")), name_(std::move(name)) {}
+
+protected:
+    std::streamsize xsgetn(char* into, std::streamsize size) override {
+        nb::gil_scoped_acquire gil;
+        std::string failure;
+        try {
+            const nb::object chunk = read_(size);
+            if (!nb::isinstance<nb::bytes>(chunk))
+                throw mocapseg::Error(name_, "expected bytes from read(), found " + nb::cast<std::string>(nb::str(chunk.type().attr("__name__"))));
+            const nb::bytes bytes = nb::borrow<nb::bytes>(chunk);
+            const auto got = static_cast<std::streamsize>(std::min<size_t>(bytes.size(), static_cast<size_t>(size)));
+            std::memcpy(into, bytes.c_str(), static_cast<size_t>(got));
+            return got;
+        } catch (nb::python_error& e) {   // e.g. "OSError: connection reset by peer", without the traceback
+            const std::string message = nb::cast<std::string>(nb::str(e.value()));
+            failure = nb::cast<std::string>(e.type().attr("__name__")) + (message.empty() ? "" : ": " + message);
+            failure = failure.substr(0, failure.find('\n'));
+        }
+        throw mocapseg::Error(name_, "cannot read: " + failure);
+    }
+
+    // Seeking goes to the file's own seek(), so that the readers learn its size (to bound what they
+    // reserve by) from files that can seek; those that cannot give -1, a size unknown.
+    pos_type seekoff(off_type offset, std::ios_base::seekdir dir, std::ios_base::openmode) override {
+        nb::gil_scoped_acquire gil;
+        const int whence = dir == std::ios_base::beg ? 0 : dir == std::ios_base::cur ? 1 : 2;
+        try {
+            return pos_type(off_type(nb::cast<long long>(file_.attr("seek")(static_cast<long long>(offset), whence))));
+        } catch (nb::python_error&) {
+            return pos_type(off_type(-1));
+        } catch (nb::cast_error&) {
+            return pos_type(off_type(-1));
+        }
+    }
+    pos_type seekpos(pos_type position, std::ios_base::openmode mode) override {
+        return seekoff(off_type(position), std::ios_base::beg, mode);
+    }
+
+private:
+    nb::object file_;
+    nb::object read_;
+    std::string name_;
+};
+
+// Motion given as bytes (read in place: a bytes object cannot change, and the caller's reference
+// keeps it alive while the GIL is released) or as a Python file object (read in chunks). `format`
+// "amc" or "bvh", or None to decide by the name's extension as for files; `asf` a path, the
+// skeleton's bytes, or None.
+struct PythonInput {
+    std::string_view data;
+    std::optional<PythonFileBuffer> file;
+    std::optional<std::istream> file_stream;
+    std::string name;
+    mocapseg::MotionFormat format = mocapseg::MotionFormat::amc;
+    mocapseg::InputOptions input;
+    std::string_view asf_text;
+    std::string asf_name;
+    bool asf_given_as_bytes = false;
+
+    PythonInput(nb::object source, std::string source_name, std::optional<std::string> format_name, nb::object asf,
+                std::optional<std::string> given_asf_name, mocapseg::InputOptions options)
+        : name(std::move(source_name)), input(std::move(options)) {
+        if (nb::isinstance<nb::bytes>(source)) {
+            const nb::bytes bytes = nb::borrow<nb::bytes>(source);
+            data = std::string_view(bytes.c_str(), bytes.size());
+        } else {
+            file_stream.emplace(&file.emplace(source, name));
+        }
+        if (!format_name) {
+            format = mocapseg::require_motion_format(name);
+        } else if (*format_name == "bvh") {
+            format = mocapseg::MotionFormat::bvh;
+        } else if (*format_name != "amc") {
+            throw mocapseg::OptionError("invalid option 'format': expected \"amc\" or \"bvh\", found \"" + *format_name + "\"");
+        }
+        if (nb::isinstance<nb::bytes>(asf)) {
+            const nb::bytes text = nb::borrow<nb::bytes>(asf);
+            asf_text = std::string_view(text.c_str(), text.size());
+            asf_name = given_asf_name ? *given_asf_name : "<asf bytes>";
+            asf_given_as_bytes = true;
+        } else if (!asf.is_none()) {
+            input.asf = nb::cast<std::string>(asf);
+        }
+    }
+
+    // Call without the GIL.
+    mocapseg::MotionSource open() {
+        if (asf_given_as_bytes) input.skeleton = mocapseg::parse_asf(asf_text, asf_name);
+        if (file_stream) return mocapseg::MotionSource(*file_stream, name, format, input);
+        return mocapseg::MotionSource(data, name, format, input);
+    }
+};
+
+nb::tuple summary_arrays(const mocapseg::Segmentation& s) {
+    const size_t n = s.summaries.size();
+    const size_t d = n ? s.summaries.front().pose.size() : 0, k = n ? s.summaries.front().subspace.size() : 0;
+    std::vector<float> pose, motion, subspace;
+    for (const mocapseg::SegmentSummary& summary : s.summaries) {
+        pose.insert(pose.end(), summary.pose.begin(), summary.pose.end());
+        motion.insert(motion.end(), summary.motion.begin(), summary.motion.end());
+        subspace.insert(subspace.end(), summary.subspace.begin(), summary.subspace.end());
+    }
+    return nb::make_tuple(owned(std::move(pose), {n, d}), owned(std::move(motion), {n, d}), owned(std::move(subspace), {n, k}));
+}
+
+using SummaryRows = nb::ndarray<const float, nb::ndim<2>, nb::c_contig, nb::device::cpu>;
+
+std::vector<float> row_of(const SummaryRows& rows, size_t i) {
+    const float* begin = rows.data() + i * rows.shape(1);
+    return std::vector<float>(begin, begin + rows.shape(1));
 }
 
 mocapseg::Fit fit_rows(const Rows& rows, double fps, const mocapseg::Options& options) {
@@ -232,8 +352,32 @@ NB_MODULE(_core, m) {
                      std::optional<std::vector<std::string>> joints, std::optional<double> fps) {
         const mocapseg::InputOptions input = input_from(asf, joint_map, joints, fps);
         nb::gil_scoped_release release;
-        return read_motion(path, input);
+        mocapseg::MotionSource source(path, input);
+        return read_motion(source, input);
     }, "path"_a, "asf"_a = nb::none(), "joint_map"_a = nb::none(), "joints"_a = nb::none(), "fps"_a = nb::none());
+
+    m.def("read_bytes", [](nb::object data, std::string name, std::optional<std::string> format, nb::object asf,
+                           std::optional<std::string> asf_name, std::optional<std::string> joint_map,
+                           std::optional<std::vector<std::string>> joints, std::optional<double> fps) {
+        PythonInput source_input(data, std::move(name), format, asf, asf_name, input_from(std::nullopt, joint_map, joints, fps));
+        nb::gil_scoped_release release;
+        mocapseg::MotionSource source = source_input.open();
+        return read_motion(source, source_input.input);
+    }, "data"_a, "name"_a, "format"_a, "asf"_a = nb::none(), "asf_name"_a = nb::none(), "joint_map"_a = nb::none(),
+       "joints"_a = nb::none(), "fps"_a = nb::none(),
+       "Reads motion text from bytes (in place) or a binary file object; `name` is what errors name. asf: a path or bytes.");
+
+    m.def("fit_bytes", [](nb::object data, std::string name, std::optional<std::string> format, nb::dict options, nb::object asf,
+                          std::optional<std::string> asf_name, std::optional<std::string> joint_map,
+                          std::optional<std::vector<std::string>> joints, std::optional<double> fps) {
+        const mocapseg::Options o = options_from(options);
+        PythonInput source_input(data, std::move(name), format, asf, asf_name, input_from(std::nullopt, joint_map, joints, fps));
+        nb::gil_scoped_release release;
+        mocapseg::MotionSource source = source_input.open();
+        return mocapseg::fit_source(source, o);
+    }, "data"_a, "name"_a, "format"_a, "options"_a, "asf"_a = nb::none(), "asf_name"_a = nb::none(),
+       "joint_map"_a = nb::none(), "joints"_a = nb::none(), "fps"_a = nb::none(),
+       "Fits motion text from bytes or a binary file object, as fit_file does a file.");
 
     m.def("read_asf", [](const std::string& path) {
         mocapseg::Skeleton skeleton;
@@ -381,6 +525,48 @@ NB_MODULE(_core, m) {
         mocapseg::group_behaviours(batch, options_from(options).behaviours);
     }, "batch"_a, "options"_a,
        "Regroups the segments of several segmentations in place into one behaviour space (the CLI's --shared-behaviours).");
+
+    m.def("cut_scores", [](const mocapseg::Segmentation& s) {
+        std::vector<double> scores;
+        for (const mocapseg::Cut& c : s.cuts) scores.push_back(c.score);
+        const size_t n = scores.size();
+        return owned(std::move(scores), {n});
+    }, "segmentation"_a, "Each cut's score, NaN where the method gives none (the paper's).");
+    m.def("behaviour_label", [](int id) { return mocapseg::behaviour_name(mocapseg::Segmentation{}, id); }, "id"_a,
+          "What outputs call behaviour `id` when no names are given: \"B<id>\".");
+    m.def("segment_summaries", &summary_arrays, "segmentation"_a,
+          "Each segment's behaviour summary as float32 arrays (pose n x d, motion n x d, subspace n x k).");
+    m.def("group_summaries", [](std::vector<nb::tuple> recordings, nb::dict options) {
+        const mocapseg::BehaviourOptions behaviours = options_from(options).behaviours;
+        std::vector<std::vector<mocapseg::SegmentSummary>> summaries;
+        for (const nb::tuple& arrays : recordings) {
+            const auto pose = nb::cast<SummaryRows>(arrays[0]), motion = nb::cast<SummaryRows>(arrays[1]),
+                       subspace = nb::cast<SummaryRows>(arrays[2]);
+            if (motion.shape(0) != pose.shape(0) || subspace.shape(0) != pose.shape(0))
+                throw mocapseg::Error("group_summaries: expected as many motion and subspace rows as pose rows");
+            std::vector<mocapseg::SegmentSummary>& recording = summaries.emplace_back();
+            for (size_t i = 0; i < pose.shape(0); ++i) recording.push_back({row_of(pose, i), row_of(motion, i), row_of(subspace, i)});
+        }
+        std::vector<std::vector<int>> ids;
+        {
+            nb::gil_scoped_release release;
+            ids = mocapseg::group_summaries(summaries, behaviours);
+        }
+        nb::list out;
+        for (std::vector<int>& recording : ids) {
+            const size_t n = recording.size();
+            out.append(owned(std::move(recording), {n}));
+        }
+        return out;
+    }, "recordings"_a, "options"_a,
+       "Behaviour ids across recordings from their segment_summaries(), as group_behaviours gives them.");
+    m.def("motion_format", [](const std::string& path) -> std::optional<std::string> {
+        const std::optional<mocapseg::MotionFormat> format = mocapseg::motion_format(path);
+        if (!format) return std::nullopt;
+        return *format == mocapseg::MotionFormat::amc ? "amc" : "bvh";
+    }, "path"_a, "\"amc\" or \"bvh\" by the path's extension (any case), None for anything else.");
+    m.def("choose_skeleton", &mocapseg::choose_skeleton, "amc_path"_a, "folder_files"_a,
+          "find_skeleton's rule on a listing of the AMC's folder (any storage): the skeleton's path.");
 
     m.def("trial_name", &mocapseg::trial_name, "path"_a, "The trial a path names: '86_01' for '/data/86_01.amc'.");
 }
