@@ -1,0 +1,293 @@
+# SPDX-License-Identifier: MIT
+"""Archives of recordings on a Dask cluster, from any storage, into one table.
+
+``pip install mocapseg[dask]`` adds what this module needs (dask, distributed, fsspec, pyarrow)::
+
+    from dask.distributed import Client
+    import mocapseg.dask
+
+    client = Client()                                      # a laptop; or Client("tcp://scheduler:8786")
+    table = mocapseg.dask.segments("s3://lab/cmu/**/*.amc", storage_options={"anon": True})
+    table.to_parquet("segments.parquet")                   # or table.compute(), a pandas DataFrame
+    mocapseg.dask.cuts(["file:///data/86_01.amc", "file:///data/take.bvh"]).compute()
+
+- Inputs: one fsspec URL or path (``file://``, ``s3://``, ``gs://``, ``memory://`` ...), a glob, or a
+  list of them on one file system; ``storage_options`` go to fsspec. Files are read by the workers,
+  streamed in chunks (never whole into memory), so a worker holds one recording's pipeline at a time.
+- An AMC's skeleton is found beside it by the rule of ``mocapseg-cli`` (``SS.asf`` beside
+  ``SS_TT.amc``, else the only .asf in that folder), through the same file system, or given as
+  ``asf=URL`` for every AMC.
+- One partition per file. A file that cannot be read or segmented gives one row whose ``error`` is
+  its one-line error (as the CLI prints it, naming the URL) and never stops the job.
+- ``shared_behaviours=True`` names the behaviours of the whole archive in one space, exactly as
+  ``mocapseg-cli --shared-behaviours`` does for the files of one call: the workers segment and
+  summarise, the summaries (6.6 kB per segment) are gathered in a tree of tasks, one task groups
+  them all, and each file's rows get the shared ids. The grouping's time grows with the square of the
+  number of behaviours found in the files (README "Archives" gives measurements).
+- Options are those of :func:`mocapseg.segment` (``method``, ``penalty_s``, ...), checked before
+  anything is read, plus ``asf``, ``joint_map`` (a path the workers can read), ``joints``, ``fps``.
+- Progress: nothing of mocapseg's own; use Dask's, ``dask.distributed.progress(table.persist())``
+  in a notebook or terminal, or the dashboard (``client.dashboard_link``), whose task stream shows
+  one ``segment-file`` task per file.
+"""
+from __future__ import annotations
+
+import os
+import posixpath
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+try:
+    import dask
+    import dask.dataframe as dd
+    import fsspec
+    import pandas as pd
+except ImportError as e:  # pragma: no cover - depends on the environment
+    raise ImportError("mocapseg.dask needs the dask extra: pip install 'mocapseg[dask]'") from e
+
+from . import _core
+from ._core import Error
+
+__all__ = ["SCHEMA", "CUTS_SCHEMA", "segments", "cuts"]
+
+#: Columns of :func:`segments`, one row per segment, in this order and with these pandas dtypes
+#: (nullable, so that Parquet and SQL engines see nulls): ``input`` the URL; ``start_frame``,
+#: ``end_frame`` 1-based inclusive; ``start_s``, ``end_s`` seconds; ``behaviour`` the id (equal ids,
+#: alike motion; shared by the whole archive with ``shared_behaviours=True``) and ``behaviour_name``
+#: ("B0" ...); ``score`` of the cut that starts the segment (null for the first, and for the paper's
+#: method); ``frames``, ``fps`` of the recording; ``method``; ``error`` null, or the one-line error
+#: of a file that could not be read or segmented (then every other column but ``input`` and
+#: ``method`` is null).
+SCHEMA: Dict[str, str] = {
+    "input": "string",
+    "start_frame": "Int64",
+    "end_frame": "Int64",
+    "start_s": "Float64",
+    "end_s": "Float64",
+    "behaviour": "Int32",
+    "behaviour_name": "string",
+    "score": "Float64",
+    "frames": "Int64",
+    "fps": "Float64",
+    "method": "string",
+    "error": "string",
+}
+
+#: Columns of :func:`cuts`, one row per cut: ``frame`` the 1-based first frame of the new segment,
+#: ``time_s`` = (frame - 1) / fps, ``score``, the behaviour ids on either side, and the recording's
+#: columns as in :data:`SCHEMA`. A file without cuts gives no row; a file in error gives one.
+CUTS_SCHEMA: Dict[str, str] = {
+    "input": "string",
+    "frame": "Int64",
+    "time_s": "Float64",
+    "score": "Float64",
+    "behaviour_before": "Int32",
+    "behaviour_after": "Int32",
+    "frames": "Int64",
+    "fps": "Float64",
+    "method": "string",
+    "error": "string",
+}
+
+_INPUT_KEYS = ("asf", "joint_map", "joints", "fps")
+
+# Summaries are gathered this many at a time per task, so that no task waits on thousands of others.
+_GATHER_FAN_IN = 32
+
+
+def _empty(schema: Dict[str, str]) -> "pd.DataFrame":
+    return pd.DataFrame({name: pd.Series([], dtype=dtype) for name, dtype in schema.items()})
+
+
+def _table(columns: Dict[str, Any], rows: int) -> "pd.DataFrame":
+    """A frame of SCHEMA's columns; those not given are null."""
+    return pd.DataFrame({name: pd.array(columns[name], dtype=dtype) if name in columns else pd.array([None] * rows, dtype=dtype)
+                         for name, dtype in SCHEMA.items()})
+
+
+# What the workers are handed for one file: its URL (what rows and errors name), its path on the file
+# system, the skeleton's path and URL for an AMC, or the error found while listing (no skeleton).
+_Item = Tuple[str, str, Optional[str], Optional[str], Optional[str]]
+
+
+def _error_rows(url: str, method: str, error: str) -> "pd.DataFrame":
+    return _table({"input": [url], "method": [method], "error": [error]}, 1)
+
+
+def _segment_file(item: _Item, fs: Any, options: Dict[str, Any], input_options: Dict[str, Any]):
+    """(rows, summaries) of one file; summaries None for a file in error."""
+    url, path, asf_path, asf_url, problem = item
+    method = options.get("method", "kernel")
+    if problem is not None:
+        return _error_rows(url, method, problem), None
+    try:
+        asf = fs.cat_file(asf_path) if asf_path is not None else None
+        with fs.open(path, "rb") as file:
+            fit = _core.fit_bytes(file, url, None, options, asf, asf_url, input_options.get("joint_map"),
+                                  input_options.get("joints"), input_options.get("fps"))
+        segmentation = fit.segment()
+    except Error as e:
+        return _error_rows(url, method, str(e)), None
+    except OSError as e:   # the storage's own failure: missing, denied, unreachable
+        return _error_rows(url, method, f"{url}: cannot read: {e}"), None
+    bounds, times, _, behaviours, names = segmentation.segment_table
+    n = len(behaviours)
+    scores = np.concatenate([[np.nan], _core.cut_scores(segmentation)])
+    grouped = behaviours >= 0
+    rows = _table({
+        "input": [url] * n,
+        "start_frame": bounds[:, 0], "end_frame": bounds[:, 1],
+        "start_s": times[:, 0], "end_s": times[:, 1],
+        "behaviour": [int(b) if g else None for b, g in zip(behaviours, grouped)],
+        "behaviour_name": [name if g else None for name, g in zip(names, grouped)],
+        "score": [None if np.isnan(s) else float(s) for s in scores],
+        "frames": [segmentation.frames] * n, "fps": [segmentation.fps] * n,
+        "method": [method] * n, "error": [None] * n,
+    }, n)
+    return rows, _core.segment_summaries(segmentation)
+
+
+def _segment_partition(item: _Item, fs: Any, options: Dict[str, Any], input_options: Dict[str, Any]) -> "pd.DataFrame":
+    return _segment_file(item, fs, options, input_options)[0]
+
+
+def _rows_of(result) -> "pd.DataFrame":
+    return result[0]
+
+
+def _summaries_of(result):
+    return result[1]
+
+
+def _gather(*parts: List[Any]) -> List[Any]:
+    return [summary for part in parts for summary in part]
+
+
+def _leaves(*summaries: Any) -> List[Any]:
+    return list(summaries)
+
+
+def _group(options: Dict[str, Any], *parts: List[Any]) -> List[Optional[np.ndarray]]:
+    """Shared behaviour ids per file (None for a file in error), as --shared-behaviours gives them."""
+    summaries = _gather(*parts)
+    good = [s for s in summaries if s is not None]
+    behaviour_options = {k: v for k, v in options.items() if k.startswith("behaviour_")}
+    grouped = iter(_core.group_summaries(good, behaviour_options))
+    return [None if s is None else next(grouped) for s in summaries]
+
+
+def _with_ids(rows: "pd.DataFrame", ids: Optional[np.ndarray]) -> "pd.DataFrame":
+    if ids is None:
+        return rows
+    rows = rows.copy()
+    rows["behaviour"] = pd.array(ids, dtype=SCHEMA["behaviour"])
+    rows["behaviour_name"] = pd.array([_core.behaviour_label(int(i)) for i in ids], dtype=SCHEMA["behaviour_name"])
+    return rows
+
+
+def _cuts_of(rows: "pd.DataFrame") -> "pd.DataFrame":
+    """The cuts of segment rows: every segment but each file's first starts one."""
+    failed = rows[rows["error"].notna()]
+    good = rows[rows["error"].isna()]
+    before = good.groupby("input", sort=False)["behaviour"].shift(1)
+    starts = good[good.groupby("input", sort=False).cumcount() > 0]
+    cut_rows = pd.DataFrame({
+        "input": starts["input"], "frame": starts["start_frame"], "time_s": starts["start_s"],
+        "score": starts["score"], "behaviour_before": before[starts.index], "behaviour_after": starts["behaviour"],
+        "frames": starts["frames"], "fps": starts["fps"], "method": starts["method"], "error": starts["error"],
+    })
+    failed_rows = pd.DataFrame({name: failed[name] if name in failed else pd.Series([None] * len(failed), index=failed.index)
+                                for name in CUTS_SCHEMA})
+    both = pd.concat([cut_rows, failed_rows]).sort_index(kind="stable")
+    return both.astype(CUTS_SCHEMA).reset_index(drop=True)
+
+
+def _items(urlpath: Union[str, Sequence[str]], storage_options: Optional[Dict[str, Any]], asf: Optional[str]):
+    """The file system and one _Item per file, globs expanded; skeletons found by listing each folder once."""
+    from fsspec.core import get_fs_token_paths
+
+    if isinstance(urlpath, os.PathLike):
+        urlpath = os.fspath(urlpath)
+    fs, _, paths = get_fs_token_paths(urlpath, mode="rb", storage_options=storage_options or {})
+    if not paths:
+        raise FileNotFoundError(f"no files match {urlpath!r}")
+    local = "file" in (fs.protocol if isinstance(fs.protocol, (tuple, list)) else (fs.protocol,))
+    given = [str(urlpath)] if isinstance(urlpath, (str, os.PathLike)) else [str(u) for u in urlpath]
+    plain_paths = local and not any(u.startswith("file://") for u in given)
+    # Files named one by one keep the names they were given, as the CLI's "input" does.
+    as_given = dict(zip(paths, given)) if len(given) == len(paths) and not any(c in u for u in given for c in "*?[") else {}
+
+    def url_of(path: str) -> str:
+        return as_given.get(path) or (path if plain_paths else fs.unstrip_protocol(path))
+
+    asf_path = None if asf is None else fs._strip_protocol(asf)
+    listings: Dict[str, List[str]] = {}
+    items: List[_Item] = []
+    for path in paths:
+        url = url_of(path)
+        skeleton = skeleton_url = problem = None
+        if _core.motion_format(path) == "amc":
+            if asf_path is not None:
+                skeleton, skeleton_url = asf_path, url_of(asf_path)
+            else:
+                folder = posixpath.dirname(path)
+                if folder not in listings:
+                    try:
+                        listings[folder] = [posixpath.basename(e["name"]) for e in fs.ls(folder, detail=True) if e.get("type") == "file"]
+                    except OSError:
+                        listings[folder] = []
+                try:
+                    chosen = posixpath.basename(_core.choose_skeleton(url, listings[folder]))
+                    skeleton = posixpath.join(folder, chosen)
+                    skeleton_url = url_of(skeleton)
+                except Error as e:
+                    problem = str(e)
+        items.append((url, path, skeleton, skeleton_url, problem))
+    return fs, items
+
+
+def _split(options: Dict[str, Any]) -> Tuple[Dict[str, Any], Dict[str, Any]]:
+    input_options = {k: options[k] for k in _INPUT_KEYS if k in options}
+    pipeline = {k: v for k, v in options.items() if k not in _INPUT_KEYS}
+    _core.validate_options(pipeline)   # a value that cannot work fails here, before any file is read
+    if isinstance(input_options.get("joints"), str):
+        input_options["joints"] = input_options["joints"].replace(",", " ").split()
+    return input_options, pipeline
+
+
+def segments(urlpath_or_list: Union[str, "os.PathLike[str]", Sequence[str]], *, storage_options: Optional[Dict[str, Any]] = None,
+             shared_behaviours: bool = False, **options: Any) -> "dd.DataFrame":
+    """One row per segment of every file, as a lazy ``dask.dataframe.DataFrame`` of :data:`SCHEMA`.
+
+    urlpath_or_list: an fsspec URL or path, a glob (``"s3://lab/**/*.amc"``), or a list of them;
+    storage_options: for fsspec (credentials, ``anon=True`` ...); shared_behaviours: one behaviour
+    space for the whole archive, as ``mocapseg-cli --shared-behaviours``; options: as
+    :func:`mocapseg.segment`. Raises TypeError or :class:`mocapseg.Error` for an option that cannot
+    work and FileNotFoundError when nothing matches, before anything runs; bad files give error rows.
+    """
+    input_options, pipeline = _split(options)
+    fs, items = _items(urlpath_or_list, storage_options, input_options.pop("asf", None))
+    meta = _empty(SCHEMA)
+    if not shared_behaviours:
+        return dd.from_map(_segment_partition, items, args=(fs, pipeline, input_options), meta=meta,
+                           label="segment-file", enforce_metadata=False)
+    results = [dask.delayed(_segment_file, pure=True)(item, fs, pipeline, input_options,
+                                                       dask_key_name=f"segment-file-{dask.base.tokenize(item, pipeline, input_options)}")
+               for item in items]
+    rows = [dask.delayed(_rows_of, pure=True)(r) for r in results]
+    level = [dask.delayed(_leaves, pure=True)(*[dask.delayed(_summaries_of, pure=True)(r) for r in results[i:i + _GATHER_FAN_IN]])
+             for i in range(0, len(results), _GATHER_FAN_IN)]
+    while len(level) > _GATHER_FAN_IN:
+        level = [dask.delayed(_gather, pure=True)(*level[i:i + _GATHER_FAN_IN]) for i in range(0, len(level), _GATHER_FAN_IN)]
+    ids = dask.delayed(_group, pure=True)(pipeline, *level)
+    return dd.from_delayed([dask.delayed(_with_ids, pure=True)(r, ids[i]) for i, r in enumerate(rows)], meta=meta,
+                           verify_meta=False)
+
+
+def cuts(urlpath_or_list: Union[str, Sequence[str]], *, storage_options: Optional[Dict[str, Any]] = None,
+         shared_behaviours: bool = False, **options: Any) -> "dd.DataFrame":
+    """One row per cut of every file, as a lazy ``dask.dataframe.DataFrame`` of :data:`CUTS_SCHEMA`;
+    arguments as :func:`segments`."""
+    table = segments(urlpath_or_list, storage_options=storage_options, shared_behaviours=shared_behaviours, **options)
+    return table.map_partitions(_cuts_of, meta=_empty(CUTS_SCHEMA))
