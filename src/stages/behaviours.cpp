@@ -283,44 +283,65 @@ std::vector<std::vector<int>> group_summaries(const std::vector<std::vector<Segm
             require_size(recordings[r][i].subspace, first->subspace.size(), "subspace", r, i);
         }
 
-    // Step 1, then the groups of step 2: per group its recording, its segment count and the sum of its
-    // segments' unit subspaces (the mean cross distance of two groups is 1 - <sum_A, sum_B> / (n_A n_B)).
-    struct Group {
-        std::vector<std::size_t> recordings;
-        double segments = 0.0;
-        std::vector<double> subspace_sum;
-    };
-    std::vector<Group> groups;
+    // Step 1, then the groups of step 2: per group its segment count and the sum of its segments'
+    // unit subspaces (the mean cross distance of two groups is 1 - <sum_A, sum_B> / (n_A n_B)).
+    std::vector<double> segments;
+    std::vector<std::size_t> recording_of;   // each group's recording, before any merge
     std::vector<std::vector<std::size_t>> group_of(recordings.size());
     for (std::size_t r = 0; r < recordings.size(); ++r) {
         const std::vector<int> local = group_recording(recordings[r], options);
-        const std::size_t offset = groups.size();
-        for (std::size_t i = 0; i < local.size(); ++i) {
-            const std::size_t g = offset + static_cast<std::size_t>(local[i]);
-            if (g == groups.size()) groups.push_back(Group{{r}, 0.0, std::vector<double>(first->subspace.size(), 0.0)});
-            groups[g].segments += 1.0;
-            for (std::size_t k = 0; k < first->subspace.size(); ++k) groups[g].subspace_sum[k] += recordings[r][i].subspace[k];
-            group_of[r].push_back(g);
+        const std::size_t offset = segments.size();
+        for (const int g : local) {
+            const std::size_t group = offset + static_cast<std::size_t>(g);
+            if (group == segments.size()) {
+                segments.push_back(0.0);
+                recording_of.push_back(r);
+            }
+            segments[group] += 1.0;
+            group_of[r].push_back(group);
         }
     }
+    const std::size_t n = segments.size();
+    const auto k = static_cast<Eigen::Index>(first->subspace.size());
+    Eigen::MatrixXd sums = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), k);
+    for (std::size_t r = 0; r < recordings.size(); ++r)
+        for (std::size_t i = 0; i < recordings[r].size(); ++i)
+            sums.row(static_cast<Eigen::Index>(group_of[r][i])) +=
+                Eigen::Map<const Eigen::VectorXf>(recordings[r][i].subspace.data(), k).cast<double>().transpose();
+    // Every pair's product of subspace sums, and whether the pair shares a recording, kept up to date
+    // as groups merge (a merged group's products are the sums of its parts'): a score is then a
+    // look-up, not a dot product of d(d+1)/2 values. n groups take n(n-1)/2 x 9 bytes.
+    std::vector<double> products(n < 2 ? 0 : n * (n - 1) / 2);
+    std::vector<char> share(products.size());
+    constexpr Eigen::Index block_rows = 256;   // products a block of rows at a time: never n x n at once
+    for (Eigen::Index first_row = 0; first_row < sums.rows(); first_row += block_rows) {
+        const Eigen::Index rows = std::min(block_rows, sums.rows() - first_row);
+        const Eigen::MatrixXd block = sums.middleRows(first_row, rows) * sums.transpose();
+        for (Eigen::Index row = 0; row < rows; ++row) {
+            const auto a = static_cast<std::size_t>(first_row + row);
+            for (std::size_t b = a + 1; b < n; ++b) {
+                products[pair_index(n, a, b)] = block(row, static_cast<Eigen::Index>(b));
+                share[pair_index(n, a, b)] = recording_of[a] == recording_of[b];
+            }
+        }
+    }
+    sums.resize(0, 0);
+    const auto at = [n](std::size_t a, std::size_t b) { return a < b ? pair_index(n, a, b) : pair_index(n, b, a); };
     const double threshold = std::max(options.cross_threshold, std::numeric_limits<double>::min());
     const std::vector<int> group_ids = numbered(agglomerate(
-        groups.size(),
+        n,
         [&](std::size_t a, std::size_t b) {
-            const Group& x = groups[a];
-            const Group& y = groups[b];
-            for (std::size_t r : x.recordings)
-                if (std::find(y.recordings.begin(), y.recordings.end(), r) != y.recordings.end()) return kInfinity;
-            double product = 0.0;
-            for (std::size_t k = 0; k < x.subspace_sum.size(); ++k) product += x.subspace_sum[k] * y.subspace_sum[k];
-            return std::clamp(1.0 - product / (x.segments * y.segments), 0.0, 1.0) / threshold;
+            const std::size_t pair = pair_index(n, a, b);
+            if (share[pair]) return kInfinity;
+            return std::clamp(1.0 - products[pair] / (segments[a] * segments[b]), 0.0, 1.0) / threshold;
         },
         [&](std::size_t a, std::size_t b) {
-            Group& x = groups[a];
-            Group& y = groups[b];
-            x.recordings.insert(x.recordings.end(), y.recordings.begin(), y.recordings.end());
-            x.segments += y.segments;
-            for (std::size_t k = 0; k < x.subspace_sum.size(); ++k) x.subspace_sum[k] += y.subspace_sum[k];
+            for (std::size_t z = 0; z < n; ++z) {
+                if (z == a || z == b) continue;
+                products[at(a, z)] += products[at(b, z)];
+                share[at(a, z)] = share[at(a, z)] || share[at(b, z)];
+            }
+            segments[a] += segments[b];
         }));
     // Groups are in order of first appearance, so their numbering is the segments' one.
     for (std::size_t r = 0; r < recordings.size(); ++r)
