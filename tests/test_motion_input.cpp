@@ -2,6 +2,7 @@
 // Motion that is not a local file: a MotionSource over bytes in memory or a std::istream gives
 // exactly the rows, bounds and segmentation of the same file, and its errors name the URL given, on
 // the line where the fault is; the skeleton rule of find_skeleton() applied to a folder listing.
+#include "motion_rows.hpp"
 #include "test_support.hpp"
 
 #include <mocapseg/error.hpp>
@@ -16,18 +17,10 @@ namespace {
 
 using Catch::Contains;
 using mocapseg::MotionFormat;
+using test_support::all_rows;
 using test_support::read_text;
 using test_support::sample_data;
 using test_support::test_data;
-
-Eigen::MatrixXd all_rows(mocapseg::MotionSource& source) {
-    std::vector<double> values;
-    std::vector<double> row(static_cast<std::size_t>(source.dimension()));
-    while (source.next(row.data())) values.insert(values.end(), row.begin(), row.end());
-    using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-    return Eigen::Map<const RowMajor>(values.data(), static_cast<Eigen::Index>(values.size()) / source.dimension(),
-                                      source.dimension());
-}
 
 mocapseg::InputOptions with_skeleton(const std::string& asf_path) {
     mocapseg::InputOptions input;

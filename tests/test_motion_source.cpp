@@ -3,6 +3,7 @@
 // or several fit), the format chosen by extension in any case, and feature rows that are exactly
 // what the reader and the feature extractor give on their own, at the file's rate or an override.
 #include "cli_run.hpp"
+#include "motion_rows.hpp"
 #include "test_support.hpp"
 
 #include <mocapseg/error.hpp>
@@ -19,21 +20,12 @@ namespace {
 
 namespace fs = std::filesystem;
 using Catch::Contains;
+using test_support::all_rows;
 using test_support::sample_data;
 
 fs::path scratch(const std::string& name) { return cli_run::scratch("motion-source-" + name); }
 
 void touch(const fs::path& path) { std::ofstream(path) << "\n"; }
-
-// Every row the source delivers, as a matrix.
-Eigen::MatrixXd all_rows(mocapseg::MotionSource& source) {
-    std::vector<double> values;
-    std::vector<double> row(static_cast<std::size_t>(source.dimension()));
-    while (source.next(row.data())) values.insert(values.end(), row.begin(), row.end());
-    using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-    return Eigen::Map<const RowMajor>(values.data(), static_cast<Eigen::Index>(values.size()) / source.dimension(),
-                                      source.dimension());
-}
 
 }  // namespace
 

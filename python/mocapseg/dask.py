@@ -17,7 +17,7 @@
 - An AMC's skeleton is found beside it by the rule of ``mocapseg-cli`` (``SS.asf`` beside
   ``SS_TT.amc``, else the only .asf in that folder), through the same file system, or given as
   ``asf=URL`` for every AMC.
-- One partition per file. A file that cannot be read or segmented gives one row whose ``error`` is
+- One partition per file (``files_per_partition=`` for more). A file that cannot be read or segmented gives one row whose ``error`` is
   its one-line error (as the CLI prints it, naming the URL) and never stops the job.
 - ``shared_behaviours=True`` names the behaviours of the whole archive in one space, exactly as
   ``mocapseg-cli --shared-behaviours`` does for the files of one call: the workers segment and
@@ -28,7 +28,7 @@
   anything is read, plus ``asf``, ``joint_map`` (a path the workers can read), ``joints``, ``fps``.
 - Progress: nothing of mocapseg's own; use Dask's, ``dask.distributed.progress(table.persist())``
   in a notebook or terminal, or the dashboard (``client.dashboard_link``), whose task stream shows
-  one ``segment-file`` task per file.
+  one ``segment-files`` task per partition.
 """
 from __future__ import annotations
 
@@ -148,24 +148,23 @@ def _segment_file(item: _Item, fs: Any, options: Dict[str, Any], input_options: 
     return rows, _core.segment_summaries(segmentation)
 
 
-def _segment_partition(item: _Item, fs: Any, options: Dict[str, Any], input_options: Dict[str, Any]) -> "pd.DataFrame":
-    return _segment_file(item, fs, options, input_options)[0]
+def _segment_batch(batch: List[_Item], fs: Any, options: Dict[str, Any], input_options: Dict[str, Any]):
+    """One partition: (rows of its files, their summaries, their row counts)."""
+    results = [_segment_file(item, fs, options, input_options) for item in batch]
+    rows = pd.concat([r for r, _ in results], ignore_index=True) if results else _empty(SCHEMA)
+    return rows, [s for _, s in results], [len(r) for r, _ in results]
 
 
-def _rows_of(result) -> "pd.DataFrame":
-    return result[0]
+def _segment_partition(batch: List[_Item], fs: Any, options: Dict[str, Any], input_options: Dict[str, Any]) -> "pd.DataFrame":
+    return _segment_batch(batch, fs, options, input_options)[0]
 
 
-def _summaries_of(result):
+def _summaries_of(result) -> List[Any]:
     return result[1]
 
 
 def _gather(*parts: List[Any]) -> List[Any]:
     return [summary for part in parts for summary in part]
-
-
-def _leaves(*summaries: Any) -> List[Any]:
-    return list(summaries)
 
 
 def _group(options: Dict[str, Any], *parts: List[Any]) -> List[Optional[np.ndarray]]:
@@ -177,12 +176,19 @@ def _group(options: Dict[str, Any], *parts: List[Any]) -> List[Optional[np.ndarr
     return [None if s is None else next(grouped) for s in summaries]
 
 
-def _with_ids(rows: "pd.DataFrame", ids: Optional[np.ndarray]) -> "pd.DataFrame":
-    if ids is None:
-        return rows
+def _with_ids(result, ids: List[Optional[np.ndarray]]) -> "pd.DataFrame":
+    """A partition's rows with the shared ids of its files (`ids`, one entry per file, in order)."""
+    rows, _, counts = result
     rows = rows.copy()
-    rows["behaviour"] = pd.array(ids, dtype=SCHEMA["behaviour"])
-    rows["behaviour_name"] = pd.array([_core.behaviour_label(int(i)) for i in ids], dtype=SCHEMA["behaviour_name"])
+    behaviour = rows["behaviour"].to_numpy(dtype=object, na_value=None)
+    first = 0
+    for file_ids, count in zip(ids, counts):
+        if file_ids is not None:
+            behaviour[first:first + count] = [int(i) for i in file_ids]
+        first += count
+    rows["behaviour"] = pd.array(behaviour, dtype=SCHEMA["behaviour"])
+    rows["behaviour_name"] = pd.array([None if b is None else _core.behaviour_label(b) for b in behaviour],
+                                      dtype=SCHEMA["behaviour_name"])
     return rows
 
 
@@ -257,37 +263,43 @@ def _split(options: Dict[str, Any]) -> Tuple[Dict[str, Any], Dict[str, Any]]:
 
 
 def segments(urlpath_or_list: Union[str, "os.PathLike[str]", Sequence[str]], *, storage_options: Optional[Dict[str, Any]] = None,
-             shared_behaviours: bool = False, **options: Any) -> "dd.DataFrame":
+             shared_behaviours: bool = False, files_per_partition: int = 1, **options: Any) -> "dd.DataFrame":
     """One row per segment of every file, as a lazy ``dask.dataframe.DataFrame`` of :data:`SCHEMA`.
 
     urlpath_or_list: an fsspec URL or path, a glob (``"s3://lab/**/*.amc"``), or a list of them;
     storage_options: for fsspec (credentials, ``anon=True`` ...); shared_behaviours: one behaviour
-    space for the whole archive, as ``mocapseg-cli --shared-behaviours``; options: as
+    space for the whole archive, as ``mocapseg-cli --shared-behaviours``; files_per_partition: files
+    per partition, i.e. per Dask task (default 1; raise it for archives of many short takes, where a
+    task's own cost, a few milliseconds on a quiet machine, is not small beside the work); options: as
     :func:`mocapseg.segment`. Raises TypeError or :class:`mocapseg.Error` for an option that cannot
     work and FileNotFoundError when nothing matches, before anything runs; bad files give error rows.
     """
     input_options, pipeline = _split(options)
     fs, items = _items(urlpath_or_list, storage_options, input_options.pop("asf", None))
+    if not (isinstance(files_per_partition, int) and files_per_partition >= 1):
+        raise ValueError(f"files_per_partition: expected a whole number of at least 1, found {files_per_partition!r}")
+    batches = [items[i:i + files_per_partition] for i in range(0, len(items), files_per_partition)]
     meta = _empty(SCHEMA)
     if not shared_behaviours:
-        return dd.from_map(_segment_partition, items, args=(fs, pipeline, input_options), meta=meta,
-                           label="segment-file", enforce_metadata=False)
-    results = [dask.delayed(_segment_file, pure=True)(item, fs, pipeline, input_options,
-                                                       dask_key_name=f"segment-file-{dask.base.tokenize(item, pipeline, input_options)}")
-               for item in items]
-    rows = [dask.delayed(_rows_of, pure=True)(r) for r in results]
-    level = [dask.delayed(_leaves, pure=True)(*[dask.delayed(_summaries_of, pure=True)(r) for r in results[i:i + _GATHER_FAN_IN]])
-             for i in range(0, len(results), _GATHER_FAN_IN)]
-    while len(level) > _GATHER_FAN_IN:
+        return dd.from_map(_segment_partition, batches, args=(fs, pipeline, input_options), meta=meta,
+                           label="segment-files", enforce_metadata=False)
+    results = [dask.delayed(_segment_batch, pure=True)(batch, fs, pipeline, input_options,
+                                                        dask_key_name=f"segment-files-{dask.base.tokenize(batch, pipeline, input_options)}")
+               for batch in batches]
+    level = [dask.delayed(_summaries_of, pure=True)(r) for r in results]
+    while len(level) > 1:   # a tree: no task waits on more than _GATHER_FAN_IN others
         level = [dask.delayed(_gather, pure=True)(*level[i:i + _GATHER_FAN_IN]) for i in range(0, len(level), _GATHER_FAN_IN)]
     ids = dask.delayed(_group, pure=True)(pipeline, *level)
-    return dd.from_delayed([dask.delayed(_with_ids, pure=True)(r, ids[i]) for i, r in enumerate(rows)], meta=meta,
-                           verify_meta=False)
+    starts = np.cumsum([0] + [len(b) for b in batches])
+    return dd.from_delayed([dask.delayed(_with_ids, pure=True)(r, ids[int(starts[i]):int(starts[i + 1])]) for i, r in enumerate(results)],
+                           meta=meta, verify_meta=False)
 
 
-def cuts(urlpath_or_list: Union[str, Sequence[str]], *, storage_options: Optional[Dict[str, Any]] = None,
-         shared_behaviours: bool = False, **options: Any) -> "dd.DataFrame":
+def cuts(urlpath_or_list: Union[str, "os.PathLike[str]", Sequence[str]], *,
+         storage_options: Optional[Dict[str, Any]] = None, shared_behaviours: bool = False, files_per_partition: int = 1,
+         **options: Any) -> "dd.DataFrame":
     """One row per cut of every file, as a lazy ``dask.dataframe.DataFrame`` of :data:`CUTS_SCHEMA`;
     arguments as :func:`segments`."""
-    table = segments(urlpath_or_list, storage_options=storage_options, shared_behaviours=shared_behaviours, **options)
+    table = segments(urlpath_or_list, storage_options=storage_options, shared_behaviours=shared_behaviours,
+                     files_per_partition=files_per_partition, **options)
     return table.map_partitions(_cuts_of, meta=_empty(CUTS_SCHEMA))

@@ -126,6 +126,11 @@ def test_shared_behaviours_equal_the_clis(archive, process_cluster):
     # One space: the behaviours of the two exercise routines are named alike across the subjects.
     both = set(by_input[archive[2]]["behaviour"]) & set(by_input[archive[3]]["behaviour"])
     assert len(both) >= 2
+    # Several files to a partition: the same table.
+    batched = mocapseg.dask.segments(archive, shared_behaviours=True, files_per_partition=4).compute()
+    pd.testing.assert_frame_equal(batched.reset_index(drop=True), table.reset_index(drop=True))
+    with pytest.raises(ValueError, match="files_per_partition"):
+        mocapseg.dask.segments(archive, files_per_partition=0)
 
 
 def test_a_glob_over_a_folder_finds_the_skeleton_through_the_same_file_system(archive, process_cluster):
