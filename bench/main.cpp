@@ -10,6 +10,8 @@
 // that parsing is timed too. Every figure is for one thread: the pipeline is single-threaded and the
 // benchmark checks that no other thread appears. Each size of the sweep runs in a fresh process (this
 // binary re-executed with the hidden --child option) so that its peak resident memory is its own.
+//
+// Archives on a Dask cluster against `mocapseg-cli -j N`: bench/dask_archive.py (README "Archives").
 #include "bench_input.hpp"
 
 #include "mocapseg/detail/format.hpp"
