@@ -61,7 +61,7 @@ cli_run::Run on_terminal(const std::vector<std::string>& args) {
 
 }  // namespace
 
-TEST_CASE("--progress off a terminal writes a plain line per file on stderr and leaves stdout alone") {
+TEST_CASE("option --progress off a terminal writes a plain line per file on stderr and leaves stdout alone") {
     const cli_run::Run quiet = cli_run::cli("-j 2 " + four_samples());
     REQUIRE(quiet.status == 0);
     CHECK(quiet.err.empty());   // off a terminal nothing is shown unless asked for
@@ -82,7 +82,7 @@ TEST_CASE("--progress off a terminal writes a plain line per file on stderr and 
     CHECK_THAT(lines.back(), Contains("4/4 files, 14,400 frames"));   // four times the sample's 3,600
 }
 
-TEST_CASE("--progress and --no-progress exclude each other") {
+TEST_CASE("options --progress and --no-progress exclude each other") {
     const cli_run::Run both = cli_run::cli("--progress --no-progress " + quoted(sample_data("sample.amc")));
     CHECK(both.status == 2);
     CHECK_THAT(both.err, Contains("--progress") && Contains("excludes"));
