@@ -54,4 +54,7 @@ if(MOCAPSEG_BUILD_TESTS)
             MOCAPSEG_CMU_DATA=${PROJECT_SOURCE_DIR}/../shared/data/cmu86
             MOCAPSEG_EXERCISE_DATA=${PROJECT_SOURCE_DIR}/../shared/data/cmu-exercise
             ${Python_EXECUTABLE} -B -m pytest -q -p no:cacheprovider -rs ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  # Alone: its Dask clusters (worker processes, a 1,000,000-frame file) would otherwise load the machine
+  # under the timing bounds of the robustness tests that ctest -j runs beside it.
+  set_tests_properties("python: mocapseg package (pytest)" PROPERTIES RUN_SERIAL TRUE)
 endif()
