@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "mocapseg/io/motion_format.hpp"
 
+#include "mocapseg/error.hpp"
 #include "detail/paths.hpp"
 
 #include <array>
@@ -27,6 +28,11 @@ std::optional<MotionFormat> motion_format(const std::string& path) {
     if (ext == ".bvh") return MotionFormat::bvh;
     if (is_scene_extension(ext)) return MotionFormat::scene;
     return std::nullopt;
+}
+
+MotionFormat require_motion_format(const std::string& path) {
+    if (const std::optional<MotionFormat> format = motion_format(path)) return *format;
+    throw Error(path, "unknown motion file type '" + detail::lowercase_extension(path) + "': expected .amc, .bvh, .fbx, .gltf, .glb or .dae");
 }
 
 }  // namespace mocapseg

@@ -11,7 +11,8 @@
 //   trace.labels(mocapseg::LabelStage::clustered);          // paper method: one label per clip, from k-means
 //   trace.times[mocapseg::Stage::change_points];            // ms
 //
-// Calls come from the thread that runs the segmenter, in pipeline order:
+// Calls come from the thread that runs the segmenter, in pipeline order: on_input while a file is
+// read (segment_file, segment_source), then
 //   kernel method: on_kernel, on_cuts, on_labels(final);
 //   paper method:  on_band, then on_labels for each LabelStage in order;
 // then on_stage_time for each Stage the method ran, in order.
@@ -21,6 +22,7 @@
 #include "mocapseg/stages/graph.hpp"
 
 #include <array>
+#include <cstdint>
 #include <vector>
 
 namespace mocapseg {
@@ -40,6 +42,11 @@ struct CutDecisions {
 class Observer {
 public:
     virtual ~Observer() = default;
+    /// While a motion source is read, every few thousand frames and at its end: the frames read so
+    /// far, the bytes read and the input's size (0 when unknown), for progress.
+    virtual void on_input(long frames, std::uintmax_t bytes_read, std::uintmax_t input_bytes) {
+        (void)frames, (void)bytes_read, (void)input_bytes;
+    }
     /// Paper method: the raw clip similarities the graph is built from; clips are `clip_length` frames.
     virtual void on_band(const SimilarityBand& band, int clip_length) { (void)band, (void)clip_length; }
     /// Kernel method: the clip kernel the change points are searched on; clips are `clip_length` frames.
