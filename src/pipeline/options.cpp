@@ -33,6 +33,9 @@ KernelClips kernel_clips(const Options& options, double fps) {
     c.change_points.min_clips = std::max(1L, static_cast<long>(std::ceil(p.min_segment / c.clip_seconds - 1e-9)));
     c.change_points.max_clips = std::max<Eigen::Index>(2 * c.change_points.min_clips, clips_of(p.max_segment, c.clip_seconds));
     c.change_points.penalty = p.penalty / c.clip_seconds;
+    c.cycles.longest = clips_of(options.cycles.longest, c.clip_seconds);
+    c.cycles.similarity = options.cycles.similarity;
+    c.transitions.longest = clips_of(options.transitions.longest, c.clip_seconds);
     c.placement.window = clips_of(options.placement.window, c.clip_seconds);
     c.placement.guard = clips_of(options.placement.guard, c.clip_seconds);
     c.placement.separation = options.placement.separation;

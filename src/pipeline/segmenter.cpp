@@ -14,6 +14,8 @@
 #include "mocapseg/stages/clip_kernel.hpp"
 #include "mocapseg/stages/cut_placement.hpp"
 #include "mocapseg/stages/cut_score.hpp"
+#include "mocapseg/stages/cycle_merge.hpp"
+#include "mocapseg/stages/transition_merge.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -175,7 +177,10 @@ void Segmenter::fit_kernel(Observer& observer, Fit& fit) {
             kernel = clip_kernel(std::move(band), means_, kernel_.pose_window, options_.kernel);
         }
         StageTimer timer(times_[Stage::change_points]);
-        const std::vector<Eigen::Index> found = change_points(kernel, kernel_.change_points);
+        // A low penalty finds short behaviours; the merges then remove what it also cuts that is not
+        // a change of behaviour: the halves of a periodic one, and transitions between two.
+        std::vector<Eigen::Index> found = change_points(kernel, kernel_.change_points);
+        found = merge_transitions(merge_cycles(kernel, found, kernel_.cycles), kernel_.transitions);
         cuts = score_cuts(kernel, place_cuts(means_, found, kernel_.placement), kernel_.score);
     }
     // Each segment its own label: the search finds changes, it does not group behaviours.

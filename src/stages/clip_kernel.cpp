@@ -3,6 +3,7 @@
 
 #include "mocapseg/error.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -31,9 +32,21 @@ double KernelBand::block_sum(Eigen::Index first, Eigen::Index last) const {
 }
 
 double KernelBand::cross_sum(Eigen::Index first, Eigen::Index middle, Eigen::Index last) const {
+    return between_sum(first, middle, middle, last);
+}
+
+double KernelBand::between_sum(Eigen::Index a, Eigen::Index b, Eigen::Index c, Eigen::Index d) const {
     double sum = 0.0;
-    for (Eigen::Index i = first; i < middle; ++i) sum += row(i, last - 1 - i) - row(i, middle - 1 - i);
+    for (Eigen::Index i = a; i < b; ++i) sum += row(i, d - 1 - i) - row(i, c - 1 - i);
     return sum;
+}
+
+double discrepancy(const KernelBand& kernel, Eigen::Index a, Eigen::Index b, Eigen::Index c, Eigen::Index d) {
+    const auto n1 = static_cast<double>(b - a);
+    const auto n2 = static_cast<double>(d - c);
+    const double value = kernel.block_sum(a, b) / (n1 * n1) + kernel.block_sum(c, d) / (n2 * n2) -
+                         2.0 * kernel.between_sum(a, b, c, d) / (n1 * n2);
+    return std::max(0.0, value);   // a float rounding below 0 is a perfect match
 }
 
 KernelBand clip_kernel(SimilarityBand similarity, const ClipMeans& means, int pose_window_clips, const KernelOptions& options) {

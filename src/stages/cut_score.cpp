@@ -11,12 +11,8 @@ namespace mocapseg {
 double cut_score(const KernelBand& kernel, Eigen::Index before, Eigen::Index cut, Eigen::Index after, Eigen::Index window) {
     const Eigen::Index first = std::max(before, cut - window);
     const Eigen::Index last = std::min(after, cut + window);
-    const auto n1 = static_cast<double>(cut - first);
-    const auto n2 = static_cast<double>(last - cut);
-    if (n1 < 1 || n2 < 1) return 0.0;
-    const double score = kernel.block_sum(first, cut) / (n1 * n1) + kernel.block_sum(cut, last) / (n2 * n2) -
-                         2.0 * kernel.cross_sum(first, cut, last) / (n1 * n2);
-    return std::max(0.0, score);   // a float rounding below 0 is a perfect match
+    if (cut - first < 1 || last - cut < 1) return 0.0;
+    return discrepancy(kernel, first, cut, cut, last);
 }
 
 ScoredCuts score_cuts(const KernelBand& kernel, const std::vector<Eigen::Index>& cuts, const CutScoreClips& settings) {

@@ -25,9 +25,11 @@
 #include "mocapseg/stages/clips.hpp"
 #include "mocapseg/stages/cut_placement.hpp"
 #include "mocapseg/stages/cut_score.hpp"
+#include "mocapseg/stages/cycle_merge.hpp"
 #include "mocapseg/stages/filters.hpp"
 #include "mocapseg/stages/graph.hpp"
 #include "mocapseg/stages/kmeans.hpp"
+#include "mocapseg/stages/transition_merge.hpp"
 
 #include <vector>
 
@@ -35,7 +37,8 @@ namespace mocapseg {
 
 /// Which method cuts the recording.
 enum class Method {
-    kernel,   // the default: kernel change points (clip_kernel, change_points, cut_placement, cut_score)
+    kernel,   // the default: kernel change points (clip_kernel, change_points, cycle_merge, transition_merge,
+              // cut_placement, cut_score)
     paper     // Hu et al. exactly as published: graph, embedding, k-means, filters
 };
 
@@ -53,6 +56,8 @@ struct Options {
     // The kernel method; its durations are in seconds, so they mean the same at every frame rate.
     KernelOptions kernel;             // clip duration, pose window, weight, bandwidth
     ChangePointOptions change_points; // penalty, shortest and longest segment
+    CycleOptions cycles;              // the halves of a periodic behaviour: longest half, recurrence
+    TransitionOptions transitions;    // the longest piece that is a transition
     PlacementOptions placement;       // how far a cut may move, guard
     CutScoreOptions score;            // score window, floor
     // Both methods: how alike segments must be to share a behaviour.
@@ -69,6 +74,8 @@ struct Options {
         BehaviourOptions::fields(self.behaviours, visit);   // both methods
         KernelOptions::fields(self.kernel, visit);
         ChangePointOptions::fields(self.change_points, visit);
+        CycleOptions::fields(self.cycles, visit);
+        TransitionOptions::fields(self.transitions, visit);
         PlacementOptions::fields(self.placement, visit);
         CutScoreOptions::fields(self.score, visit);
     }
@@ -86,6 +93,10 @@ struct Options {
             KernelOptions::fields(self.kernel, visit);
             PcaOptions::fields(self.pca, visit);
             ChangePointOptions::fields(self.change_points, visit);
+            CycleOptions::fields(self.cycles, visit);
+            TransitionOptions::fields(self.transitions, visit);
+        CycleOptions::fields(self.cycles, visit);
+        TransitionOptions::fields(self.transitions, visit);
             PlacementOptions::fields(self.placement, visit);
             CutScoreOptions::fields(self.score, visit);
         }
@@ -99,6 +110,8 @@ struct KernelClips {
     double clip_seconds = 0.125;     // clip_length / fps
     int pose_window = 16;            // clips, at least 1
     ChangePointClips change_points;  // min and max segment, penalty in clips
+    CycleClips cycles;
+    TransitionClips transitions;
     PlacementClips placement;
     CutScoreClips score;
     int band_width = 159;            // clips: the longest segment's pairs and two score windows fit

@@ -90,7 +90,14 @@ struct KernelBand {
     double block_sum(Eigen::Index first, Eigen::Index last) const;
     /// Sum of K(i, j) over i in [first, middle), j in [middle, last).
     double cross_sum(Eigen::Index first, Eigen::Index middle, Eigen::Index last) const;
+    /// Sum of K(i, j) over i in [a, b), j in [c, d), for b <= c (two blocks, not necessarily adjacent).
+    double between_sum(Eigen::Index a, Eigen::Index b, Eigen::Index c, Eigen::Index d) const;
 };
+
+/// The squared maximum mean discrepancy of the kernel between the clips [a, b) and [c, d), b <= c,
+/// d - a <= width: mean K inside each block less twice the mean K between them. 0 for alike blocks,
+/// at most 2; both blocks must be non-empty.
+double discrepancy(const KernelBand& kernel, Eigen::Index a, Eigen::Index b, Eigen::Index c, Eigen::Index d);
 
 /// The kernel from the raw similarity band (consumed: its memory becomes the result's) and the clips'
 /// feature sums; `pose_window_clips` clips (>= 1) are averaged for each mean pose.
