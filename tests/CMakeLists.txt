@@ -2,13 +2,19 @@
 find_package(Catch2 2.13 REQUIRED)
 include(Catch)
 
+# Derived validation sets (trimmed takes, shortened behaviours, splice controls, subtle changes,
+# 30 fps) made from the development recordings: for the validator, the tests and mocapseg-derive.
+add_library(mocapseg-derived-sets STATIC derived_sets.cpp)
+target_link_libraries(mocapseg-derived-sets PUBLIC mocapseg::mocapseg)
+target_compile_options(mocapseg-derived-sets PRIVATE ${MOCAPSEG_WARNINGS})
+
 # One test file per stage (test_<stage>.cpp), each its own executable test-<stage>, all run by ctest.
 file(GLOB MOCAPSEG_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${MOCAPSEG_TEST_SOURCES})
   get_filename_component(stage ${source} NAME_WE)
   string(REPLACE "test_" "test-" target ${stage})
   add_executable(${target} ${source})
-  target_link_libraries(${target} PRIVATE mocapseg::mocapseg Catch2::Catch2WithMain Spectra::Spectra nlohmann_json::nlohmann_json)
+  target_link_libraries(${target} PRIVATE mocapseg::mocapseg mocapseg-derived-sets Catch2::Catch2WithMain Spectra::Spectra nlohmann_json::nlohmann_json)
   target_compile_options(${target} PRIVATE ${MOCAPSEG_WARNINGS})
   # Tests may reach the library's private headers (src/detail, test-only building blocks).
   target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/src)
@@ -45,10 +51,18 @@ endif()
 # `make validate` (scripts/validate.sh): leave-one-recording-out and sensitivity tables on the
 # development recordings. Labelled "validate" so that `make test` (ctest -LE validate) leaves it out.
 add_executable(mocapseg-validate validate.cpp)
-target_link_libraries(mocapseg-validate PRIVATE mocapseg::mocapseg)
+target_link_libraries(mocapseg-validate PRIVATE mocapseg::mocapseg mocapseg-derived-sets)
 target_compile_options(mocapseg-validate PRIVATE ${MOCAPSEG_WARNINGS})
 target_compile_definitions(mocapseg-validate PRIVATE
   MOCAPSEG_CMU_DATA="${PROJECT_SOURCE_DIR}/../shared/data/cmu86"
   MOCAPSEG_EXERCISE_DATA="${PROJECT_SOURCE_DIR}/../shared/data/cmu-exercise")
 add_test(NAME "validate: leave-one-recording-out and sensitivity" COMMAND mocapseg-validate)
 set_tests_properties("validate: leave-one-recording-out and sensitivity" PROPERTIES LABELS validate SKIP_RETURN_CODE 77)
+
+# mocapseg-derive OUTDIR: the derived sets as AMC files and truth TSVs, for mocapseg-cli and eval.
+add_executable(mocapseg-derive derive.cpp)
+target_link_libraries(mocapseg-derive PRIVATE mocapseg-derived-sets)
+target_compile_options(mocapseg-derive PRIVATE ${MOCAPSEG_WARNINGS})
+target_compile_definitions(mocapseg-derive PRIVATE
+  MOCAPSEG_CMU_DATA="${PROJECT_SOURCE_DIR}/../shared/data/cmu86"
+  MOCAPSEG_EXERCISE_DATA="${PROJECT_SOURCE_DIR}/../shared/data/cmu-exercise")

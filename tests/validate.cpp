@@ -8,18 +8,21 @@
 //    its penalty (the paper's: its sigma) is highest, ties to the middle of the grid.
 // 2. Sensitivity: each default of the kernel method x0.75 and x1.25 on its own; mean F1 at 0.5 s may
 //    fall by at most 0.05.
-// Prints the in-sample, the three leave-one-out and the sensitivity tables; exits 1 if a target of
+// 3. Derived sets (tests/derived_sets.hpp): trimmed takes, shortened behaviours, splice controls,
+//    subtle changes and their 30 fps versions, scored with the defaults (chosen without them), and
+//    in the sensitivity table too. Reported, not yet targets.
+// Prints the in-sample, the three leave-one-out, the derived and the sensitivity tables; exits 1 if a target of
 // issue 11 is missed (leave-one-out mean A >= 0.95 and F1 >= 0.90, sensitivity drop <= 0.05), 0
 // otherwise, 77 (skipped) without data.
+#include "derived_sets.hpp"
+
 #include <mocapseg/eval/metrics.hpp>
 #include <mocapseg/eval/truth.hpp>
-#include <mocapseg/features/motion_source.hpp>
 #include <mocapseg/pipeline/segmenter.hpp>
 
 #include <cmath>
 #include <cstdio>
 #include <type_traits>
-#include <filesystem>
 #include <functional>
 #include <map>
 #include <string>
@@ -41,24 +44,9 @@ struct Score {
 };
 using Scores = std::map<std::string, Score>;   // trial -> score
 
-Eigen::MatrixXd features_of(const std::string& path) {
-    mocapseg::MotionSource source(path);
-    std::vector<double> row(static_cast<std::size_t>(source.dimension()));
-    std::vector<double> all;
-    while (source.next(row.data())) all.insert(all.end(), row.begin(), row.end());
-    const Eigen::Index dim = source.dimension();
-    return Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-        all.data(), static_cast<Eigen::Index>(all.size()) / dim, dim);
-}
-
-std::vector<Recording> load() {
-    mocapseg::TruthSet truth;
-    for (const std::string& file : {cmu + "/truth/barbic2004.tsv", cmu + "/truth/aca_labels.tsv", exercise + "/truth/fox2014_cuts.tsv",
-                                    exercise + "/truth/fox2014_labels.tsv"})
-        truth = mocapseg::merge_truth(std::move(truth), mocapseg::read_truth(file));
+std::vector<Recording> recordings_of(const std::vector<derived::Take>& development) {
     std::vector<Recording> recordings;
-    for (const std::string& trial : trials)
-        recordings.push_back({trial, features_of((trial[0] == '8' ? cmu : exercise) + "/" + trial + ".amc"), truth.at(trial)});
+    for (const derived::Take& take : development) recordings.push_back({take.name, derived::features(take), take.truth});
     return recordings;
 }
 
@@ -100,11 +88,12 @@ struct Candidate {
 }  // namespace
 
 int main() {
-    if (!std::filesystem::exists(cmu + "/86.asf") || !std::filesystem::exists(exercise + "/13.asf")) {
+    if (!derived::development_available(cmu, exercise)) {
         std::printf("skipped: development data not found at %s and %s\n", cmu.c_str(), exercise.c_str());
         return 77;
     }
-    const std::vector<Recording> recordings = load();
+    const std::vector<derived::Take> development = derived::load_development(cmu, exercise);
+    const std::vector<Recording> recordings = recordings_of(development);
     std::map<std::string, Scores> memo;
     const auto scores_of = [&](const std::string& key, const mocapseg::Options& o) -> const Scores& {
         auto found = memo.find(key);
@@ -201,6 +190,15 @@ int main() {
         }
     const Scores c = leave_one_out(by_separation, "(c) penalty and placement separation chosen together");
 
+    // 3. The derived sets (short behaviours, subtle changes, 30 fps), scored with the defaults.
+    const std::vector<derived::DerivedSet> sets = derived::make_sets(development);
+    derived::print_how(sets);
+    const std::vector<derived::CaseSet> cases = derived::prepare(sets);
+    const std::vector<derived::SetScore> derived_defaults = derived::score(cases, defaults);
+    std::printf("\nDerived sets, kernel method with its defaults (A / F1 at 0.5 s). The defaults were chosen on the four "
+                "recordings as they are, without these sets.\n");
+    derived::print_tables(cases, derived_defaults);
+
     std::printf("\nSensitivity: each kernel-method default x0.75 and x1.25 alone (mean A / mean F1 at 0.5 s)\n\n");
     std::printf("| option | default | x0.75 | x1.25 | largest F1 drop |\n|---|---|---|---|---|\n");
     const double base_f1 = mean(scores_of("kernel default", defaults), trials, &Score::f1);
@@ -219,10 +217,14 @@ int main() {
         return o;
     };
     double worst_drop = 0;
+    std::vector<derived::Variant> derived_variants;
     for (const auto& [key, value] : tunable) {
         double drop = 0;
         std::printf("| %s | %g |", key.c_str(), value);
         for (const double f : {0.75, 1.25}) {
+            char name[64];
+            std::snprintf(name, sizeof name, "%s x%g", key.c_str(), f);
+            derived_variants.push_back({name, derived::score(cases, scaled(key, f))});
             const Scores& s = scores_of(key + " x" + std::to_string(f), scaled(key, f));
             std::printf(" %.3f / %.3f |", mean(s, trials, &Score::accuracy), mean(s, trials, &Score::f1));
             drop = std::max(drop, base_f1 - mean(s, trials, &Score::f1));
@@ -230,6 +232,8 @@ int main() {
         worst_drop = std::max(worst_drop, drop);
         std::printf(" %.3f |\n", drop);
     }
+    std::printf("\nSensitivity on the derived sets: mean F1 at 0.5 s with each default x0.75 and x1.25 alone\n\n");
+    derived::print_sensitivity(cases, derived_defaults, derived_variants);
     bool ok = worst_drop <= 0.05 + 1e-9;
     for (const auto& [name, held_out] : {std::make_pair("(a)", a), std::make_pair("(b)", b), std::make_pair("(c)", c)}) {
         const double loo_a = mean(held_out, trials, &Score::accuracy), loo_f1 = mean(held_out, trials, &Score::f1);
