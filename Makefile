@@ -37,7 +37,7 @@ test: build
 	scripts/check-consumer.sh $(BUILD)
 	scripts/check-layers.sh
 
-# Leave-one-recording-out and sensitivity tables on the development recordings (../shared/data).
+# Leave-one-recording-out, derived-set and sensitivity tables on the development recordings (../shared/data).
 validate: deps
 	@scripts/validate.sh $(BUILD)
 

@@ -48,8 +48,8 @@ if(TARGET mocapseg-cli)
             ${PROJECT_SOURCE_DIR}/tools/blender/test_mocapseg_markers.py)
 endif()
 
-# `make validate` (scripts/validate.sh): leave-one-recording-out and sensitivity tables on the
-# development recordings. Labelled "validate" so that `make test` (ctest -LE validate) leaves it out.
+# `make validate` (scripts/validate.sh): leave-one-recording-out, derived-set and sensitivity tables
+# on the development recordings. Labelled "validate" so that `make test` (ctest -LE validate) leaves it out.
 add_executable(mocapseg-validate validate.cpp)
 target_link_libraries(mocapseg-validate PRIVATE mocapseg::mocapseg mocapseg-derived-sets)
 target_compile_options(mocapseg-validate PRIVATE ${MOCAPSEG_WARNINGS})

@@ -182,6 +182,13 @@ long blend_half(double fps) { return std::max(1L, frames_of(0.125, fps)); }
 /// Smoothstep: weight and rate continuous at 0 and 1.
 double smoothstep(double u) { return u * u * (3 - 2 * u); }
 
+/// "rhumerus dof 2": the bone and dof of value index `v`.
+std::string value_name(const mocapseg::Skeleton& skeleton, const std::vector<int>& offsets, std::size_t v) {
+    std::size_t b = 0;
+    while (b + 1 < offsets.size() && static_cast<std::size_t>(offsets[b + 1]) <= v) ++b;
+    return skeleton.bones[b].name + " dof " + std::to_string(v - static_cast<std::size_t>(offsets[b]) + 1);
+}
+
 int bone(const mocapseg::Skeleton& skeleton, const std::string& name) {
     const int b = skeleton.find(name);
     if (b < 0) throw std::runtime_error("skeleton '" + skeleton.name + "' has no bone " + name);
@@ -482,10 +489,23 @@ std::vector<Eigen::Vector3d> bone_ends(const mocapseg::Skeleton& skeleton, const
 double torso_radius(const mocapseg::Skeleton& skeleton) {
     const auto& l = skeleton.bones[static_cast<std::size_t>(bone(skeleton, "lhipjoint"))];
     const auto& r = skeleton.bones[static_cast<std::size_t>(bone(skeleton, "rhipjoint"))];
-    return 0.6 * 0.5 * (l.length * l.direction - r.length * r.direction).norm();
+    return 1.2 * 0.5 * (l.length * l.direction - r.length * r.direction).norm();
 }
 
 double leg_radius(const mocapseg::Skeleton& skeleton) { return 0.5 * torso_radius(skeleton); }
+
+std::vector<double> beyond_limits(const Take& take, long row) {
+    const mocapseg::Skeleton& s = *take.skeleton;
+    const double unit = take.motion.degrees == s.degrees ? 1.0 : (take.motion.degrees ? pi / 180 : 180 / pi);
+    std::vector<double> beyond(static_cast<std::size_t>(take.motion.values.cols()), 0.0);
+    for (std::size_t b = 0; b < s.bones.size(); ++b)
+        for (std::size_t d = 0; d < s.bones[b].limits.size() && d < s.bones[b].dofs.size(); ++d) {
+            const int v = take.motion.offsets[b] + static_cast<int>(d);
+            const double value = take.motion.values(row, v) * unit;
+            beyond[static_cast<std::size_t>(v)] = std::max({0.0, s.bones[b].limits[d].first - value, value - s.bones[b].limits[d].second});
+        }
+    return beyond;
+}
 
 Plausibility check_plausibility(const Take& take, long from, long to) {
     const mocapseg::Skeleton& s = *take.skeleton;
@@ -498,7 +518,6 @@ Plausibility check_plausibility(const Take& take, long from, long to) {
     Plausibility result;
     result.hand_to_torso = result.hand_to_legs = 1e300;
     double worst = 0;
-    const double unit = take.motion.degrees == s.degrees ? 1.0 : (take.motion.degrees ? pi / 180 : 180 / pi);
     for (long t = from; t <= to; ++t) {
         const Eigen::VectorXd row = take.motion.values.row(t).transpose();
         const std::vector<Eigen::Vector3d> ends = bone_ends(s, row.data(), take.motion.offsets, take.motion.degrees);
@@ -511,20 +530,15 @@ Plausibility check_plausibility(const Take& take, long from, long to) {
                                                                                          ends[static_cast<std::size_t>(l)]));
             }
         }
-        for (std::size_t b = 0; b < s.bones.size(); ++b) {
-            const mocapseg::Bone& bone = s.bones[b];
-            for (std::size_t d = 0; d < bone.limits.size() && d < bone.dofs.size(); ++d) {
-                const double v = row[take.motion.offsets[b] + static_cast<int>(d)] * unit;
-                const double beyond = std::max(bone.limits[d].first - v, v - bone.limits[d].second);
-                if (beyond <= 1e-6) continue;
-                ++result.limit_violations;
-                if (beyond > worst) {
-                    worst = beyond;
-                    char text[96];
-                    std::snprintf(text, sizeof text, "%s dof %zu %.1f beyond", bone.name.c_str(), d + 1, beyond);
-                    result.worst_limit = text;
-                }
-            }
+        const std::vector<double> beyond = beyond_limits(take, t);
+        for (std::size_t v = 0; v < beyond.size(); ++v) {
+            if (beyond[v] <= 1e-6) continue;
+            ++result.limit_violations;
+            if (beyond[v] <= worst) continue;
+            worst = beyond[v];
+            char amount[32];
+            std::snprintf(amount, sizeof amount, " %.1f beyond", worst);
+            result.worst_limit = value_name(s, take.motion.offsets, v) + amount;
         }
     }
     return result;
@@ -644,12 +658,26 @@ std::vector<DerivedSet> make_sets(const std::vector<Take>& development) {
         const Plausibility result = check_plausibility(take, from, to);
         const Plausibility own_legs = check_plausibility(legs, from, to);
         const Plausibility own_arms = check_plausibility(arms, arms_from, arms_from + (to - from));
-        const bool plausible = result.hand_to_torso >= torso_radius(*legs.skeleton) && result.hand_to_legs >= leg_radius(*legs.skeleton) &&
-                               result.limit_violations <= own_legs.limit_violations + own_arms.limit_violations;
-        char radii[160];
-        std::snprintf(radii, sizeof radii, " (must stay outside %.2f and %.2f, no more limit breaks than the two sources)",
-                      torso_radius(*legs.skeleton), leg_radius(*legs.skeleton));
-        subtle.notes.push_back(name + (plausible ? ": kept" : ": DROPPED, not plausible") + radii);
+        // A recorded value beyond the ASF's limits is common in CMU data; a graft may not go farther.
+        long added = 0;
+        double farthest = 0;
+        for (long t = from; t <= to; ++t) {
+            const std::vector<double> mine = beyond_limits(take, t), walk_own = beyond_limits(legs, t),
+                                      arm_own = beyond_limits(arms, arms_from + (t - from));
+            for (std::size_t v = 0; v < mine.size(); ++v) {
+                const double excess = mine[v] - std::max(walk_own[v], arm_own[v]);
+                if (excess > 0.5) ++added;
+                farthest = std::max(farthest, excess);
+            }
+        }
+        const bool plausible =
+            result.hand_to_torso >= torso_radius(*legs.skeleton) && result.hand_to_legs >= leg_radius(*legs.skeleton) && added == 0;
+        char checks[240];
+        std::snprintf(checks, sizeof checks,
+                      " (hands must stay outside %.2f of the torso's axis and %.2f of the legs'; %ld values beyond the limits by more "
+                      "than 0.5 deg farther than the frames they were made from, largest %.2f deg)",
+                      torso_radius(*legs.skeleton), leg_radius(*legs.skeleton), added, farthest);
+        subtle.notes.push_back(name + (plausible ? ": kept" : ": DROPPED, not plausible") + checks);
         subtle.notes.push_back("  " + plausibility_note("graft", result));
         subtle.notes.push_back("  " + plausibility_note("the walk as recorded", own_legs));
         subtle.notes.push_back("  " + plausibility_note("the arm source as recorded", own_arms));
@@ -681,7 +709,7 @@ std::vector<CaseSet> prepare(const std::vector<DerivedSet>& sets) {
 CaseScore score_case(const Case& c, const mocapseg::Options& options) {
     const mocapseg::Prediction prediction = mocapseg::to_prediction(mocapseg::segment(c.features, c.fps, options));
     const mocapseg::TrialMetrics m = mocapseg::evaluate_trial(prediction, c.truth);
-    CaseScore s{m.accuracy, m.tolerant.f1, 0, 0, 0};
+    CaseScore s{m.accuracy, m.tolerant.f1, 0, 0, 0, 0};
     const long tolerance = frames_of(0.5, c.fps), near = frames_of(1.0, c.fps);
     // As the metrics do: a predicted cut at frame f is the boundary f - 1.
     const auto found = [&](const mocapseg::TruthCut& cut) {
@@ -700,6 +728,7 @@ CaseScore score_case(const Case& c, const mocapseg::Options& options) {
         const bool true_cut = std::any_of(c.truth.cuts.begin(), c.truth.cuts.end(), [&](const mocapseg::TruthCut& cut) {
             return f - 1 >= cut.first() - tolerance && f - 1 <= cut.last() + tolerance;
         });
+        s.false_cuts += !true_cut;
         s.false_near_marks += near_mark && !true_cut;
     }
     return s;
@@ -732,6 +761,7 @@ Summary summarize(const CaseSet& set, const SetScore& score) {
                 f.push_back(score.cases[i].f1);
                 found += score.cases[i].edge_found;
                 edges += score.cases[i].edge_cuts;
+                s.false_cuts += score.cases[i].false_cuts;
                 s.false_near_marks += score.cases[i].false_near_marks;
             }
         if (a.empty()) continue;
@@ -757,14 +787,15 @@ void print_tables(const std::vector<CaseSet>& sets, const std::vector<SetScore>&
         const Summary s = summarize(set, scores[i]);
         std::printf("\nDerived set \"%s\" (%ld takes): %s\n\n", set.name.c_str(), s.cases, set.how.c_str());
         std::printf("| recording | takes | A | F1 at 0.5 s |%s%s\n|---|---|---|---|%s%s\n", set.edge_cuts ? " first/last cuts found |" : "",
-                    set.marked ? " false cuts within 1 s of a mark |" : "", set.edge_cuts ? "---|" : "", set.marked ? "---|" : "");
+                    set.marked ? " false cuts (within 1 s of a mark) |" : "", set.edge_cuts ? "---|" : "", set.marked ? "---|" : "");
         for (std::size_t r = 0; r < s.recordings.size(); ++r) {
-            long takes = 0, false_cuts = 0;
+            long takes = 0, false_cuts = 0, near_marks = 0;
             for (std::size_t c = 0; c < set.cases.size(); ++c)
-                if (set.cases[c].recording == s.recordings[r]) ++takes, false_cuts += scores[i].cases[c].false_near_marks;
+                if (set.cases[c].recording == s.recordings[r])
+                    ++takes, false_cuts += scores[i].cases[c].false_cuts, near_marks += scores[i].cases[c].false_near_marks;
             std::printf("| %s | %ld | %.3f | %.3f |", s.recordings[r].c_str(), takes, s.accuracy[r], s.f1[r]);
             if (set.edge_cuts) std::printf(" %ld / %ld |", s.edge_found[r], s.edge_cuts[r]);
-            if (set.marked) std::printf(" %ld |", false_cuts);
+            if (set.marked) std::printf(" %ld (%ld) |", false_cuts, near_marks);
             std::printf("\n");
         }
         std::printf("| subject 86 mean | | %.3f | %.3f |%s%s\n", s.accuracy_86, s.f1_86, set.edge_cuts ? " |" : "", set.marked ? " |" : "");
@@ -774,7 +805,7 @@ void print_tables(const std::vector<CaseSet>& sets, const std::vector<SetScore>&
         if (set.edge_cuts)
             std::printf(" **%ld / %ld (%.0f %%)** |", s.all_edge_found, s.all_edge_cuts, 100.0 * static_cast<double>(s.all_edge_found) /
                                                                                          static_cast<double>(std::max(1L, s.all_edge_cuts)));
-        if (set.marked) std::printf(" **%ld** |", s.false_near_marks);
+        if (set.marked) std::printf(" **%ld (%ld)** |", s.false_cuts, s.false_near_marks);
         std::printf("\n");
     }
 }
@@ -887,19 +918,34 @@ void print_how(const std::vector<DerivedSet>& sets) {
 }
 
 void print_sensitivity(const std::vector<CaseSet>& sets, const std::vector<SetScore>& defaults, const std::vector<Variant>& variants) {
+    std::vector<std::string> options;   // in order of first appearance
+    for (const Variant& v : variants)
+        if (std::find(options.begin(), options.end(), v.option) == options.end()) options.push_back(v.option);
     std::printf("| set | default |");
-    for (const Variant& v : variants) std::printf(" %s |", v.name.c_str());
+    for (const std::string& option : options) {
+        const char* separator = " (";
+        std::printf(" %s", option.c_str());
+        for (const Variant& v : variants)
+            if (v.option == option) std::printf("%sx%g", separator, v.factor), separator = " / ";
+        std::printf(") |");
+    }
     std::printf(" largest F1 drop |\n|---|---|");
-    for (std::size_t v = 0; v < variants.size(); ++v) std::printf("---|");
+    for (std::size_t o = 0; o < options.size(); ++o) std::printf("---|");
     std::printf("---|\n");
     for (std::size_t i = 0; i < sets.size(); ++i) {
         const double base = summarize(sets[i], defaults[i]).mean_f1;
         double drop = 0;
         std::printf("| %s | %.3f |", sets[i].name.c_str(), base);
-        for (const Variant& v : variants) {
-            const double f1 = summarize(sets[i], v.scores[i]).mean_f1;
-            std::printf(" %.3f |", f1);
-            drop = std::max(drop, base - f1);
+        for (const std::string& option : options) {
+            const char* separator = " ";
+            for (const Variant& v : variants)
+                if (v.option == option) {
+                    const double f1 = summarize(sets[i], v.scores[i]).mean_f1;
+                    std::printf("%s%.3f", separator, f1);
+                    separator = " / ";
+                    drop = std::max(drop, base - f1);
+                }
+            std::printf(" |");
         }
         std::printf(" %.3f |\n", drop);
     }

@@ -142,13 +142,15 @@ std::vector<Eigen::Vector3d> bone_ends(const mocapseg::Skeleton& skeleton, const
 struct Plausibility {
     double hand_to_torso = 0, hand_to_legs = 0;   // least over the frames, skeleton units
     long limit_violations = 0;                    // (frame, dof) pairs out of limits by > 1e-6
-    std::string worst_limit;                      // the farthest one, "rhumerus rz 12.3 deg beyond"
+    std::string worst_limit;                      // the farthest one, "rhumerus dof 3 12.3 beyond"
 };
 Plausibility check_plausibility(const Take& take, long from, long to);
-/// The radii a hand must stay outside of: torso = 0.6 x half the hip width, legs = 0.3 x it (a body
-/// thinner than any adult's, so a hand inside surely goes through the body).
+/// The radii a hand must stay outside of: torso = 1.2 x half the hip width (CMU 86: 10 cm), legs =
+/// half that (5 cm), a body as slim as a slim adult's, so a hand inside goes through the body.
 double torso_radius(const mocapseg::Skeleton& skeleton);
 double leg_radius(const mocapseg::Skeleton& skeleton);
+/// Per value of frame `row`: how far (degrees) it lies beyond its dof's ASF limits, 0 inside them.
+std::vector<double> beyond_limits(const Take& take, long row);
 
 /// Every `step`-th frame from the first, at fps / step, truth mapped.
 Take decimated(const Take& take, int step);
@@ -185,7 +187,8 @@ std::vector<CaseSet> prepare(const std::vector<DerivedSet>& sets);
 struct CaseScore {
     double accuracy = 0, f1 = 0;
     long edge_found = 0, edge_cuts = 0;   // first/last truth cuts with a predicted cut within 0.5 s
-    long false_near_marks = 0;            // predicted cuts within 1 s of a mark and 0.5 s of no truth cut
+    long false_cuts = 0;                  // predicted cuts 0.5 s or more from every truth cut's interval
+    long false_near_marks = 0;            // of them, those within 1 s of a mark
 };
 struct SetScore {
     std::vector<CaseScore> cases;         // as CaseSet::cases
@@ -202,7 +205,7 @@ struct Summary {
     std::vector<double> accuracy, f1;      // per recording
     std::vector<long> edge_found, edge_cuts;
     double accuracy_86 = 0, f1_86 = 0, accuracy_exercise = 0, f1_exercise = 0, mean_accuracy = 0, mean_f1 = 0;
-    long all_edge_found = 0, all_edge_cuts = 0, false_near_marks = 0, cases = 0;
+    long all_edge_found = 0, all_edge_cuts = 0, false_cuts = 0, false_near_marks = 0, cases = 0;
 };
 Summary summarize(const CaseSet& set, const SetScore& score);
 
@@ -211,10 +214,11 @@ Summary summarize(const CaseSet& set, const SetScore& score);
 /// subtle set's plausibility notes.
 void print_how(const std::vector<DerivedSet>& sets);
 
-/// Mean F1 at 0.5 s of every set under each variant (e.g. "penalty_s x0.75") beside the defaults',
-/// and each set's largest drop.
+/// Mean F1 at 0.5 s of every set with one option scaled, beside the defaults', one column per option
+/// (its factors in order, "0.852 / 0.762"), and each set's largest drop.
 struct Variant {
-    std::string name;
+    std::string option;   // "penalty_s"
+    double factor = 1;    // 0.75
     std::vector<SetScore> scores;
 };
 void print_sensitivity(const std::vector<CaseSet>& sets, const std::vector<SetScore>& defaults, const std::vector<Variant>& variants);

@@ -222,9 +222,7 @@ int main() {
         double drop = 0;
         std::printf("| %s | %g |", key.c_str(), value);
         for (const double f : {0.75, 1.25}) {
-            char name[64];
-            std::snprintf(name, sizeof name, "%s x%g", key.c_str(), f);
-            derived_variants.push_back({name, derived::score(cases, scaled(key, f))});
+            derived_variants.push_back({key, f, derived::score(cases, scaled(key, f))});
             const Scores& s = scores_of(key + " x" + std::to_string(f), scaled(key, f));
             std::printf(" %.3f / %.3f |", mean(s, trials, &Score::accuracy), mean(s, trials, &Score::f1));
             drop = std::max(drop, base_f1 - mean(s, trials, &Score::f1));
