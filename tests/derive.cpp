@@ -35,6 +35,8 @@ int main(int argc, char** argv) {
             const std::vector<std::string> files = derived::write_set(set, folder);
             std::printf("%s: %zu takes -> %s (%zu files)\n  %s\n", set.name.c_str(), set.takes.size(), folder.c_str(), files.size(),
                         set.how.c_str());
+            for (const derived::Take& take : set.takes)
+                for (const derived::Splice& splice : take.splices) std::printf("  %s: %s\n", take.name.c_str(), derived::describe(splice).c_str());
             for (const std::string& note : set.notes) std::printf("  %s\n", note.c_str());
         }
     } catch (const std::exception& e) {

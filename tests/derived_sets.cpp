@@ -223,7 +223,7 @@ std::vector<Take> load_development(const std::string& cmu_dir, const std::string
     std::map<std::string, std::shared_ptr<const mocapseg::Skeleton>> skeletons;
     std::vector<Take> takes;
     for (const std::string& recording : development_recordings) {
-        const std::string folder = recording.rfind("86", 0) == 0 ? cmu_dir : exercise_dir;
+        const std::string folder = source_of(recording) == "subject 86" ? cmu_dir : exercise_dir;
         const std::string subject = recording.substr(0, recording.find('_'));
         Take take;
         take.name = take.recording = recording;
@@ -556,9 +556,7 @@ Take decimated(const Take& take, int step) {
     return result;
 }
 
-namespace {
-
-std::string ratio_note(const Splice& s) {
+std::string describe(const Splice& s) {
     const auto ratio = [](double x, double of) { return of > 0 ? x / of : 0.0; };
     char text[256];
     std::snprintf(text, sizeof text,
@@ -569,6 +567,8 @@ std::string ratio_note(const Splice& s) {
                   ratio(s.root_step, s.typical_root_step), ratio(s.root_step, s.high_root_step));
     return text;
 }
+
+namespace {
 
 struct GraftSpec {
     const char* legs;       // recording and segment index of the walk
@@ -620,7 +620,6 @@ std::vector<DerivedSet> make_sets(const std::vector<Take>& development) {
         for (const Take& t : development)
             for (std::size_t s = 1; s + 1 < t.truth.segments.size(); ++s) {
                 set.takes.push_back(shortened(t, s, remain));
-                set.notes.push_back(set.takes.back().name + ": " + ratio_note(set.takes.back().splices.front()));
             }
         sets.push_back(std::move(set));
     }
@@ -632,7 +631,6 @@ std::vector<DerivedSet> make_sets(const std::vector<Take>& development) {
     for (const Take& t : development) {
         const std::vector<SpliceChoice> choices = control_splices(t);
         controls.takes.push_back(spliced(t, choices, t.name + " splice controls"));
-        for (const Splice& s : controls.takes.back().splices) controls.notes.push_back(controls.takes.back().name + ": " + ratio_note(s));
         Take twin = t;
         twin.name = t.name + " unspliced";
         for (const SpliceChoice& c : choices) twin.marks.push_back(c.p), twin.marks.push_back(c.q);
@@ -912,8 +910,7 @@ void print_how(const std::vector<DerivedSet>& sets) {
                         step.size(), median(step), largest(step), median(step_high), largest(step_high), median(velocity),
                         largest(velocity), median(velocity_high), largest(velocity_high), median(root), largest(root),
                         median(root_high), largest(root_high));
-        if (set.name == "subtle changes")
-            for (const std::string& note : set.notes) std::printf("  %s\n", note.c_str());
+        for (const std::string& note : set.notes) std::printf("  %s\n", note.c_str());
     }
 }
 

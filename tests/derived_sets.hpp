@@ -16,8 +16,10 @@
 // project's reader path, FeatureExtractor::for_amc, as for a file):
 //   - trimmed(take, L): frames from L s before the first most likely cut to L s after the last.
 //   - shortened(take, segment, D): whole cycles removed from the middle of a labelled segment so that
-//     D s of it remain, by one splice at the best pose-and-velocity match (find_splice) within a few
-//     frames of that length, the segment's first and last 0.25 s untouched.
+//     D s of it remain (+-0.05 s), by one splice at the best pose-and-velocity match (find_splice), the
+//     segment's first and last 0.25 s untouched. As Kovar et al. do, the join is blended: over 0.125 s
+//     either side both sides' frames are slerped bone by bone, and the later part's root continues
+//     on the floor from the earlier's (spliced).
 //   - control_splices(take): one such splice inside every segment long enough to keep >= 4 s.
 //   - grafted(...): the arms (clavicle to fingers) of another behaviour over a stretch of a walk,
 //     cross-faded by slerp; kept only if plausible (check_plausibility: forward kinematics and limits).
@@ -51,6 +53,9 @@ struct Splice {
     double root_step = 0, typical_root_step = 0;              // the root's step on the floor (x, z)
     double high_step = 0, high_velocity_change = 0, high_root_step = 0;  // the segment's 95th percentiles
 };
+
+/// "-421 frames at 676; largest at the join / the segment's median (95th percentile): pose step 2.39 (1.2), ..."
+std::string describe(const Splice& splice);
 
 /// A recording as raw AMC frames with its truth.
 struct Take {
@@ -92,7 +97,8 @@ Take select_rows(const Take& take, const std::vector<long>& rows, const std::str
 Take trimmed(const Take& take, double keep_s);
 
 /// What find_splice may choose: remove rows [p, q) with first + guard <= p, q <= last + 1 - guard,
-/// and min_removed <= q - p <= max_removed.
+/// and min_removed <= q - p <= max_removed (shortened and control_splices: guard 0.25 s + the blend's
+/// 0.125 s).
 struct SpliceSearch {
     long first = 0, last = 0;     // 0-based rows of the segment, inclusive
     long guard = 30;              // rows kept at either end (the segment's transitions)
@@ -107,9 +113,10 @@ struct SpliceChoice {
 /// (the pose distance summed over the window around p and around q) are closest; ties to the first.
 SpliceChoice find_splice(const Take& take, const SpliceSearch& search);
 
-/// `take` with rows [p, q) removed for each (p, q) of `cuts` (increasing, disjoint): the root's x and z
-/// continue across each join (later frames offset by root(p) - root(q)), truth mapped, splices measured
-/// against the segment of the truth they fall in.
+/// `take` with rows [p, q) removed for each (p, q) of `cuts` (increasing, disjoint, 0.125 s from either
+/// end): the root's x and z continue across each join (later frames offset by root(p) - root(q)), the
+/// 0.25 s around each join blended from both sides (smoothstep weights, slerp per bone), truth mapped,
+/// each join measured against the truth segment it falls in and marked. p == q changes nothing.
 Take spliced(const Take& take, const std::vector<SpliceChoice>& cuts, const std::string& name);
 
 /// The middle segment `segment` (index into take.truth.segments, neither first nor last) shortened
@@ -161,7 +168,7 @@ struct DerivedSet {
     std::string how;            // one line: how the takes were made
     std::vector<Take> takes;
     bool edge_cuts = false;     // score the share of first/last cuts found
-    std::vector<std::string> notes;  // per take: what was done (splice quality, plausibility)
+    std::vector<std::string> notes;  // what a reader should know beyond `how` (the grafts' plausibility)
 };
 
 /// Every set: trimmed (1, 1.5, 2, 3 s), shortened (1.5, 2, 3 s), splice controls and their unspliced
@@ -210,8 +217,7 @@ struct Summary {
 Summary summarize(const CaseSet& set, const SetScore& score);
 
 /// How the sets were made, for a reader: per set its line, the splices' smoothness (median and largest
-/// ratio of the join's pose step, velocity change and root step to the segment's median) and the
-/// subtle set's plausibility notes.
+/// ratio of the join's pose step, velocity change and root step to the segment's median) and its notes.
 void print_how(const std::vector<DerivedSet>& sets);
 
 /// Mean F1 at 0.5 s of every set with one option scaled, beside the defaults', one column per option

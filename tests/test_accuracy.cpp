@@ -3,7 +3,9 @@
 // 86_09: Barbič et al.'s cuts; 13_29, 14_14: Fox et al.'s exercise labels) and on the synthetic
 // sample, against the human-marked cuts. Bounds are the measured values minus 0.01, so accuracy
 // cannot silently regress. Also: the kernel method's cuts at 120, 60 and 30 fps, a one-hour
-// recording chained from the four, and the behaviours of both methods against the human labels.
+// recording chained from the four, the behaviours of both methods against the human labels, and the
+// derived sets of short behaviours (trimmed takes, shortened behaviours, splice controls).
+#include "derived_sets.hpp"
 #include "test_support.hpp"
 
 #include <mocapseg/eval/metrics.hpp>
@@ -214,4 +216,39 @@ TEST_CASE("behaviours of the kernel method's segments: frame accuracy, and one n
 TEST_CASE("behaviours of the paper method's segments: frame accuracy, and one name per exercise across two subjects") {
     MOCAPSEG_REQUIRE_DEVELOPMENT_DATA();
     check_behaviours(paper(), {0.961, 0.875, 0.927, 0.975});   // README, "Behaviours"
+}
+
+namespace {
+
+// A derived set's summary (tests/derived_sets.hpp) with the default options.
+derived::Summary derived_summary(const std::string& name, const std::vector<derived::Take>& takes) {
+    derived::DerivedSet set{name, "", takes, true, {}};
+    const std::vector<derived::CaseSet> cases = derived::prepare({set});
+    return derived::summarize(cases.front(), derived::score(cases, mocapseg::Options{}).front());
+}
+
+}  // namespace
+
+TEST_CASE("kernel method on trimmed takes and shortened behaviours keeps its measured accuracy, with no false cut within 1 s of a splice") {
+    MOCAPSEG_REQUIRE_DEVELOPMENT_DATA();
+    const std::vector<derived::Take> four =
+        derived::load_development(test_support::cmu_data(""), test_support::exercise_data(""));
+    std::vector<derived::Take> trimmed, shortened, controls;
+    for (const derived::Take& t : four) {
+        trimmed.push_back(derived::trimmed(t, 1.5));
+        for (std::size_t s = 1; s + 1 < t.truth.segments.size(); ++s) shortened.push_back(derived::shortened(t, s, 2.0));
+        controls.push_back(derived::spliced(t, derived::control_splices(t), t.name + " splice controls"));
+    }
+    // Measured with the defaults, which were chosen without these sets (make validate prints them all).
+    const derived::Summary a = derived_summary("trimmed 1.5 s", trimmed);
+    INFO("trimmed 1.5 s: A " << a.mean_accuracy << ", F1 " << a.mean_f1 << ", first/last found " << a.all_edge_found);
+    CHECK(a.mean_accuracy >= 0.792 - 0.01);
+    CHECK(a.mean_f1 >= 0.852 - 0.01);
+    CHECK(a.all_edge_found >= 4);
+    const derived::Summary b = derived_summary("shortened to 2 s", shortened);
+    INFO("shortened to 2 s: A " << b.mean_accuracy << ", F1 " << b.mean_f1);
+    CHECK(b.mean_accuracy >= 0.910 - 0.01);
+    CHECK(b.mean_f1 >= 0.880 - 0.01);
+    const derived::Summary c = derived_summary("splice controls", controls);
+    CHECK(c.false_near_marks == 0);
 }

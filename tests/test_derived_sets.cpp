@@ -167,7 +167,26 @@ TEST_CASE("a graft of arms changes the arm features only, and adds two cuts with
     CHECK(take.truth.segments[3].start_frame == from + 16);
 }
 
-TEST_CASE("the plausibility check sees hands in the body and angles beyond the limits") {
+TEST_CASE("forward kinematics of a recorded walk keeps a foot on the floor and the head over the pelvis") {
+    MOCAPSEG_REQUIRE_DEVELOPMENT_DATA();
+    // 86_09 walks, looks around and claps standing (no jumps): with the ASF's convention right, the
+    // lower foot stays within a few centimetres of one height (1 unit = 5.6 cm) and the head high.
+    const derived::Take& take = recording("86_09");
+    const mocapseg::Skeleton& s = *take.skeleton;
+    double lowest = 1e9, highest = -1e9, head = 1e9;
+    for (long r = 0; r < take.motion.values.rows(); ++r) {
+        const Eigen::VectorXd row = take.motion.values.row(r).transpose();
+        const std::vector<Eigen::Vector3d> ends = derived::bone_ends(s, row.data(), take.motion.offsets, take.motion.degrees);
+        const double foot = std::min(ends[static_cast<std::size_t>(s.find("ltoes"))].y(), ends[static_cast<std::size_t>(s.find("rtoes"))].y());
+        lowest = std::min(lowest, foot), highest = std::max(highest, foot);
+        head = std::min(head, ends[static_cast<std::size_t>(s.find("head"))].y() - ends[0].y());
+    }
+    INFO("lower toe between " << lowest << " and " << highest << ", head at least " << head << " above the root");
+    CHECK(highest - lowest < 3.0);
+    CHECK(head > 7.0);
+}
+
+TEST_CASE("the plausibility check passes recorded motion and counts an angle beyond the limits") {
     MOCAPSEG_REQUIRE_DEVELOPMENT_DATA();
     const derived::Take& walk = recording("86_01");
     const derived::Plausibility as_recorded = derived::check_plausibility(walk, 1200, 1300);
