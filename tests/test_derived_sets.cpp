@@ -8,6 +8,7 @@
 #include <mocapseg/eval/truth.hpp>
 #include <mocapseg/features/motion_source.hpp>
 #include <mocapseg/io/asf.hpp>
+#include <mocapseg/outputs/atomic_file.hpp>
 
 #include <cmath>
 #include <filesystem>
@@ -217,8 +218,8 @@ TEST_CASE("at 30 fps every 4th frame is kept and a truth frame b becomes ceil(b 
 TEST_CASE("a derived set written to disk reads back as the same motion and truth") {
     MOCAPSEG_REQUIRE_DEVELOPMENT_DATA();
     derived::DerivedSet set{"trimmed", "test", {derived::trimmed(recording("86_09"), 2.0)}, true, {}};
-    const std::string folder = (std::filesystem::temp_directory_path() / "mocapseg-derived-test").string();
-    std::filesystem::remove_all(folder);
+    const mocapseg::TemporaryFolder temporary("derived-");
+    const std::string folder = (temporary.path() / "trimmed").string();
     const std::vector<std::string> files = derived::write_set(set, folder);
     REQUIRE(files.size() == 4);   // the take, cuts.tsv, labels.tsv, 86.asf
     mocapseg::MotionSource source(files[0]);
@@ -234,6 +235,5 @@ TEST_CASE("a derived set written to disk reads back as the same motion and truth
     const mocapseg::TrialTruth& back = truth.at(mocapseg::trial_name(files[0]));
     CHECK(back.cuts == set.takes[0].truth.cuts);
     CHECK(back.segments == set.takes[0].truth.segments);
-    CHECK_THROWS(derived::write_set(set, folder));   // never into a folder that holds files
-    std::filesystem::remove_all(folder);
+    CHECK_THROWS_WITH(derived::write_set(set, folder), Catch::Contains("not empty"));   // never into a folder that holds files
 }
