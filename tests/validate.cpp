@@ -199,6 +199,132 @@ int main() {
                 "recordings as they are, without these sets.\n");
     derived::print_tables(cases, derived_defaults);
 
+    // (d) Leave one recording out together with every take derived from it: the penalty chosen on the
+    // other three recordings as they are and on all their derived takes, by the same robust rule, and
+    // scored on the fourth and on the takes made from it, set by set.
+    const auto with_penalty = [&](double penalty) {
+        mocapseg::Options o = defaults;
+        o.change_points.penalty = penalty;
+        return o;
+    };
+    std::map<double, std::vector<derived::SetScore>> derived_memo;
+    const auto derived_at = [&](double penalty) -> const std::vector<derived::SetScore>& {
+        auto found = derived_memo.find(penalty);
+        if (found == derived_memo.end()) found = derived_memo.emplace(penalty, derived::score(cases, with_penalty(penalty))).first;
+        return found->second;
+    };
+    const auto dev_at = [&](double penalty) -> const Scores& {
+        return scores_of("kernel penalty " + std::to_string(penalty), with_penalty(penalty));
+    };
+    // Mean A and F1 of the cases of `set` made from `recording`; false when it has none.
+    const auto cases_score = [&](std::size_t set, const derived::SetScore& score, const std::string& recording, Score& out) {
+        double a = 0, f = 0;
+        int n = 0;
+        for (std::size_t k = 0; k < cases[set].cases.size(); ++k)
+            if (cases[set].cases[k].recording == recording) a += score.cases[k].accuracy, f += score.cases[k].f1, ++n;
+        if (n == 0) return false;
+        out = {a / n, f / n};
+        return true;
+    };
+    // A + F1 over the recordings `on` as they are and over each set's takes made from them, averaged.
+    const auto derived_value = [&](double penalty, const std::vector<std::string>& on) {
+        double total = value(dev_at(penalty), on);
+        int parts = 1;
+        for (std::size_t i = 0; i < cases.size(); ++i) {
+            Scores per;
+            for (const std::string& r : on)
+                if (Score x; cases_score(i, derived_at(penalty)[i], r, x)) per[r] = x;
+            if (per.empty()) continue;
+            std::vector<std::string> have;
+            for (const auto& entry : per) have.push_back(entry.first);
+            total += mean(per, have, &Score::accuracy) + mean(per, have, &Score::f1);
+            ++parts;
+        }
+        return total / parts;
+    };
+    const std::vector<double> low_penalties{0.5,    0.5625, 0.625, 0.6875, 0.75,  0.8125,
+                                            0.84375, 0.875, 0.9375, 1.0,   1.125, 1.25, 1.5};
+    // A default must keep the README's promise that 30, 60 and 120 fps give the same cuts within 0.25 s:
+    // a candidate that breaks it on one of the four recordings is not chosen.
+    const auto same_at_every_rate = [&](double penalty) {
+        for (const Recording& r : recordings) {
+            const mocapseg::Segmentation full = mocapseg::segment(r.features, 120.0, with_penalty(penalty));
+            for (const Eigen::Index step : {2, 4}) {
+                Eigen::MatrixXd low((r.features.rows() + step - 1) / step, r.features.cols());
+                for (Eigen::Index f = 0; f < low.rows(); ++f) low.row(f) = r.features.row(f * step);
+                const mocapseg::Segmentation s = mocapseg::segment(low, 120.0 / static_cast<double>(step), with_penalty(penalty));
+                if (s.cuts.size() != full.cuts.size()) return false;
+                for (std::size_t c = 0; c < s.cuts.size(); ++c)
+                    if (std::abs(s.cuts[c].time_s - full.cuts[c].time_s) > 0.25) return false;
+            }
+        }
+        return true;
+    };
+    std::vector<double> consistent;
+    for (const double penalty : low_penalties)
+        if (same_at_every_rate(penalty)) consistent.push_back(penalty);
+    std::printf("\nPenalties whose cuts on the four recordings are the same at 120, 60 and 30 fps (within 0.25 s):");
+    for (const double penalty : consistent) std::printf(" %g", penalty);
+    std::printf("\n");
+    const auto choose_penalty = [&](const std::vector<std::string>& on) {
+        std::pair<double, double> best{-1e9, -1e9};
+        std::vector<double> tied;
+        for (const double penalty : consistent) {
+            double worst = 1e9, sum = 0;
+            for (const double f : {0.75, 1.0, 1.25}) {
+                const double v = std::round(derived_value(penalty * f, on) * 1e9) / 1e9;
+                worst = std::min(worst, v);
+                sum += v;
+            }
+            const std::pair<double, double> r{worst, sum};
+            if (r > best) tied.clear(), best = r;
+            if (r == best) tied.push_back(penalty);
+        }
+        return tied[tied.size() / 2];
+    };
+    std::printf("\nLeave-one-recording-out with the derived takes, (d) the penalty chosen on the other three recordings and "
+                "every take derived from them (%zu candidates: the penalties above), scored on the held-out recording and its takes "
+                "(A / F1 at 0.5 s)\n\n",
+                consistent.size());
+    std::map<std::string, double> chosen;
+    for (const std::string& held : trials) {
+        std::vector<std::string> others;
+        for (const std::string& t : trials)
+            if (t != held) others.push_back(t);
+        chosen[held] = choose_penalty(others);
+    }
+    std::printf("| set |");
+    for (const std::string& t : trials) std::printf(" %s (penalty %g) |", t.c_str(), chosen[t]);
+    std::printf(" 86 mean | exercise mean | mean |\n|---|---|---|---|---|---|---|---|\n");
+    const auto print_held_out = [&](const char* name, const Scores& held_out) {
+        std::printf("| %s |", name);
+        std::vector<std::string> have, have86, have_exercise;
+        for (const std::string& t : trials) {
+            const auto found = held_out.find(t);
+            if (found == held_out.end()) {
+                std::printf(" |");
+                continue;
+            }
+            std::printf(" %.3f / %.3f |", found->second.accuracy, found->second.f1);
+            have.push_back(t);
+            (derived::source_of(t) == "subject 86" ? have86 : have_exercise).push_back(t);
+        }
+        for (const auto* group : {&have86, &have_exercise, &have})
+            if (group->empty()) std::printf(" |");
+            else std::printf(" %.3f / %.3f |", mean(held_out, *group, &Score::accuracy), mean(held_out, *group, &Score::f1));
+        std::printf("\n");
+    };
+    Scores d;
+    for (const std::string& t : trials) d[t] = dev_at(chosen[t]).at(t);
+    print_held_out("the four as recorded", d);
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+        Scores held_out;
+        for (const std::string& t : trials)
+            if (Score x; cases_score(i, derived_at(chosen[t])[i], t, x)) held_out[t] = x;
+        print_held_out(cases[i].name.c_str(), held_out);
+    }
+    std::printf("(the same rule on all four and all their takes chooses penalty %g)\n", choose_penalty(trials));
+
     std::printf("\nSensitivity: each kernel-method default x0.75 and x1.25 alone (mean A / mean F1 at 0.5 s)\n\n");
     std::printf("| option | default | x0.75 | x1.25 | largest F1 drop |\n|---|---|---|---|---|\n");
     const double base_f1 = mean(scores_of("kernel default", defaults), trials, &Score::f1);
@@ -233,7 +359,7 @@ int main() {
     std::printf("\nSensitivity on the derived sets: mean F1 at 0.5 s with each default x0.75 and x1.25 alone\n\n");
     derived::print_sensitivity(cases, derived_defaults, derived_variants);
     bool ok = worst_drop <= 0.05 + 1e-9;
-    for (const auto& [name, held_out] : {std::make_pair("(a)", a), std::make_pair("(b)", b), std::make_pair("(c)", c)}) {
+    for (const auto& [name, held_out] : {std::make_pair("(a)", a), std::make_pair("(b)", b), std::make_pair("(c)", c), std::make_pair("(d)", d)}) {
         const double loo_a = mean(held_out, trials, &Score::accuracy), loo_f1 = mean(held_out, trials, &Score::f1);
         std::printf("\nTargets %s: leave-one-out mean A %.3f (>= 0.95), F1 %.3f (>= 0.90)", name, loo_a, loo_f1);
         ok = ok && loo_a >= 0.95 && loo_f1 >= 0.90;

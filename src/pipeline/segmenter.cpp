@@ -177,8 +177,8 @@ void Segmenter::fit_kernel(Observer& observer, Fit& fit) {
             kernel = clip_kernel(std::move(band), means_, kernel_.pose_window, options_.kernel);
         }
         StageTimer timer(times_[Stage::change_points]);
-        // A low penalty finds short behaviours; the merges then remove what it also cuts that is not
-        // a change of behaviour: the halves of a periodic one, and transitions between two.
+        // A low penalty (short behaviours) also cuts what is no change of behaviour: the halves of a
+        // periodic one, and transitions between two; the merges remove those cuts again.
         std::vector<Eigen::Index> found = change_points(kernel, kernel_.change_points);
         found = merge_transitions(merge_cycles(kernel, found, kernel_.cycles), kernel_.transitions);
         cuts = score_cuts(kernel, place_cuts(means_, found, kernel_.placement), kernel_.score);

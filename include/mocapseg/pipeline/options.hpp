@@ -95,8 +95,6 @@ struct Options {
             ChangePointOptions::fields(self.change_points, visit);
             CycleOptions::fields(self.cycles, visit);
             TransitionOptions::fields(self.transitions, visit);
-        CycleOptions::fields(self.cycles, visit);
-        TransitionOptions::fields(self.transitions, visit);
             PlacementOptions::fields(self.placement, visit);
             CutScoreOptions::fields(self.score, visit);
         }

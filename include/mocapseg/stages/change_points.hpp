@@ -28,7 +28,7 @@ namespace mocapseg {
 
 /// The change-point stage's settings, in seconds (turned into clips with the clip duration).
 struct ChangePointOptions {
-    double penalty = 0.75;        // s: cost of one cut, in seconds of full dissimilarity
+    double penalty = 1.25;        // s: cost of one cut, in seconds of full dissimilarity
     double min_segment = 1.0;     // s: no segment shorter
     double max_segment = 20.0;    // s: longest segment the search sees whole (the kernel band's width)
 

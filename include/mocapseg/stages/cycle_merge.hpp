@@ -5,7 +5,7 @@
 // and a penalty low enough to keep a 1.5 s behaviour between two others cuts such a behaviour at
 // every half-cycle. What tells the two apart is recurrence: the halves of a cycle come back.
 //
-//   std::vector<Eigen::Index> kept = mocapseg::merge_cycles(kernel, cuts, {28, 0.6});
+//   std::vector<Eigen::Index> kept = mocapseg::merge_cycles(kernel, cuts, {32, 0.6});
 //
 // Three consecutive pieces A, B, A' (between cuts or the ends), each at most `longest` clips, where
 // A' resembles A (the kernel discrepancy of A and A', clip_kernel.hpp, below `similarity`), lie inside
@@ -16,7 +16,9 @@
 //
 // The numbers, from the low-penalty pieces of the development recordings: the halves of 14_14's twist
 // and 13_29's arm circles recur at 0.24 to 0.51, while different behaviours differ by 0.7 to 1.4; the
-// halves last 2 to 2.8 s, a full cycle of the exercises 4 to 5.5 s, so the longest half is 3.5 s.
+// halves last 2 to 2.8 s and a full cycle of the exercises 4 to 5.5 s: any longest half from 3 to 4.5 s
+// gives the same cuts on the development recordings and the derived sets; 4 s is inside that range
+// at x0.75 and x1.25 too (at 5 s and beyond, 1.5 to 3 s behaviours between two short pieces start to go).
 #include "mocapseg/detail/option_field.hpp"
 #include "mocapseg/stages/clip_kernel.hpp"
 
@@ -28,7 +30,7 @@ namespace mocapseg {
 
 /// The stage's settings, in seconds.
 struct CycleOptions {
-    double longest = 3.5;      // s: the longest piece that can be half of a cycle (0: off)
+    double longest = 4.0;      // s: the longest piece that can be half of a cycle (0: off)
     double similarity = 0.6;   // discrepancy below which a piece recurs (scale 0..2)
 
     template <class Self, class Visit>
@@ -44,7 +46,7 @@ struct CycleOptions {
 
 /// The same settings in clips.
 struct CycleClips {
-    Eigen::Index longest = 28;
+    Eigen::Index longest = 32;
     double similarity = 0.6;
 };
 

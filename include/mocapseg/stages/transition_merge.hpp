@@ -8,10 +8,11 @@
 //   std::vector<Eigen::Index> merged = mocapseg::merge_transitions(cuts, {10});
 //
 // The shortest behaviour a person marked in the annotated recordings lasts 1.6 s; the transition
-// pieces of the development recordings last 1 to 1.5 s at low penalties. The default, 1.25 s, keeps
-// the scores level from penalty 0.75 s to 0.5 s, where without it the mean F1 over the short-behaviour
-// sets falls by 0.08. Pieces at the ends of the recording are never merged: a take that starts 1 s
-// before a change has a 1 s behaviour there.
+// pieces of the development recordings last 1 to 1.5 s at low penalties. The default, 1.25 s, matters
+// below the default penalty: in the prototype's sets (the four recordings, trimmed and shortened) at a
+// penalty of 0.52 s the mean F1 is 0.896 with it and 0.848 without; at 0.75 s and above it changes
+// nothing. Pieces at the ends of the recording are never merged: a take that starts 1 s before a
+// change has a 1 s behaviour there.
 #include "mocapseg/detail/option_field.hpp"
 
 #include <Eigen/Core>
