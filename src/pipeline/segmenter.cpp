@@ -14,6 +14,8 @@
 #include "mocapseg/stages/clip_kernel.hpp"
 #include "mocapseg/stages/cut_placement.hpp"
 #include "mocapseg/stages/cut_score.hpp"
+#include "mocapseg/stages/cycle_merge.hpp"
+#include "mocapseg/stages/transition_merge.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -182,9 +184,12 @@ void Segmenter::fit_kernel(Observer& observer, Fit& fit) {
         }
         observer.on_kernel(kernel, clip_length_);
         std::vector<Eigen::Index> placed;
-        {
+        {   // The merges are timed with the search: they only thin out its cuts.
             StageTimer timer(times_, Stage::change_points);
+            // A low penalty (short behaviours) also cuts what is no change of behaviour: the halves of a
+            // periodic one, and transitions between two; the merges remove those cuts again.
             placed = change_points(kernel, kernel_.change_points);
+            placed = merge_transitions(merge_cycles(kernel, placed, kernel_.cycles), kernel_.transitions);
         }
         {
             StageTimer timer(times_, Stage::cut_placement);
