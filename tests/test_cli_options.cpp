@@ -258,7 +258,8 @@ TEST_CASE("the design card's command runs the paper's method as published, and r
     // More eigenvectors than the sample has clips is refused, not ignored.
     const Run huge = cli("--k 15 --m 100000 " + sample());
     CHECK(huge.status == 1);
-    CHECK(huge.err.find("clusters m = 100000 is larger than the number of clips (240)") != std::string::npos);
+    CHECK(huge.err.find("clusters m = 100000 need at least m x min_segment = 2000000 clips") != std::string::npos);
+    CHECK(huge.err.find("found 240") != std::string::npos);
     CHECK(huge.out.empty());
 }
 

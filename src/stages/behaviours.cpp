@@ -113,15 +113,6 @@ void require_size(const std::vector<float>& values, std::size_t expected, const 
                     std::to_string(recording + 1) + ", segment " + std::to_string(segment + 1) + ")");
 }
 
-// Whether two sorted lists have an element in common, in one walk.
-bool share_any(const std::vector<std::size_t>& a, const std::vector<std::size_t>& b) {
-    for (std::size_t i = 0, j = 0; i < a.size() && j < b.size();) {
-        if (a[i] == b[j]) return true;
-        a[i] < b[j] ? ++i : ++j;
-    }
-    return false;
-}
-
 double dot(const std::vector<float>& a, const std::vector<float>& b) {
     double s = 0.0;
     for (std::size_t i = 0; i < a.size(); ++i) s += static_cast<double>(a[i]) * b[i];

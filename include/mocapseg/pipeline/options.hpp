@@ -71,39 +71,39 @@ struct Options {
     /// Every field of both methods (the command line offers them all).
     template <class Self, class Visit>
     static void fields(Self& self, Visit&& visit) {
-        ClipOptions::fields(self.clips, visit);
-        PcaOptions::fields(self.pca, visit);
-        GraphOptions::fields(self.graph, visit);
-        KMeansOptions::fields(self.kmeans, visit);
-        FilterOptions::fields(self.filters, visit);
+        paper_fields(self, visit);
         BehaviourOptions::fields(self.behaviours, visit);   // both methods
-        KernelOptions::fields(self.kernel, visit);
-        ChangePointOptions::fields(self.change_points, visit);
-        CycleOptions::fields(self.cycles, visit);
-        TransitionOptions::fields(self.transitions, visit);
-        PlacementOptions::fields(self.placement, visit);
-        CutScoreOptions::fields(self.score, visit);
+        kernel_fields(self, visit, /*with_pca=*/false);     // listed with the paper's already
     }
 
     /// The fields `self.method` uses (what a result's "parameters" lists).
     template <class Self, class Visit>
     static void method_fields(Self& self, Visit&& visit) {
-        if (self.method == Method::paper) {
-            ClipOptions::fields(self.clips, visit);
-            PcaOptions::fields(self.pca, visit);
-            GraphOptions::fields(self.graph, visit);
-            KMeansOptions::fields(self.kmeans, visit);
-            FilterOptions::fields(self.filters, visit);
-        } else {
-            KernelOptions::fields(self.kernel, visit);
-            PcaOptions::fields(self.pca, visit);
-            ChangePointOptions::fields(self.change_points, visit);
-            CycleOptions::fields(self.cycles, visit);
-            TransitionOptions::fields(self.transitions, visit);
-            PlacementOptions::fields(self.placement, visit);
-            CutScoreOptions::fields(self.score, visit);
-        }
+        if (self.method == Method::paper) paper_fields(self, visit);
+        else kernel_fields(self, visit, /*with_pca=*/true);
         BehaviourOptions::fields(self.behaviours, visit);
+    }
+
+    /// The paper method's fields, in the order its stages run.
+    template <class Self, class Visit>
+    static void paper_fields(Self& self, Visit&& visit) {
+        ClipOptions::fields(self.clips, visit);
+        PcaOptions::fields(self.pca, visit);
+        GraphOptions::fields(self.graph, visit);
+        KMeansOptions::fields(self.kmeans, visit);
+        FilterOptions::fields(self.filters, visit);
+    }
+
+    /// The kernel method's fields, in the order its stages run (the variance kept with the kernel's).
+    template <class Self, class Visit>
+    static void kernel_fields(Self& self, Visit&& visit, bool with_pca) {
+        KernelOptions::fields(self.kernel, visit);
+        if (with_pca) PcaOptions::fields(self.pca, visit);
+        ChangePointOptions::fields(self.change_points, visit);
+        CycleOptions::fields(self.cycles, visit);
+        TransitionOptions::fields(self.transitions, visit);
+        PlacementOptions::fields(self.placement, visit);
+        CutScoreOptions::fields(self.score, visit);
     }
 };
 

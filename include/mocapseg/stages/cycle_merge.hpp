@@ -35,12 +35,10 @@ struct CycleOptions {
 
     template <class Self, class Visit>
     static void fields(Self& self, Visit&& visit) {
-        visit(self.longest, OptionField{"cycle_piece_s", "cycle-piece-s",
-                                        "kernel method: longest piece merged as half of a periodic behaviour, in seconds (0: off)",
-                                        "cycle piece", "in [0, 3600] seconds", 0, 3600});
-        visit(self.similarity, OptionField{"cycle_similarity", "cycle-similarity",
-                                           "kernel method: discrepancy below which a piece recurs as the same half-cycle (0..2)",
-                                           "cycle similarity", "in [0, 2]", 0, 2});
+        const char* longest = "kernel method: longest piece merged as half of a periodic behaviour, in seconds (0: off)";
+        visit(self.longest, OptionField{"cycle_piece_s", "cycle-piece-s", longest, "cycle piece", "in [0, 3600] seconds", 0, 3600});
+        const char* similarity = "kernel method: discrepancy below which a piece recurs as the same half-cycle (0..2)";
+        visit(self.similarity, OptionField{"cycle_similarity", "cycle-similarity", similarity, "cycle similarity", "in [0, 2]", 0, 2});
     }
 };
 
