@@ -52,15 +52,22 @@ private:
     ProgressMode progress_ = ProgressMode::automatic;   // --progress, --no-progress
 };
 
+/// A subcommand of mocapseg-cli: selected when the command line names it.
+class Subcommand {
+public:
+    bool selected() const { return command_ != nullptr && command_->parsed(); }
+
+protected:
+    CLI::App* command_ = nullptr;   // set by add_to
+};
+
 /// `mocapseg-cli eval`: accuracy of predicted cuts against human ground truth.
-class EvalCommand {
+class EvalCommand : public Subcommand {
 public:
     void add_to(CLI::App& app);
-    bool selected() const;
     int run();
 
 private:
-    CLI::App* command_ = nullptr;
     mocapseg::Options options_;
     mocapseg::InputOptions input_;
     std::vector<std::string> truth_files_;
@@ -73,14 +80,12 @@ private:
 };
 
 /// `mocapseg-cli convert --to bvh`: a motion file as BVH.
-class ConvertCommand {
+class ConvertCommand : public Subcommand {
 public:
     void add_to(CLI::App& app);
-    bool selected() const;
     int run();
 
 private:
-    CLI::App* command_ = nullptr;
     std::string to_;
     mocapseg::InputOptions input_;
     std::string input_file_;

@@ -23,8 +23,6 @@ void ConvertCommand::add_to(CLI::App& app) {
     command_->add_option("input", input_file_, "the motion file to convert")->required();
 }
 
-bool ConvertCommand::selected() const { return command_ != nullptr && command_->parsed(); }
-
 int ConvertCommand::run() {
     const std::vector<std::string> read = files_read({input_file_}, input_, {});
     std::error_code ec;

@@ -233,8 +233,6 @@ void EvalCommand::add_to(CLI::App& app) {
         ->required();
 }
 
-bool EvalCommand::selected() const { return command_ != nullptr && command_->parsed(); }
-
 int EvalCommand::run() {
     choose_method(*command_, options_);
     mocapseg::validate(options_);
