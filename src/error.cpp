@@ -5,10 +5,11 @@
 
 namespace mocapseg {
 namespace {
-// A file name may hold a line break or a terminal escape: shown as \xNN, the message stays one line.
+// A file name may hold a line break or a terminal escape (shown as \xNN, the message stays one line)
+// or be 4,096 bytes long (shown shortened, the message stays short).
 std::string located(const std::string& file, long line, const std::string& message) {
     if (file.empty()) return message;
-    const std::string name = text::shown(file, file.size());
+    const std::string name = text::shown_path(file);
     if (line <= 0) return name + ": " + message;
     return name + ":" + std::to_string(line) + ": " + message;
 }

@@ -11,6 +11,7 @@
 #include <mocapseg/error.hpp>
 #include <mocapseg/outputs/atomic_file.hpp>
 #include <mocapseg/outputs/formats.hpp>
+#include <mocapseg/outputs/output_plan.hpp>
 #include <mocapseg/pipeline/segmenter.hpp>
 
 #include <nlohmann/json.hpp>
@@ -102,4 +103,29 @@ TEST_CASE("JSON output of an input whose name is not UTF-8 is valid JSON, not an
     result.segments.push_back({1, 30, 0.0, 0.25, 0});
     const std::string json = mocapseg::to_json(result, mocapseg::parameters(mocapseg::Options{}), "caf\xE9.amc");
     CHECK(nlohmann::json::parse(json).at("input") == "caf\xEF\xBF\xBD.amc");  // U+FFFD REPLACEMENT CHARACTER
+}
+
+TEST_CASE("a path of thousands of bytes is shown shortened in a message, its start and its file name kept") {
+    // 3,000 bytes that are not UTF-8 are 12,000 characters as \xFF; two such paths in one message
+    // made 24 kB of a one-line error.
+    std::string escaped_middle;
+    for (int i = 0; i < 3000; ++i) escaped_middle += "\\xFF";
+    const std::string path = "/" + std::string(3000, '\xFF') + "/take.json";
+    std::string expected = "/";                                          // the first 60 characters ...
+    for (int i = 0; i < 59; ++i) expected += "\\xFF";
+    expected += "\u2026";
+    for (int i = 0; i < 130; ++i) expected += "\\xFF";                   // ... and the last 140
+    expected += "/take.json";
+    const std::string message = mocapseg::Error(path, 7, "expected X, found Y").what();
+    CHECK(message == expected + ":7: expected X, found Y");
+    try {
+        mocapseg::check_outputs({path}, {path});
+        FAIL("an output that is its own input was accepted");
+    } catch (const mocapseg::Error& e) {
+        CHECK(std::string(e.what()) ==
+              expected + ": is also an input (" + expected + "); refusing to overwrite it, choose another output name");
+    }
+    // A path of 200 characters is still shown whole.
+    const std::string short_enough(200, 'p');
+    CHECK(std::string(mocapseg::Error(short_enough, "m").what()) == short_enough + ": m");
 }

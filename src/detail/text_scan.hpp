@@ -203,6 +203,31 @@ inline std::string shown(std::string_view text, std::size_t limit = max_quoted) 
     return out;
 }
 
+/// Characters of a path an error message shows at most; a longer one keeps its start and its end.
+constexpr std::size_t max_path_shown = 200;
+
+/// `path` as an error message shows it: as shown(), whole up to max_path_shown characters; a longer
+/// one (paths reach 4,096 bytes) as its first 60 and last 140 characters around "…", since the
+/// folder it starts with and the file name it ends with are what a reader needs to find it.
+inline std::string shown_path(std::string_view path) {
+    std::vector<std::string> characters;
+    for (std::size_t i = 0; i < path.size();) {
+        const std::size_t length = std::max<std::size_t>(1, printable_length(path.substr(i)));
+        characters.push_back(shown(path.substr(i, length), 1));
+        i += length;
+    }
+    if (characters.size() <= max_path_shown) {
+        std::string whole;
+        for (const std::string& c : characters) whole += c;
+        return whole;
+    }
+    std::string out;
+    for (std::size_t c = 0; c < 60; ++c) out += characters[c];
+    out += "\u2026";
+    for (std::size_t c = characters.size() - (max_path_shown - 60); c < characters.size(); ++c) out += characters[c];
+    return out;
+}
+
 /// `text` as an error message shows what it found: shown() in quotes, or "nothing" when empty.
 inline std::string in_quotes(std::string_view text) { return text.empty() ? "nothing" : "'" + shown(text) + "'"; }
 

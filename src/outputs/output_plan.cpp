@@ -21,7 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 
 // A path in a message: control and non-UTF-8 bytes as \xNN, as Error shows the file it names.
-std::string name(const std::string& path) { return text::shown(path, path.size()); }
+std::string name(const std::string& path) { return text::shown_path(path); }
 
 std::string parent_of(const std::string& path) {
     const fs::path folder = fs::path(path).parent_path();
