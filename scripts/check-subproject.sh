@@ -6,7 +6,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 consumer_build=$(mktemp -d)
 trap 'rm -rf "$consumer_build"' EXIT
-cmake -S tests/consumer -B "$consumer_build" -DCMAKE_BUILD_TYPE=Release -DMOCAPSEG_SOURCE_DIR="$PWD" >/dev/null
+# Unoptimised: this proves the build works there, and the consumer's one short run needs no speed.
+cmake -S tests/consumer -B "$consumer_build" -DCMAKE_BUILD_TYPE= -DMOCAPSEG_SOURCE_DIR="$PWD" >/dev/null
 cmake --build "$consumer_build" -j "${JOBS:-$(nproc)}" >/dev/null
 "$consumer_build/consumer"
 if [ -e "$consumer_build/mocapseg/apps" ] || [ -e "$consumer_build/mocapseg/tests" ]; then
