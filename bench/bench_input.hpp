@@ -3,7 +3,7 @@
 // Inputs of mocapseg-bench: AMC files of a chosen length written to a temporary directory, made of
 // real CMU frames (86_01 then 86_09, cycled and renumbered) when the data is there, else of the
 // project's synthetic motion.
-#include "mocapseg/outputs/atomic_file.hpp"
+#include "mocapseg/base/atomic_file.hpp"
 
 #include <cstdint>
 #include <string>

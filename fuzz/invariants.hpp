@@ -6,7 +6,7 @@
 // clean_text().
 #include <mocapseg/pipeline/observer.hpp>
 #include <mocapseg/pipeline/segmenter.hpp>
-#include <mocapseg/stages/filters.hpp>
+#include <mocapseg/stages/label_runs.hpp>
 
 #include <utility>
 

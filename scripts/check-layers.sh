@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
-# The architecture as a check (README, "Architecture"): each layer's public headers include only
-# the layers below it, an outputs/ header reaches nothing of io/ even through other headers, and
+# The architecture as a check (README, "Architecture"): each layer's public headers and sources
+# include only the layers below it (a source also its own layer's private headers, src/detail/ and
+# src/base/), an outputs/ header reaches nothing of io/ even through other headers, and
 # (where the `duplicates` command is installed) no block of six or more lines repeats inside src/
 # or include/. Plain grep, so it runs on a fresh clone; `make test` calls it.
 #
@@ -11,9 +12,17 @@ cd "$(dirname "$0")/.."
 inc=include/mocapseg
 failed=0
 
-# The mocapseg headers `header` includes directly, as paths below include/mocapseg/.
+# The mocapseg headers `file` includes directly, as paths below include/mocapseg/ (a header is
+# named below include/mocapseg/, a source by its path).
 includes_of() {
-    sed -n 's/^[[:space:]]*#[[:space:]]*include[[:space:]]*[<"]mocapseg\/\([^">]*\)[">].*/\1/p' "$inc/$1"
+    local file=$1
+    [ -f "$file" ] || file=$inc/$1
+    sed -n 's/^[[:space:]]*#[[:space:]]*include[[:space:]]*[<"]mocapseg\/\([^">]*\)[">].*/\1/p' "$file"
+}
+
+# The private headers (src/LAYER/X.hpp, included as "LAYER/X.hpp") source `file` includes.
+private_includes_of() {
+    sed -n 's/^[[:space:]]*#[[:space:]]*include[[:space:]]*"\([a-z_]*\/[^"]*\)".*/\1/p' "$1" | grep -v '^mocapseg/' || true
 }
 
 # Every mocapseg header `header` reaches, itself excluded.
@@ -38,15 +47,31 @@ allowed() {
     case $1 in
         error.hpp | result.hpp) echo "" ;;
         detail) echo "detail error.hpp" ;;
-        io) echo "io detail error.hpp" ;;
-        features) echo "features io detail error.hpp" ;;
-        stages) echo "stages result.hpp detail error.hpp" ;;
-        pipeline) echo "pipeline stages features io result.hpp detail error.hpp" ;;
-        eval) echo "eval result.hpp detail error.hpp" ;;
-        outputs) echo "outputs eval pipeline/observer.hpp result.hpp detail error.hpp" ;;
+        base) echo "base detail error.hpp" ;;
+        io) echo "io base detail error.hpp" ;;
+        features) echo "features io base detail error.hpp" ;;
+        stages) echo "stages result.hpp base detail error.hpp" ;;
+        pipeline) echo "pipeline stages features io result.hpp base detail error.hpp" ;;
+        eval) echo "eval result.hpp base detail error.hpp" ;;
+        outputs) echo "outputs eval pipeline/observer.hpp stages/label_runs.hpp io/motion_format.hpp result.hpp base detail error.hpp" ;;
         mocapseg.hpp) echo "*" ;;
         *) echo "?" ;;
     esac
+}
+
+# Reports each mocapseg header that `shown` (of `layer`, in file `file`) includes against `rules`.
+check_includes() {
+    local file=$1 shown=$2 layer=$3 rules=$4 dep rule ok
+    for dep in $(includes_of "$file"); do
+        ok=0
+        for rule in $rules; do
+            if [ "$dep" = "$rule" ] || [ "${dep%%/*}" = "$rule" ]; then ok=1; fi
+        done
+        if [ $ok = 0 ]; then
+            echo "check-layers: $shown ($layer) includes mocapseg/$dep, which its layer may not use" >&2
+            failed=1
+        fi
+    done
 }
 
 while IFS= read -r header; do
@@ -58,16 +83,7 @@ while IFS= read -r header; do
         continue
     fi
     [ "$rules" = "*" ] && continue
-    for dep in $(includes_of "$header"); do
-        ok=0
-        for rule in $rules; do
-            if [ "$dep" = "$rule" ] || [ "${dep%%/*}" = "$rule" ]; then ok=1; fi
-        done
-        if [ $ok = 0 ]; then
-            echo "check-layers: $inc/$header ($layer) includes mocapseg/$dep, which its layer may not use" >&2
-            failed=1
-        fi
-    done
+    check_includes "$inc/$header" "$inc/$header" "$layer" "$rules"
     if [ "$layer" = outputs ]; then
         for dep in $(reach_of "$header"); do
             if [ "${dep%%/*}" = io ]; then
@@ -77,6 +93,30 @@ while IFS= read -r header; do
         done
     fi
 done < <(cd "$inc" && find . -name '*.hpp' | sed 's|^\./||' | sort)
+
+# Sources: src/LAYER/X.cpp (and src/X.cpp for error.hpp and result.hpp) may include what LAYER's
+# headers may, and of the private headers only src/detail/, src/base/ and their own layer's.
+while IFS= read -r source; do
+    relative=${source#src/}
+    layer=${relative%%/*}
+    [ "$layer" = "$relative" ] && layer=${relative%.cpp}.hpp
+    rules=$(allowed "$layer")
+    if [ "$rules" = "?" ]; then
+        echo "check-layers: $source is in no known layer" >&2
+        failed=1
+        continue
+    fi
+    check_includes "$source" "$source" "$layer" "$rules $layer"   # src/error.cpp includes error.hpp
+    for dep in $(private_includes_of "$source"); do
+        case ${dep%%/*} in
+            detail | base | "$layer") ;;
+            *)
+                echo "check-layers: $source ($layer) includes the private header src/$dep of another layer" >&2
+                failed=1
+                ;;
+        esac
+    done
+done < <(find src -name '*.cpp' | sort)
 
 # The umbrella header is the stable API: nothing of detail/.
 if grep -q '^[[:space:]]*#[[:space:]]*include.*mocapseg/detail/' "$inc/mocapseg.hpp"; then

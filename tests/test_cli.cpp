@@ -17,7 +17,7 @@ namespace {
 namespace fs = std::filesystem;
 using cli_run::cli;
 using cli_run::Run;
-using cli_run::slurp;
+using test_support::read_text;
 
 std::string sample() { return cli_run::quoted(test_support::sample_data("sample.amc")); }
 
@@ -151,7 +151,7 @@ TEST_CASE("an output file gets the whole result, or nothing") {
     const fs::path target = scratch("result.json");
     fs::remove(target);
     REQUIRE(cli("-o '" + target.string() + "' " + sample()).status == 0);
-    CHECK(nlohmann::json::parse(slurp(target)).at("frames") == 3600);
+    CHECK(nlohmann::json::parse(read_text(target)).at("frames") == 3600);
     for (const auto& entry : fs::directory_iterator(target.parent_path()))
         CHECK(entry.path().filename().string().find(".result.json.") == std::string::npos);  // no temp file left
 
@@ -274,7 +274,7 @@ namespace {
 
 // The sample's frames from `first` on, renumbered from 1, as an AMC of its own beside sample.asf's copy.
 fs::path sample_from_frame(long first, const std::string& name) {
-    const std::string text = slurp(test_support::sample_data("sample.amc"));
+    const std::string text = read_text(test_support::sample_data("sample.amc"));
     std::string out;
     long frame = 0;
     std::size_t at = 0;

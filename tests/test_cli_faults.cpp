@@ -4,6 +4,7 @@
 // and bad files, bytes that are not UTF-8, and a 2 GB file of zeros. Every failure is exit 1 and one
 // clean line naming the file; no output is ever partial. The CLI runs as a child process (fork/exec,
 // no shell), so that the tests can signal it and read its exit status, time and memory use.
+#include "cli_run.hpp"
 #include "test_support.hpp"
 
 #include "../fuzz/invariants.hpp"
@@ -36,126 +37,19 @@
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
-
-struct Run {
-    int status = -1;        // exit code, or -1 when killed by a signal
-    int signal = 0;         // the signal that killed it, or 0
-    std::string out;
-    std::string err;
-    double seconds = 0.0;
-    long max_rss_kb = 0;    // peak resident memory of the CLI process
-};
-
-std::string slurp(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
+using cli_run::Child;
+using cli_run::Clock;
+using cli_run::ended;
+using cli_run::Run;
+using cli_run::run_cli;
+using cli_run::scratch;
+using cli_run::scratch_root;
+using cli_run::start_cli;
+using cli_run::start_cli_on_pipe;
+using cli_run::wait_for;
+using test_support::read_text;
 
 void spit(const fs::path& path, const std::string& content) { std::ofstream(path, std::ios::binary) << content; }
-
-/// This process's scratch folder, removed when the test program exits.
-const fs::path& scratch_root() {
-    struct Root {
-        fs::path path = fs::temp_directory_path() / ("mocapseg-faults-" + std::to_string(::getpid()));
-        ~Root() {
-            std::error_code ignored;
-            fs::permissions(path, fs::perms::owner_all, fs::perm_options::add, ignored);
-            for (auto it = fs::recursive_directory_iterator(path, ignored); it != fs::recursive_directory_iterator();
-                 it.increment(ignored))
-                if (!it->is_symlink(ignored))  // chmod follows links: it would change the data they point at
-                    fs::permissions(it->path(), fs::perms::owner_all, fs::perm_options::add, ignored);
-            fs::remove_all(path, ignored);
-        }
-    };
-    static const Root root;
-    return root.path;
-}
-
-/// A fresh, empty folder for one test.
-fs::path scratch(const std::string& name) {
-    const fs::path dir = scratch_root() / name;
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
-
-struct Child {
-    pid_t pid = -1;
-    fs::path out, err;
-    Clock::time_point start;
-};
-
-/// Starts mocapseg-cli with `args`, its stdout and stderr going to files in the scratch folder;
-/// `in_child` runs in the child just before exec (e.g. to set a resource limit).
-Child start_cli(const std::vector<std::string>& args, const std::function<void()>& in_child = {}) {
-    static int runs = 0;
-    Child child;
-    child.out = scratch_root() / ("stdout-" + std::to_string(++runs));
-    child.err = scratch_root() / ("stderr-" + std::to_string(runs));
-    fs::create_directories(scratch_root());
-    std::vector<char*> argv{const_cast<char*>(MOCAPSEG_CLI)};
-    for (const std::string& arg : args) argv.push_back(const_cast<char*>(arg.c_str()));
-    argv.push_back(nullptr);
-    child.start = Clock::now();
-    child.pid = ::fork();
-    REQUIRE(child.pid >= 0);
-    if (child.pid == 0) {
-        const int out = ::open(child.out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-        const int err = ::open(child.err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-        if (out < 0 || err < 0 || ::dup2(out, 1) < 0 || ::dup2(err, 2) < 0) ::_exit(126);
-        // A test run in the background inherits SIGINT ignored; the CLI must see signals as a user's shell sends them.
-        for (const int signal : {SIGINT, SIGTERM, SIGHUP}) std::signal(signal, SIG_DFL);
-        sigset_t none;
-        sigemptyset(&none);
-        ::sigprocmask(SIG_SETMASK, &none, nullptr);
-        if (in_child) in_child();
-        ::execv(argv[0], argv.data());
-        ::_exit(127);
-    }
-    return child;
-}
-
-// Starts mocapseg-cli with TMPDIR set to `tmp` and standard input the read end of a pipe; returns the
-// child and the pipe's write end, which the caller writes to and closes.
-std::pair<Child, int> start_cli_on_pipe(const std::vector<std::string>& args, const fs::path& tmp) {
-    int pipe_ends[2];
-    REQUIRE(::pipe(pipe_ends) == 0);
-    const Child child = start_cli(args, [&] {
-        ::setenv("TMPDIR", tmp.c_str(), 1);
-        ::dup2(pipe_ends[0], 0);
-        ::close(pipe_ends[0]);
-        ::close(pipe_ends[1]);
-    });
-    ::close(pipe_ends[0]);
-    return {child, pipe_ends[1]};
-}
-
-Run wait_for(const Child& child) {
-    int raw = 0;
-    rusage usage{};
-    REQUIRE(::wait4(child.pid, &raw, 0, &usage) == child.pid);
-    Run r;
-    r.seconds = std::chrono::duration<double>(Clock::now() - child.start).count();
-    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    r.signal = WIFSIGNALED(raw) ? WTERMSIG(raw) : 0;
-    r.max_rss_kb = usage.ru_maxrss;
-    r.out = slurp(child.out);
-    r.err = slurp(child.err);
-    return r;
-}
-
-Run cli(const std::vector<std::string>& args, const std::function<void()>& in_child = {}) {
-    return wait_for(start_cli(args, in_child));
-}
-
-// Whether the child has ended, without reaping it (wait_for still can).
-bool ended(const Child& child) {
-    siginfo_t info{};
-    return ::waitid(P_PID, static_cast<id_t>(child.pid), &info, WEXITED | WNOHANG | WNOWAIT) == 0 && info.si_pid == child.pid;
-}
 
 long lines(const std::string& text) { return static_cast<long>(std::count(text.begin(), text.end(), '\n')); }
 
@@ -213,7 +107,7 @@ TEST_CASE("an input that cannot be read is one clean error") {
     // Reading /proc/self/mem at offset 0 fails with EIO for everyone, root included.
     const fs::path mem = dir / "mem.amc";
     fs::create_symlink("/proc/self/mem", mem);
-    const Run eio = cli({"--asf", sample_asf(), mem.string()});
+    const Run eio = run_cli({"--asf", sample_asf(), mem.string()});
     CHECK(eio.status == 1);
     CHECK(lines(eio.err) == 1);
     CHECK(eio.err.find(mem.string() + ":1: cannot read AMC file: Input/output error") != std::string::npos);
@@ -227,7 +121,7 @@ TEST_CASE("an input that cannot be read is one clean error") {
              "(the unreadable /proc/self/mem case above still ran)");
         return;
     }
-    const Run denied = cli({"--asf", sample_asf(), locked.string()});
+    const Run denied = run_cli({"--asf", sample_asf(), locked.string()});
     CHECK(denied.status == 1);
     CHECK(lines(denied.err) == 1);
     CHECK(denied.err.find(locked.string() + ": cannot open AMC file: Permission denied") != std::string::npos);
@@ -238,15 +132,15 @@ TEST_CASE("a directory as input is one clean error") {
     fs::create_directories(dir / "take.amc");
     fs::create_directories(dir / "take.bvh");
     fs::create_directories(dir / "take");
-    const Run amc = cli({"--asf", sample_asf(), (dir / "take.amc").string()});
+    const Run amc = run_cli({"--asf", sample_asf(), (dir / "take.amc").string()});
     CHECK(amc.status == 1);
     CHECK(lines(amc.err) == 1);
     CHECK(amc.err.find((dir / "take.amc").string() + ": cannot read AMC file: it is a directory") != std::string::npos);
-    const Run bvh = cli({(dir / "take.bvh").string()});
+    const Run bvh = run_cli({(dir / "take.bvh").string()});
     CHECK(bvh.status == 1);
     CHECK(lines(bvh.err) == 1);
     CHECK(bvh.err.find((dir / "take.bvh").string() + ": cannot read file: it is a directory") != std::string::npos);
-    const Run plain = cli({(dir / "take").string()});
+    const Run plain = run_cli({(dir / "take").string()});
     CHECK(plain.status == 1);
     CHECK(plain.err.find("unknown motion file type") != std::string::npos);
     for (const Run* r : {&amc, &bvh, &plain}) CHECK(r->out.empty());
@@ -255,19 +149,19 @@ TEST_CASE("a directory as input is one clean error") {
 TEST_CASE("output (-o) into a missing, read-only or non-file target fails without writing") {
     const fs::path dir = scratch("targets");
     const fs::path missing = dir / "no-such-folder" / "result.json";
-    const Run r = cli({"-o", missing.string(), sample_amc()});
+    const Run r = run_cli({"-o", missing.string(), sample_amc()});
     CHECK(r.status == 1);
     CHECK(lines(r.err) == 1);
     CHECK(r.err.find(missing.string() + ": cannot write output: folder " + missing.parent_path().string() +
                      ": No such file or directory") != std::string::npos);
     CHECK_FALSE(fs::exists(missing.parent_path()));
 
-    const Run folder = cli({"-o", dir.string(), sample_amc()});
+    const Run folder = run_cli({"-o", dir.string(), sample_amc()});
     CHECK(folder.status == 1);
     CHECK(folder.err.find(dir.string() + ": is a directory") != std::string::npos);
 
     // /proc takes no new files, whoever asks.
-    const Run proc = cli({"-o", "/proc/mocapseg-result.json", sample_amc()});
+    const Run proc = run_cli({"-o", "/proc/mocapseg-result.json", sample_amc()});
     CHECK(proc.status == 1);
     CHECK(lines(proc.err) == 1);
     CHECK(proc.err.find("/proc/mocapseg-result.json: cannot create output file") != std::string::npos);
@@ -280,7 +174,7 @@ TEST_CASE("output (-o) into a missing, read-only or non-file target fails withou
         WARN("running as root, which writes into chmod 555 folders: the read-only folder case is skipped "
              "(the /proc case above still ran)");
     } else {
-        const Run denied = cli({"-o", (read_only / "result.json").string(), sample_amc()});
+        const Run denied = run_cli({"-o", (read_only / "result.json").string(), sample_amc()});
         CHECK(denied.status == 1);
         CHECK(denied.err.find("result.json: cannot write output: folder " + read_only.string() + ": Permission denied") !=
               std::string::npos);
@@ -294,7 +188,7 @@ TEST_CASE("output (-o) to /dev/full fails with a message and leaves /dev/full a 
         WARN("skipped: no /dev/full on this system");
         return;
     }
-    const Run r = cli({"-o", "/dev/full", sample_amc()});
+    const Run r = run_cli({"-o", "/dev/full", sample_amc()});
     CHECK(r.status == 1);
     CHECK(lines(r.err) == 1);
     CHECK(r.err.find("/dev/full: cannot write output: No space left on device") != std::string::npos);
@@ -315,7 +209,7 @@ TEST_CASE("a run stopped by a signal leaves the target as it was and no temporar
         REQUIRE(::kill(child.pid, signal) == 0);
         const Run r = wait_for(child);
         CHECK(r.signal == signal);
-        CHECK(slurp(target) == "previous result\n");
+        CHECK(read_text(target) == "previous result\n");
         CHECK(hidden_files(dir).empty());
     }
 }
@@ -355,7 +249,7 @@ TEST_CASE("a --split run stopped while writing pieces: SIGTERM removes the tempo
             const fs::path file = entry.path();
             if (file.filename().string().front() == '.') continue;
             INFO(file.string());
-            if (file.extension() == ".asf") CHECK(slurp(file) == slurp(sample_asf()));
+            if (file.extension() == ".asf") CHECK(read_text(file) == read_text(sample_asf()));
             else CHECK_NOTHROW(mocapseg::read_amc(file.string(), skeleton));
         }
     }
@@ -419,7 +313,7 @@ TEST_CASE("a batch of good and bad files: the good ones give results, exit 1, on
     spit(nul, amc_with_line_4(std::string("lfemur 1 2\0 3", 13)));
     const fs::path truncated = dir / "truncated.amc";
     spit(truncated, ":FULLY-SPECIFIED\n:DEGREES\n");
-    const Run r = cli({"--asf", sample_asf(), sample_amc(), missing.string(), folder.string(), nul.string(),
+    const Run r = run_cli({"--asf", sample_asf(), sample_amc(), missing.string(), folder.string(), nul.string(),
                        truncated.string(), good.string()});
     CHECK(r.status == 1);
     CHECK(lines(r.err) == 4);
@@ -446,7 +340,7 @@ TEST_CASE("bytes that are not UTF-8 give clean one-line errors, and clean JSON f
     const fs::path dir = scratch("utf8");
     const fs::path amc = dir / "bone.amc";
     spit(amc, amc_with_line_4("\xFF\xFE\x1B[31mbone 1 2 3"));
-    const Run bone = cli({"--asf", sample_asf(), amc.string()});
+    const Run bone = run_cli({"--asf", sample_asf(), amc.string()});
     CHECK(bone.status == 1);
     CHECK(lines(bone.err) == 1);
     CHECK(invariants::clean_text(bone.err));
@@ -456,7 +350,7 @@ TEST_CASE("bytes that are not UTF-8 give clean one-line errors, and clean JSON f
     // A skeleton whose hierarchy names a bone in Latin-1 ("f\xE9mur"), which :bonedata spells in UTF-8.
     const fs::path asf = dir / "latin1.asf";
     spit(asf, ":bonedata\nbegin\nname f\xC3\xA9mur\nend\n:hierarchy\nbegin\nroot f\xE9mur\nend\n");
-    const Run skeleton = cli({"--asf", asf.string(), sample_amc()});
+    const Run skeleton = run_cli({"--asf", asf.string(), sample_amc()});
     CHECK(skeleton.status == 1);
     CHECK(lines(skeleton.err) == 1);
     CHECK(invariants::clean_text(skeleton.err));
@@ -466,7 +360,7 @@ TEST_CASE("bytes that are not UTF-8 give clean one-line errors, and clean JSON f
     // A file name that is not UTF-8 still gives a JSON document (the byte becomes U+FFFD), not an abort.
     const fs::path latin1_name = dir / "caf\xE9.amc";
     fs::copy_file(sample_amc(), latin1_name);
-    const Run named = cli({"--asf", sample_asf(), latin1_name.string()});
+    const Run named = run_cli({"--asf", sample_asf(), latin1_name.string()});
     CHECK(named.status == 0);
     CHECK(named.err.empty());
     REQUIRE(invariants::clean_text(named.out));
@@ -487,7 +381,7 @@ TEST_CASE("a 2 GB sparse file of zeros is rejected at once, in bounded memory") 
         const std::vector<std::string> args = name == "x.asf"   ? std::vector<std::string>{"--asf", zeros.string(), sample_amc()}
                                               : name == "x.amc" ? std::vector<std::string>{"--asf", sample_asf(), zeros.string()}
                                                                 : std::vector<std::string>{zeros.string()};
-        const Run r = cli(args);
+        const Run r = run_cli(args);
         INFO(name << ": " << r.err << " in " << r.seconds << " s, " << r.max_rss_kb << " kB");
         CHECK(r.status == 1);
         CHECK(lines(r.err) == 1);
@@ -533,7 +427,7 @@ fs::path copy_sample(const fs::path& dir) {
 TEST_CASE("an output that resolves to an input or to another output is refused before reading") {
     const fs::path dir = scratch("overwrite-input");
     const fs::path input = copy_sample(dir);
-    const std::string original = slurp(input);
+    const std::string original = read_text(input);
     fs::create_symlink(input, dir / "link.json");
     fs::create_hard_link(input, dir / "hard.json");
     const fs::path not_yet = dir / "new.json";
@@ -558,7 +452,7 @@ TEST_CASE("an output that resolves to an input or to another output is refused b
     };
     for (const Case& c : cases) {
         INFO(c.args[1]);
-        const Run r = cli(c.args);
+        const Run r = run_cli(c.args);
         CHECK(r.status == 1);
         CHECK(lines(r.err) == 1);
         CHECK(r.err.find(c.message) != std::string::npos);
@@ -572,7 +466,7 @@ TEST_CASE("an output that resolves to an input or to another output is refused b
     CHECK(piped.status == 1);
     CHECK(piped.err.find(fifo.string() + ": is also an input") != std::string::npos);
     fs::remove(fifo);
-    CHECK(slurp(input) == original);
+    CHECK(read_text(input) == original);
     CHECK(fs::is_symlink(dir / "link.json"));
     CHECK_FALSE(fs::exists(not_yet));
     CHECK(all_files(dir) == std::vector<std::string>{"hard.json", "link.json", "sample.amc", "sample.asf"});
@@ -587,7 +481,7 @@ TEST_CASE("a failing run leaves no output behind, whatever fails") {
          {std::vector<std::string>{"--split", pieces.string(), "--report", "/nonexistent/r.svg", input.string()},
           std::vector<std::string>{"--split", pieces.string(), "-o", "/nonexistent/o.json", input.string()},
           std::vector<std::string>{"--report", (dir / "r.svg").string(), "-o", "/nonexistent/o.json", input.string()}}) {
-        const Run r = cli(args);
+        const Run r = run_cli(args);
         CHECK(r.status == 1);
         CHECK(lines(r.err) == 1);
         CHECK(r.err.find("/nonexistent/") != std::string::npos);
@@ -605,19 +499,19 @@ TEST_CASE("a failing run leaves no output behind, whatever fails") {
     CHECK(piped.err.find("/nonexistent/o.json: cannot write output: folder /nonexistent") != std::string::npos);
     fs::remove(fifo);
     // --force with a folder where the last piece goes: refused before any piece is committed.
-    const Run first = cli({"--split", pieces.string(), input.string()});
+    const Run first = run_cli({"--split", pieces.string(), input.string()});
     REQUIRE(first.status == 0);
     const std::vector<std::string> names = all_files(pieces);
     REQUIRE(names.size() >= 3);
     for (const std::string& name : names) fs::remove(pieces / name);
     fs::create_directory(pieces / names.back());
-    const Run forced = cli({"--split", pieces.string(), "--force", "-o", (dir / "o.json").string(), input.string()});
+    const Run forced = run_cli({"--split", pieces.string(), "--force", "-o", (dir / "o.json").string(), input.string()});
     CHECK(forced.status == 1);
     CHECK(forced.err.find((pieces / names.back()).string() + ": is a directory") != std::string::npos);
     CHECK(all_files(pieces) == std::vector<std::string>{names.back()});
     CHECK_FALSE(fs::exists(dir / "o.json"));
     // A split folder that cannot be created is refused before the work too.
-    const Run blocked = cli({"--split", (dir / "sample.asf" / "pieces").string(), "-o", (dir / "o.json").string(), input.string()});
+    const Run blocked = run_cli({"--split", (dir / "sample.asf" / "pieces").string(), "-o", (dir / "o.json").string(), input.string()});
     CHECK(blocked.status == 1);
     CHECK(blocked.err.find("cannot create output directory") != std::string::npos);
     CHECK(blocked.seconds < 0.5 * test_support::sanitizer_slowdown);
@@ -629,17 +523,17 @@ TEST_CASE("-o over an existing file keeps its permissions, a new file gets the u
     const fs::path target = dir / "private.json";
     spit(target, "old\n");
     fs::permissions(target, fs::perms::owner_read | fs::perms::owner_write);
-    const Run r = cli({"-o", target.string(), sample_amc()});
+    const Run r = run_cli({"-o", target.string(), sample_amc()});
     REQUIRE(r.status == 0);
-    CHECK(slurp(target).find("\"cuts\"") != std::string::npos);
+    CHECK(read_text(target).find("\"cuts\"") != std::string::npos);
     CHECK(fs::status(target).permissions() == (fs::perms::owner_read | fs::perms::owner_write));
     fs::permissions(target, fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read | fs::perms::others_read |
                                 fs::perms::owner_exec);
-    REQUIRE(cli({"-o", target.string(), sample_amc()}).status == 0);
+    REQUIRE(run_cli({"-o", target.string(), sample_amc()}).status == 0);
     CHECK(fs::status(target).permissions() == (fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read |
                                                fs::perms::others_read | fs::perms::owner_exec));
     const fs::path fresh = dir / "fresh.json";
-    REQUIRE(cli({"-o", fresh.string(), sample_amc()}, [] { ::umask(027); }).status == 0);
+    REQUIRE(run_cli({"-o", fresh.string(), sample_amc()}, [] { ::umask(027); }).status == 0);
     CHECK(fs::status(fresh).permissions() == (fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read));
 }
 
@@ -666,13 +560,13 @@ TEST_CASE("every terminating signal removes the temporary files, a file size lim
         CHECK(r.signal == signal);
         CHECK(hidden_files(pieces).empty());
         CHECK(all_files(pieces).empty());   // pieces are committed together with the result, after it is staged
-        CHECK(slurp(target) == "previous result\n");
+        CHECK(read_text(target) == "previous result\n");
         CHECK(hidden_files(dir).empty());
     }
     CHECK(interrupted >= 6);   // the pieces of 12 inputs take a while: most signals arrive in time
     // `ulimit -f 100` (51,200 bytes) with --split: pieces larger than that cannot be written.
     const fs::path pieces = dir / "pieces";
-    const Run limited = cli({"--split", pieces.string(), "-o", target.string(), sample_amc()}, [] {
+    const Run limited = run_cli({"--split", pieces.string(), "-o", target.string(), sample_amc()}, [] {
         const rlimit small{100 * 512, 100 * 512};
         ::setrlimit(RLIMIT_FSIZE, &small);
     });
@@ -680,14 +574,14 @@ TEST_CASE("every terminating signal removes the temporary files, a file size lim
     CHECK(lines(limited.err) == 1);
     CHECK(limited.err.find("cannot write output file: File too large") != std::string::npos);
     CHECK(all_files(pieces).empty());
-    CHECK(slurp(target) == "previous result\n");
+    CHECK(read_text(target) == "previous result\n");
 }
 
 TEST_CASE("split refuses a pipe before reading it, and an input changed since it was segmented") {
     const fs::path dir = scratch("split-twice");
     const fs::path fifo = dir / "take.amc";
     REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
-    const Run r = cli({"--asf", sample_asf(), "--split", (dir / "pieces").string(), fifo.string()});
+    const Run r = run_cli({"--asf", sample_asf(), "--split", (dir / "pieces").string(), fifo.string()});
     CHECK(r.status == 1);
     CHECK(lines(r.err) == 1);
     CHECK(r.err.find(fifo.string() + ": cannot split: expected a regular file") != std::string::npos);
@@ -699,7 +593,7 @@ namespace {
 
 // The sample recording `copies` times over as one AMC file (frames renumbered): 3,600 frames a copy.
 fs::path long_recording(const fs::path& dir, int copies) {
-    std::istringstream in(slurp(sample_amc()));
+    std::istringstream in(read_text(sample_amc()));
     std::string header, frames, line;
     bool in_frames = false;
     while (std::getline(in, line)) {
@@ -751,7 +645,7 @@ TEST_CASE("option values do not drive memory or time without bound") {
         std::vector<std::string> args{"--asf", asf, "--method", "paper"};   // sigma, K and k are its options
         args.insert(args.end(), c.options.begin(), c.options.end());
         args.push_back(c.input);
-        const Run r = cli(args);
+        const Run r = run_cli(args);
         INFO(args[4] << " " << args[5] << " " << c.input << ": " << r.err << " in " << r.seconds << " s, " << r.max_rss_kb << " kB");
         CHECK(r.status == c.status);
         if (c.status == 0) CHECK(nlohmann::json::parse(r.out).at("frames") == (c.input == sample ? 3600 : 46800));
@@ -768,7 +662,7 @@ TEST_CASE("truth and joint-map readers: binary data is an error on its line, in 
              {std::vector<std::string>{"eval", "--truth", device, sample_amc()},
               std::vector<std::string>{"--report", (scratch("truth-devices") / "r.svg").string(), "--truth", device, sample_amc()},
               std::vector<std::string>{"--joint-map", device, bvh}}) {
-            const Run r = cli(args);
+            const Run r = run_cli(args);
             INFO(args[0] << " " << device << ": " << r.err << " in " << r.seconds << " s, " << r.max_rss_kb << " kB");
             CHECK(r.status == 1);
             CHECK(lines(r.err) == 1);
@@ -792,7 +686,7 @@ TEST_CASE("running out of memory reading a truth file names the file") {
         for (int mb = 0; mb < 24; ++mb) out << block;   // 25 million lines, each held as a string
         out << "x\n";
     }
-    const Run r = cli({"eval", "--truth", truth.string(), sample_amc()}, [] {
+    const Run r = run_cli({"eval", "--truth", truth.string(), sample_amc()}, [] {
         const rlimit space{512u << 20, 512u << 20};
         ::setrlimit(RLIMIT_AS, &space);
     });
@@ -813,7 +707,7 @@ TEST_CASE("error messages quote at most ~80 characters of a huge line") {
     spit(long_truth, std::string(50 << 20, 't') + "\n");
     for (const std::vector<std::string>& args : {std::vector<std::string>{long_value.string()},
                                                  std::vector<std::string>{"eval", "--truth", long_truth.string(), sample_amc()}}) {
-        const Run r = cli(args);
+        const Run r = run_cli(args);
         INFO(r.err.substr(0, 300) << " in " << r.seconds << " s, " << r.max_rss_kb << " kB");
         CHECK(r.status == 1);
         CHECK(lines(r.err) == 1);
@@ -821,7 +715,7 @@ TEST_CASE("error messages quote at most ~80 characters of a huge line") {
         CHECK(r.seconds < 10.0 * test_support::sanitizer_slowdown);
         CHECK(r.max_rss_kb < 300 * 1024 * test_support::sanitizer_slowdown);
     }
-    const Run value = cli({long_value.string()});
+    const Run value = run_cli({long_value.string()});
     CHECK(value.err.find(long_value.string() + ":") != std::string::npos);
     CHECK(value.err.find("'" + std::string(80, 'x') + "\xE2\x80\xA6'") != std::string::npos);
 }
@@ -862,7 +756,7 @@ TEST_CASE("batch CSV quotes the input column (RFC 4180), text output escapes con
         fs::create_symlink(sample_amc(), dir / name);
         args.push_back((dir / name).string());
     }
-    const Run csv = cli(args);
+    const Run csv = run_cli(args);
     REQUIRE(csv.status == 0);
     const auto rows = parse_csv(csv.out);
     REQUIRE(rows.size() > 3);
@@ -880,7 +774,7 @@ TEST_CASE("batch CSV quotes the input column (RFC 4180), text output escapes con
     CHECK(csv.out.find((dir / "plain.amc").string() + ",1,") != std::string::npos);   // unquoted when it needs none
     // A file that fails keeps its row, its name quoted the same way.
     const std::string gone = (dir / "gone,\"q\".amc").string();
-    const Run failed = cli({"--format", "csv", "--asf", sample_asf(), gone, (dir / "plain.amc").string()});
+    const Run failed = run_cli({"--format", "csv", "--asf", sample_asf(), gone, (dir / "plain.amc").string()});
     CHECK(failed.status == 1);
     const auto failed_rows = parse_csv(failed.out);
     REQUIRE(failed_rows.size() > 2);
@@ -890,13 +784,13 @@ TEST_CASE("batch CSV quotes the input column (RFC 4180), text output escapes con
 
     const fs::path escape = dir / "red\x1B[31m.amc";
     fs::create_symlink(sample_amc(), escape);
-    const Run text = cli({"--format", "text", "--asf", sample_asf(), escape.string(), (dir / names[1]).string()});
+    const Run text = run_cli({"--format", "text", "--asf", sample_asf(), escape.string(), (dir / names[1]).string()});
     REQUIRE(text.status == 0);
     CHECK(text.out.find('\x1B') == std::string::npos);
     CHECK(text.out.find(dir.string() + "/red\\x1B[31m.amc: 3600 frames") != std::string::npos);
     CHECK(text.out.find(dir.string() + "/new\\x0Aline.amc: 3600 frames") != std::string::npos);
     // An error naming such a file is still one line.
-    const Run missing = cli({"--asf", sample_asf(), (dir / "gone\nfor good.amc").string()});
+    const Run missing = run_cli({"--asf", sample_asf(), (dir / "gone\nfor good.amc").string()});
     CHECK(missing.status == 1);
     CHECK(lines(missing.err) == 1);
     CHECK(missing.err.find(dir.string() + "/gone\\x0Afor good.amc: cannot open AMC file") != std::string::npos);
@@ -905,7 +799,7 @@ TEST_CASE("batch CSV quotes the input column (RFC 4180), text output escapes con
 TEST_CASE("a motionless recording is one segment (identical frames, all zeros, BVH)") {
     const fs::path dir = scratch("motionless");
     // The sample's first frame block, 10,000 times; the same with every value 0; a BVH frame 10,000 times.
-    std::istringstream sample(slurp(sample_amc()));
+    std::istringstream sample(read_text(sample_amc()));
     std::string header, line;
     std::vector<std::string> frame;
     while (std::getline(sample, line) && line != "1") header += line + "\n";
@@ -926,7 +820,7 @@ TEST_CASE("a motionless recording is one segment (identical frames, all zeros, B
     }
     spit(dir / "still.amc", still);
     spit(dir / "zeros.amc", zeros);
-    const std::string bvh = slurp(test_support::test_data("cgspeed.bvh"));
+    const std::string bvh = read_text(test_support::test_data("cgspeed.bvh"));
     std::istringstream motion(bvh.substr(bvh.find("Frame Time:")));
     std::getline(motion, line);   // the Frame Time line
     std::getline(motion, line);   // the first frame
@@ -934,7 +828,7 @@ TEST_CASE("a motionless recording is one segment (identical frames, all zeros, B
     for (int f = 0; f < 10000; ++f) still_bvh += line + "\n";
     spit(dir / "still.bvh", still_bvh);
     for (const std::string name : {"still.amc", "zeros.amc", "still.bvh"}) {
-        const Run r = name == "still.bvh" ? cli({(dir / name).string()}) : cli({"--asf", sample_asf(), (dir / name).string()});
+        const Run r = name == "still.bvh" ? run_cli({(dir / name).string()}) : run_cli({"--asf", sample_asf(), (dir / name).string()});
         INFO(name << ": " << r.err);
         REQUIRE(r.status == 0);
         const auto result = nlohmann::json::parse(r.out);

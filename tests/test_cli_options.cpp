@@ -339,7 +339,7 @@ TEST_CASE("an output named - is standard output") {
     CHECK(report.status == 0);
     CHECK(report.out.rfind("<?xml", 0) == 0);
     CHECK(report.out.find("</svg>") != std::string::npos);
-    CHECK(cli_run::slurp(dir / "cuts.json") == plain.out);
+    CHECK(test_support::read_text(dir / "cuts.json") == plain.out);
     const Run both = cli("--report - " + sample());   // both would go to stdout
     CHECK(both.status == 2);
     CHECK(both.out.empty());
@@ -362,10 +362,10 @@ TEST_CASE("an output that is a symbolic link is written through it, the link kep
         INFO(link << ": " << r.err);
         CHECK(r.status == 0);
         CHECK(fs::is_symlink(dir / link));
-        CHECK(cli_run::slurp(dir / link) == plain.out);
+        CHECK(test_support::read_text(dir / link) == plain.out);
     }
-    CHECK(cli_run::slurp(dir / "results" / "cuts.json") == plain.out);
-    CHECK(cli_run::slurp(dir / "results" / "new.json") == plain.out);
+    CHECK(test_support::read_text(dir / "results" / "cuts.json") == plain.out);
+    CHECK(test_support::read_text(dir / "results" / "new.json") == plain.out);
     // No temporary file is left beside either.
     std::size_t files = 0;
     for (const auto& entry : fs::directory_iterator(dir / "results")) files += entry.is_regular_file() ? 1 : 0;

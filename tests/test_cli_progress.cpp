@@ -5,12 +5,6 @@
 #include "cli_run.hpp"
 #include "test_support.hpp"
 
-#include <pty.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <fcntl.h>
-
 #include <regex>
 #include <set>
 
@@ -30,33 +24,6 @@ std::vector<std::string> lines_of(const std::string& text) {
     std::istringstream in(text);
     for (std::string line; std::getline(in, line);) lines.push_back(line);
     return lines;
-}
-
-// Runs mocapseg-cli with stderr (and stdin) on a pseudo-terminal and stdout to a file: what the
-// terminal showed, and the stdout.
-cli_run::Run on_terminal(const std::vector<std::string>& args) {
-    const auto out = cli_run::scratch("progress-terminal") / "stdout";
-    int master = -1;
-    const pid_t child = forkpty(&master, nullptr, nullptr, nullptr);
-    REQUIRE(child >= 0);
-    if (child == 0) {
-        const int file = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        if (file < 0 || dup2(file, STDOUT_FILENO) < 0) _exit(127);
-        std::vector<char*> argv{const_cast<char*>(MOCAPSEG_CLI)};
-        for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-        argv.push_back(nullptr);
-        execv(MOCAPSEG_CLI, argv.data());
-        _exit(127);
-    }
-    cli_run::Run r;
-    char buffer[4096];
-    for (ssize_t got; (got = ::read(master, buffer, sizeof buffer)) > 0;) r.err.append(buffer, static_cast<std::size_t>(got));
-    int status = 0;
-    waitpid(child, &status, 0);
-    ::close(master);
-    r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = cli_run::slurp(out);
-    return r;
 }
 
 }  // namespace
@@ -90,7 +57,7 @@ TEST_CASE("options --progress and --no-progress exclude each other") {
 
 TEST_CASE("on a terminal a batch shows one status line, redrawn in place and cleared at the end") {
     const std::string sample = sample_data("sample.amc");
-    const cli_run::Run shown = on_terminal({"-j", "1", sample, sample, sample, sample});
+    const cli_run::Run shown = cli_run::run_cli_on_terminal({"-j", "1", sample, sample, sample, sample});
     REQUIRE(shown.status == 0);
     CHECK_THAT(shown.err, Contains("\r\033[Kmocapseg-cli: ") && Contains("/4 files, "));
     CHECK(shown.err.find('\n') == std::string::npos);   // redrawn, never scrolled
@@ -98,10 +65,10 @@ TEST_CASE("on a terminal a batch shows one status line, redrawn in place and cle
     CHECK(shown.err.substr(shown.err.size() - 4) == "\r\033[K");   // the terminal left as it was
     CHECK(shown.out == cli_run::cli("-j 1 " + four_samples()).out);
 
-    const cli_run::Run silenced = on_terminal({"--no-progress", sample, sample});
+    const cli_run::Run silenced = cli_run::run_cli_on_terminal({"--no-progress", sample, sample});
     REQUIRE(silenced.status == 0);
     CHECK(silenced.err.empty());
-    const cli_run::Run short_work = on_terminal({sample});   // one file of 30 s: not long work
+    const cli_run::Run short_work = cli_run::run_cli_on_terminal({sample});   // one file of 30 s: not long work
     REQUIRE(short_work.status == 0);
     CHECK(short_work.err.empty());
 }

@@ -8,7 +8,7 @@
 #include <mocapseg/eval/truth.hpp>
 #include <mocapseg/features/motion_source.hpp>
 #include <mocapseg/io/asf.hpp>
-#include <mocapseg/outputs/atomic_file.hpp>
+#include <mocapseg/base/atomic_file.hpp>
 
 #include <cmath>
 #include <filesystem>

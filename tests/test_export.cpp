@@ -8,7 +8,7 @@
 #include "detail/text_scan.hpp"
 
 #include <mocapseg/error.hpp>
-#include <mocapseg/outputs/atomic_file.hpp>
+#include <mocapseg/base/atomic_file.hpp>
 #include <mocapseg/outputs/formats.hpp>
 
 #include <nlohmann/json.hpp>
@@ -256,7 +256,7 @@ TEST_CASE("AtomicFile: invisible until committed, gone when abandoned") {
         file.commit();
     }
     CHECK(folder_listing(dir) == std::set<std::string>{"out.txt"});
-    const std::string content = cli_run::slurp(target);
+    const std::string content = test_support::read_text(target);
     CHECK(content.size() == 6 + (3u << 20) + 4);
     CHECK(content.rfind("first x", 0) == 0);
     CHECK(content.substr(content.size() - 5) == "xlast");
@@ -266,21 +266,21 @@ TEST_CASE("AtomicFile: invisible until committed, gone when abandoned") {
         abandoned.write("never seen");
         abandoned.close();
     }
-    CHECK(cli_run::slurp(target) == content);
+    CHECK(test_support::read_text(target) == content);
     CHECK(folder_listing(dir) == std::set<std::string>{"out.txt"});
 
     mocapseg::AtomicFile moved_from(target);
     mocapseg::AtomicFile moved = std::move(moved_from);
     moved.write("moved");
     moved.commit();
-    CHECK(cli_run::slurp(target) == "moved");
+    CHECK(test_support::read_text(target) == "moved");
     CHECK_THROWS_WITH(moved.commit(), Catch::Contains(target + ": cannot replace output file: it is already committed"));
 
     const std::string missing = (dir / "no" / "such" / "folder.txt").string();
     CHECK_THROWS_WITH(mocapseg::AtomicFile(missing), Catch::Contains(missing + ": cannot create output file"));
     CHECK_THROWS_WITH(mocapseg::write_file_atomically(missing, "x"), Catch::Contains(missing + ": cannot create output file"));
     mocapseg::write_file_atomically(target, "replaced");
-    CHECK(cli_run::slurp(target) == "replaced");
+    CHECK(test_support::read_text(target) == "replaced");
     CHECK(folder_listing(dir) == std::set<std::string>{"out.txt"});
 }
 

@@ -9,7 +9,7 @@
 #include <mocapseg/io/asf.hpp>
 #include <mocapseg/io/bvh.hpp>
 #include <mocapseg/error.hpp>
-#include <mocapseg/outputs/atomic_file.hpp>
+#include <mocapseg/base/atomic_file.hpp>
 #include <mocapseg/outputs/formats.hpp>
 #include <mocapseg/outputs/output_plan.hpp>
 #include <mocapseg/pipeline/segmenter.hpp>

@@ -8,7 +8,7 @@
 #include "../fuzz/invariants.hpp"
 
 #include <mocapseg/error.hpp>
-#include <mocapseg/stages/filters.hpp>
+#include <mocapseg/stages/label_runs.hpp>
 #include <mocapseg/outputs/report.hpp>
 
 #include <nlohmann/json.hpp>
@@ -477,7 +477,7 @@ TEST_CASE("mocapseg-cli --report writes the SVG beside the usual output") {
     const cli_run::Run run = cli_run::cli("--report " + cli_run::quoted(svg_path) + " --truth " + truth + " " + sample);
     REQUIRE(run.status == 0);
     const auto result = nlohmann::json::parse(run.out);
-    const Document svg = xml_reader::parse(cli_run::slurp(svg_path));
+    const Document svg = xml_reader::parse(test_support::read_text(svg_path));
     CHECK(svg.with_classes("rect", {"run", "behaviour"}).size() == result.at("segments").size());
     CHECK(svg.with_classes("line", {"cut"}).size() == result.at("cuts").size());
     CHECK(svg.with_classes("rect", {"cut-score"}).size() == result.at("cuts").size());   // the default, kernel method

@@ -21,7 +21,7 @@
 namespace {
 
 namespace fs = std::filesystem;
-using cli_run::slurp;
+using test_support::read_text;
 
 mocapseg::Segment segment(long start, long end, int cluster, int behaviour = -1) {
     mocapseg::Segment s;
@@ -99,11 +99,11 @@ Split split_bvh_text(const std::string& text) {
 // numbering them back must give the input's frame blocks byte for byte.
 void check_amc_reassembly(const std::string& input, const std::vector<std::string>& pieces,
                           const std::vector<mocapseg::Segment>& segments) {
-    const Split original = split_amc_text(slurp(input));
+    const Split original = split_amc_text(read_text(input));
     REQUIRE(pieces.size() == segments.size());
     std::string body;
     for (std::size_t p = 0; p < pieces.size(); ++p) {
-        const Split piece = split_amc_text(slurp(pieces[p]));
+        const Split piece = split_amc_text(read_text(pieces[p]));
         REQUIRE(piece.header == original.header);
         long local = 0;
         for (const std::string& line : lines_of(piece.body)) {
@@ -126,11 +126,11 @@ void check_amc_reassembly(const std::string& input, const std::vector<std::strin
 
 void check_bvh_reassembly(const std::string& input, const std::vector<std::string>& pieces,
                           const std::vector<mocapseg::Segment>& segments) {
-    const Split original = split_bvh_text(slurp(input));
+    const Split original = split_bvh_text(read_text(input));
     REQUIRE(pieces.size() == segments.size());
     std::string body;
     for (std::size_t p = 0; p < pieces.size(); ++p) {
-        const Split piece = split_bvh_text(slurp(pieces[p]));
+        const Split piece = split_bvh_text(read_text(pieces[p]));
         const std::string count = std::to_string(segments[p].end_frame - segments[p].start_frame + 1);
         std::string header = piece.header;
         const std::size_t at = header.find("Frames: " + count);
@@ -223,8 +223,8 @@ TEST_CASE("an AMC file splits into pieces with the header and frames renumbered 
     const auto written = mocapseg::split_motion_file(test_support::test_data("tiny.amc"), split_of(segments), dir.string());
     REQUIRE(written.size() == 2);
     const std::string header = "# tiny hand-written motion for tiny.asf\n:FULLY-SPECIFIED\n:DEGREES\n";
-    CHECK(slurp(written[0]) == header + "1\nroot 1 2 3 10 20 30\nfemur -34.8715 -13.608 -82.0038\ntibia 40.5\nspine 1e-3 -2\n");
-    CHECK(slurp(written[1]) == header +
+    CHECK(read_text(written[0]) == header + "1\nroot 1 2 3 10 20 30\nfemur -34.8715 -13.608 -82.0038\ntibia 40.5\nspine 1e-3 -2\n");
+    CHECK(read_text(written[1]) == header +
                                    "1\nroot 1.5 2 3 11 21 31   \nspine 0 -0.25\n\ntibia 41\nfemur 1 2 3\n"
                                    "2\nroot 0 0 0 0 0 0\nfemur 4 5 6\ntibia -1.39149e-015\nspine 7 8\n");
     CHECK(folder_listing(dir) == std::set<std::string>{"tiny_seg01_cluster-0_000001-000001.amc",
@@ -249,7 +249,7 @@ TEST_CASE("a BVH file splits into pieces with the hierarchy and Frames updated")
             CHECK(piece.frame_time == whole.frame_time);
             CHECK(piece.hierarchy.channel_count == whole.hierarchy.channel_count);
         }
-        if (std::string(name) == "tiny_crlf.bvh") CHECK(slurp(written[1]).find("Frames: 1\r\n") != std::string::npos);
+        if (std::string(name) == "tiny_crlf.bvh") CHECK(read_text(written[1]).find("Frames: 1\r\n") != std::string::npos);
     }
 }
 
@@ -279,7 +279,7 @@ TEST_CASE("CMU 86_01 (CRLF) splits byte for byte") {
     const auto dir = cli_run::scratch("split-86_01");
     const auto written = mocapseg::split_motion_file(input, split_of(segments, {"walk", "jump"}), dir.string());
     CHECK(fs::path(written[1]).filename() == "86_01_seg02_jump_000551-001155.amc");
-    CHECK(slurp(written[1]).find("\r\n1\r\nroot ") != std::string::npos);
+    CHECK(read_text(written[1]).find("\r\n1\r\nroot ") != std::string::npos);
     check_amc_reassembly(input, written, segments);
 }
 
@@ -292,13 +292,13 @@ TEST_CASE("split refuses to overwrite and then writes nothing") {
     CHECK_THROWS_WITH(mocapseg::split_motion_file(input, split_of(segments), dir.string()),
                       Catch::Contains(existing.string() + ": already exists") && Catch::Contains("option 'force'"));
     CHECK(folder_listing(dir) == std::set<std::string>{existing.filename().string()});   // not even piece 1
-    CHECK(slurp(existing) == "keep me");
+    CHECK(read_text(existing) == "keep me");
 
     mocapseg::SplitOptions force;
     force.overwrite = true;
     const auto written = mocapseg::split_motion_file(input, split_of(segments), dir.string(), force);
     CHECK(folder_listing(dir) == file_names(written));
-    CHECK(slurp(existing).rfind("# tiny hand-written motion", 0) == 0);
+    CHECK(read_text(existing).rfind("# tiny hand-written motion", 0) == 0);
 }
 
 TEST_CASE("split of segments that do not fit the file writes nothing") {
@@ -357,7 +357,7 @@ TEST_CASE("mocapseg-cli --split writes one file per segment and refuses to overw
     const std::string first_piece = (dir / "pieces" / *expected.begin()).string();
     expected.insert("sample.asf");   // the skeleton, so that each piece segments as it is
     CHECK(folder_listing(dir / "pieces") == expected);
-    CHECK(slurp((dir / "pieces" / "sample.asf").string()) == slurp(test_support::sample_data("sample.asf")));
+    CHECK(read_text((dir / "pieces" / "sample.asf").string()) == read_text(test_support::sample_data("sample.asf")));
     const cli_run::Run piece = cli_run::cli("--format csv " + cli_run::quoted(first_piece));
     CHECK(piece.status == 0);
     CHECK(piece.err.empty());
@@ -367,11 +367,11 @@ TEST_CASE("mocapseg-cli --split writes one file per segment and refuses to overw
     CHECK(again.status == 1);
     CHECK(again.err.find(first_piece + ": already exists") != std::string::npos);
     CHECK_FALSE(fs::exists(dir / "r.json"));   // refused before anything was written
-    CHECK(slurp(first_piece) == "changed");
+    CHECK(read_text(first_piece) == "changed");
 
     const cli_run::Run forced = cli_run::cli("--split " + folder + " --force " + sample);
     CHECK(forced.status == 0);
-    CHECK(slurp(first_piece).rfind("# mocapseg synthetic motion", 0) == 0);
+    CHECK(read_text(first_piece).rfind("# mocapseg synthetic motion", 0) == 0);
     CHECK(folder_listing(dir / "pieces") == expected);
 
     CHECK(cli_run::cli("--force " + sample).status == 2);   // --force needs --split
@@ -467,7 +467,7 @@ TEST_CASE("split refuses an input that changed after it was segmented, writing n
     mocapseg::SplitOptions as_read;
     as_read.expected = mocapseg::stamp_of(input.string());
     // The same length, one value changed to one the segmentation never saw: only the stamp tells.
-    std::string text = slurp(input);
+    std::string text = read_text(input);
     const std::size_t digit = text.find_last_of("0123456789");
     REQUIRE(digit != std::string::npos);
     text[digit] = text[digit] == '9' ? '8' : '9';
@@ -516,10 +516,10 @@ TEST_CASE("split of two inputs whose skeletons differ but would share one copy i
     const cli_run::Run same = cli_run::cli("--split " + cli_run::quoted((dir / "same").string()) + " " + inputs);
     INFO(same.err);
     CHECK(same.status == 0);
-    CHECK(slurp((dir / "same" / "86.asf").string()) == slurp(test_support::sample_data("sample.asf")));
+    CHECK(read_text((dir / "same" / "86.asf").string()) == read_text(test_support::sample_data("sample.asf")));
     // b's skeleton changed (a longer bone): its pieces beside a's skeleton would read wrongly.
     { std::ofstream(dir / "b" / "86.asf", std::ios::app) << "\n"; }
-    std::string changed = slurp((dir / "b" / "86.asf").string());
+    std::string changed = read_text((dir / "b" / "86.asf").string());
     changed.replace(changed.find("length"), 6, "length 2.0 #");
     { std::ofstream(dir / "b" / "86.asf", std::ios::trunc) << changed; }
     const cli_run::Run differ = cli_run::cli("--split " + cli_run::quoted((dir / "differ").string()) + " " + inputs);

@@ -18,18 +18,15 @@
 #include <string>
 #include <vector>
 
+#include <csignal>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 using namespace mocapseg;
 using Catch::Contains;
 
 namespace {
-
-std::string read_bytes(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    REQUIRE(in);
-    std::ostringstream text;
-    text << in.rdbuf();
-    return text.str();
-}
 
 std::vector<std::string> split(const std::string& text, char separator) {
     std::vector<std::string> parts;
@@ -123,9 +120,9 @@ SyntheticOptions with_frames(long frames) {
 
 TEST_CASE("the default recording reproduces data/sample.* byte for byte", "[synthetic]") {
     const SyntheticRecording r = make_synthetic(SyntheticOptions{});
-    CHECK(r.asf == read_bytes(test_support::sample_data("sample.asf")));
-    CHECK(r.amc == read_bytes(test_support::sample_data("sample.amc")));
-    CHECK(r.truth_tsv == read_bytes(test_support::sample_data("sample_truth.tsv")));
+    CHECK(r.asf == test_support::read_text(test_support::sample_data("sample.asf")));
+    CHECK(r.amc == test_support::read_text(test_support::sample_data("sample.amc")));
+    CHECK(r.truth_tsv == test_support::read_text(test_support::sample_data("sample_truth.tsv")));
 }
 
 TEST_CASE("the same options give the same recording, another seed another motion", "[synthetic]") {
@@ -300,11 +297,39 @@ TEST_CASE("write_synthetic_files writes the three files and leaves no temporary 
     options.frames = 1000;
     options.name = "trial";
     options.sequence = {Behaviour::arm_circle, Behaviour::squat};
+    // A file of the user's that a fixed temporary name would have overwritten and then removed.
+    std::filesystem::create_directories(dir);
+    std::ofstream(dir / "trial.amc.tmp") << "mine\n";
     write_synthetic_files(dir.string(), options);
     const SyntheticRecording r = make_synthetic(options);
-    CHECK(read_bytes((dir / "trial.asf").string()) == r.asf);
-    CHECK(read_bytes((dir / "trial.amc").string()) == r.amc);
-    CHECK(read_bytes((dir / "trial_truth.tsv").string()) == r.truth_tsv);
+    CHECK(test_support::read_text((dir / "trial.asf").string()) == r.asf);
+    CHECK(test_support::read_text((dir / "trial.amc").string()) == r.amc);
+    CHECK(test_support::read_text((dir / "trial_truth.tsv").string()) == r.truth_tsv);
+    CHECK(test_support::read_text((dir / "trial.amc.tmp").string()) == "mine\n");
+    CHECK(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()) == 4);
+    std::filesystem::remove(dir / "trial.amc.tmp");
+
+    // A write that fails half-way (a 64 kB file-size limit; the AMC of 20,000 frames is ~6 MB)
+    // leaves the previous AMC as it was and no temporary file: the child reports an Error.
+    options.frames = 20000;
+    const pid_t child = ::fork();
+    REQUIRE(child >= 0);
+    if (child == 0) {
+        ::signal(SIGXFSZ, SIG_IGN);   // the write fails with EFBIG instead of killing the process
+        const rlimit small{64 * 1024, 64 * 1024};
+        ::setrlimit(RLIMIT_FSIZE, &small);
+        try {
+            write_synthetic_files(dir.string(), options);
+        } catch (const Error&) {
+            ::_exit(3);
+        }
+        ::_exit(0);
+    }
+    int status = 0;
+    REQUIRE(::waitpid(child, &status, 0) == child);
+    CHECK(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == 3);
+    CHECK(test_support::read_text((dir / "trial.amc").string()) == r.amc);
     CHECK(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()) == 3);
 
     // A directory that cannot exist, below a regular file, is reported by name.
@@ -372,7 +397,7 @@ TEST_CASE("the sample files parse with the ASF and AMC readers", "[synthetic]") 
     CHECK(motion.degrees);
     CHECK(motion.bones_present.size() == 29);
     // The reader puts the same numbers where this test's own parser finds them.
-    const ParsedAmc text = parse_amc_text(read_bytes(test_support::sample_data("sample.amc")));  // not default_amc(): the file itself
+    const ParsedAmc text = parse_amc_text(test_support::read_text(test_support::sample_data("sample.amc")));  // not default_amc(): the file itself
     const int tibia = skeleton.find("ltibia");
     for (long f : {0L, 1234L, 3599L})
         CHECK(motion.values(f, motion.offsets[static_cast<std::size_t>(tibia)]) ==

@@ -32,6 +32,13 @@ public:
     int run();
 
 private:
+    struct Plan;
+    /// Every usage mistake, and the method the flags select, before anything is read: throws
+    /// UsageError or mocapseg::OptionError (exit 2).
+    void check_usage();
+    /// The outputs checked against the inputs, each other and their folders; the truth and names read.
+    Plan plan_outputs();
+
     CLI::App* app_ = nullptr;
     mocapseg::Options options_;
     mocapseg::InputOptions input_;

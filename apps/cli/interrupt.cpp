@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "interrupt.hpp"
 
-#include <mocapseg/outputs/atomic_file.hpp>
+#include <mocapseg/base/atomic_file.hpp>
 
 #include <csignal>
 #include <thread>

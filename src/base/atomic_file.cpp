@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "mocapseg/outputs/atomic_file.hpp"
+#include "mocapseg/base/atomic_file.hpp"
 
 #include "mocapseg/error.hpp"
 

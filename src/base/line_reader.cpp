@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "io/line_reader.hpp"
+#include "base/line_reader.hpp"
 
 #include "mocapseg/error.hpp"
 #include "detail/paths.hpp"
@@ -9,7 +9,7 @@
 #include <cstring>
 #include <utility>
 
-namespace mocapseg::io {
+namespace mocapseg::base {
 namespace {
 
 // Large enough that a CMU trial takes a handful of reads.
@@ -115,4 +115,4 @@ void LineReader::refill() {
     while (complete_ > 0 && buffer_[complete_ - 1] != '\n') --complete_;
 }
 
-}  // namespace mocapseg::io
+}  // namespace mocapseg::base

@@ -6,7 +6,7 @@
 // corrupt data) is reported on its line instead of surfacing as a confusing parse error later. A
 // leading UTF-8 byte order mark is skipped.
 //
-//   io::LineReader lines(path, "AMC file");
+//   base::LineReader lines(path, "AMC file");
 //   std::string_view line;
 //   while (lines.next(line)) { ... lines.line_number() ... }
 //
@@ -19,7 +19,7 @@
 #include <string>
 #include <string_view>
 
-namespace mocapseg::io {
+namespace mocapseg::base {
 
 /// The longest line of ASF, AMC, joint-map and truth files, in bytes.
 constexpr std::size_t max_text_line = std::size_t{1} << 20;
@@ -78,4 +78,4 @@ private:
     std::uintmax_t bytes_read_ = 0;
 };
 
-}  // namespace mocapseg::io
+}  // namespace mocapseg::base

@@ -4,15 +4,15 @@
 // would copy the whole buffer first), and the size of a stream, for readers that bound what they
 // reserve by the input's size.
 //
-//   io::MemoryStream in(bytes);              // `bytes` must outlive `in`
-//   io::LineReader lines(in, "s3://bucket/86_01.amc");
+//   base::MemoryStream in(bytes);              // `bytes` must outlive `in`
+//   base::LineReader lines(in, "s3://bucket/86_01.amc");
 #include <cstdint>
 #include <istream>
 #include <optional>
 #include <streambuf>
 #include <string_view>
 
-namespace mocapseg::io {
+namespace mocapseg::base {
 
 class MemoryStream : public std::istream {
 public:
@@ -55,4 +55,4 @@ inline std::optional<std::uintmax_t> stream_bytes(std::istream& in) {
     return static_cast<std::uintmax_t>(end - here);
 }
 
-}  // namespace mocapseg::io
+}  // namespace mocapseg::base

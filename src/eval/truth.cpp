@@ -4,7 +4,7 @@
 #include "mocapseg/error.hpp"
 #include "detail/paths.hpp"
 #include "detail/text_scan.hpp"
-#include "io/line_reader.hpp"
+#include "base/line_reader.hpp"
 
 #include <algorithm>
 #include <filesystem>
@@ -41,7 +41,7 @@ struct Line {
 
 std::vector<Line> read_lines(std::istream& in, const std::string& name) {
     std::vector<Line> lines;
-    io::LineReader reader(in, name);
+    base::LineReader reader(in, name);
     std::string_view text;
     while (reader.next(text)) {
         std::size_t end = text.size();

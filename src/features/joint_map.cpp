@@ -4,7 +4,7 @@
 #include "mocapseg/error.hpp"
 #include "mocapseg/features/extractor.hpp"
 #include "detail/text_scan.hpp"
-#include "io/line_reader.hpp"
+#include "base/line_reader.hpp"
 
 #include <algorithm>
 #include <array>
@@ -125,7 +125,7 @@ BvhJointMap builtin_bvh_joint_map(const BvhHierarchy& hierarchy, const std::stri
 namespace {
 
 BvhJointMap read_joint_map_lines(const std::string& path) {
-    io::LineReader lines(path, "joint map file");
+    base::LineReader lines(path, "joint map file");
     BvhJointMap map;
     std::string_view line;
     std::vector<std::string_view> names;

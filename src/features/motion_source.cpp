@@ -10,7 +10,7 @@
 #include "mocapseg/io/scene.hpp"
 #include "detail/paths.hpp"
 #include "detail/text_scan.hpp"
-#include "io/memory_stream.hpp"
+#include "base/memory_stream.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -88,7 +88,7 @@ constexpr std::size_t kBatchFrames = 64;
 
 struct MotionSource::Impl {
     std::string path;
-    std::optional<io::MemoryStream> memory;   // bytes given in memory, as a stream
+    std::optional<base::MemoryStream> memory;   // bytes given in memory, as a stream
     std::optional<std::uintmax_t> bytes;      // the input's size, if known
     double fps = 0.0;
     std::optional<Skeleton> skeleton;   // AMC only; the reader refers to it
@@ -195,7 +195,7 @@ MotionSource::MotionSource(const std::string& path, const InputOptions& options)
 MotionSource::MotionSource(std::istream& in, const std::string& name, MotionFormat format, const InputOptions& options)
     : impl_(std::make_unique<Impl>()) {
     impl_->path = name;
-    impl_->bytes = io::stream_bytes(in);
+    impl_->bytes = base::stream_bytes(in);
     impl_->open(&in, format, options);
 }
 

@@ -2,8 +2,8 @@
 #include "mocapseg/io/amc.hpp"
 
 #include "mocapseg/error.hpp"
-#include "io/line_reader.hpp"
-#include "io/memory_stream.hpp"
+#include "base/line_reader.hpp"
+#include "base/memory_stream.hpp"
 #include "detail/line_scan.hpp"
 #include "detail/text_scan.hpp"
 
@@ -27,7 +27,7 @@ using text::in_quotes;
 
 // The fast scanner reads up to line_scan::padding bytes past a line's start, which the reader's
 // whole_lines() guarantees.
-static_assert(io::LineReader::padding >= line_scan::padding);
+static_assert(base::LineReader::padding >= line_scan::padding);
 
 std::vector<int> dof_offsets(const Skeleton& skeleton) {
     std::vector<int> offsets{0};
@@ -44,7 +44,7 @@ std::size_t count_tokens(std::string_view rest) {
 }  // namespace
 
 struct AmcReader::Impl {
-    Impl(io::LineReader reader, std::optional<std::uintmax_t> input_bytes, const Skeleton& skeleton)
+    Impl(base::LineReader reader, std::optional<std::uintmax_t> input_bytes, const Skeleton& skeleton)
         : path(reader.name()), lines(std::move(reader)), bytes(input_bytes), offsets(dof_offsets(skeleton)),
           degrees(skeleton.degrees), seen_in_frame(skeleton.bones.size(), 0),
           in_first_frame(skeleton.bones.size(), false), converted(skeleton.bones.size(), 1) {
@@ -260,7 +260,7 @@ struct AmcReader::Impl {
     }
 
     std::string path;
-    io::LineReader lines;
+    base::LineReader lines;
     std::optional<std::uintmax_t> bytes;   // the input's size, if known
     std::vector<std::string> names;                        // skeleton bone names, by index
     std::vector<std::pair<std::string_view, int>> by_name;  // views into `names`, sorted
@@ -279,13 +279,13 @@ struct AmcReader::Impl {
 };
 
 AmcReader::AmcReader(const std::string& path, const Skeleton& skeleton) {
-    io::LineReader lines(path, "AMC file");
+    base::LineReader lines(path, "AMC file");
     std::error_code no_size;   // e.g. a pipe
     const std::uintmax_t size = std::filesystem::file_size(path, no_size);
     impl_ = std::make_unique<Impl>(std::move(lines), no_size ? std::nullopt : std::optional(size), skeleton);
 }
 AmcReader::AmcReader(std::istream& in, const std::string& name, const Skeleton& skeleton)
-    : impl_(std::make_unique<Impl>(io::LineReader(in, name), io::stream_bytes(in), skeleton)) {}
+    : impl_(std::make_unique<Impl>(base::LineReader(in, name), base::stream_bytes(in), skeleton)) {}
 AmcReader::~AmcReader() = default;
 AmcReader::AmcReader(AmcReader&&) noexcept = default;
 AmcReader& AmcReader::operator=(AmcReader&&) noexcept = default;

@@ -3,8 +3,8 @@
 
 #include "mocapseg/error.hpp"
 #include "detail/paths.hpp"
-#include "io/line_reader.hpp"
-#include "io/memory_stream.hpp"
+#include "base/line_reader.hpp"
+#include "base/memory_stream.hpp"
 #include "detail/text_scan.hpp"
 
 #include <array>
@@ -347,7 +347,7 @@ private:
         }
     }
 
-    io::LineReader lines_;
+    base::LineReader lines_;
     const std::string& source_;
     long line_ = 0;
     Section section_ = Section::none;
@@ -368,7 +368,7 @@ Skeleton parse_asf(std::istream& in, const std::string& source_name) {
 }
 
 Skeleton parse_asf(std::string_view text, const std::string& source_name) {
-    io::MemoryStream in(text);
+    base::MemoryStream in(text);
     return parse_asf(in, source_name);
 }
 

@@ -2,7 +2,7 @@
 #include "mocapseg/io/behaviour_names.hpp"
 
 #include "mocapseg/error.hpp"
-#include "line_reader.hpp"
+#include "base/line_reader.hpp"
 #include "detail/text_scan.hpp"
 
 #include <cctype>
@@ -23,7 +23,7 @@ std::string_view trimmed(std::string_view text) {
 }  // namespace
 
 std::vector<std::string> read_behaviour_names(const std::string& path) {
-    io::LineReader lines(path, "behaviour names file");
+    base::LineReader lines(path, "behaviour names file");
     std::vector<std::string> names;
     std::string_view line;
     while (lines.next(line)) {

@@ -2,7 +2,7 @@
 #include "mocapseg/io/bvh.hpp"
 
 #include "mocapseg/error.hpp"
-#include "io/line_reader.hpp"
+#include "base/line_reader.hpp"
 #include "detail/text_scan.hpp"
 
 #include <algorithm>
@@ -48,7 +48,7 @@ std::optional<BvhChannel> channel_from_name(std::string_view name) {
 // what is left on the current line (CHANNELS and OFFSET take the rest of their line).
 class HeaderTokens {
 public:
-    explicit HeaderTokens(io::LineReader& lines) : lines_(lines) {}
+    explicit HeaderTokens(base::LineReader& lines) : lines_(lines) {}
 
     /// Next token, reading further lines as needed; false at the end of the file.
     bool next(std::string_view& token) {
@@ -81,7 +81,7 @@ public:
     long line() const { return lines_.line_number(); }
 
 private:
-    io::LineReader& lines_;
+    base::LineReader& lines_;
     std::string line_;
     std::vector<std::string_view> tokens_;
     std::size_t index_ = 0;
@@ -97,7 +97,7 @@ struct BvhHeader {
 // Parses HIERARCHY ... MOTION / Frames: / Frame Time:, leaving the line reader at the first motion line.
 class HeaderParser {
 public:
-    HeaderParser(const std::string& path, io::LineReader& lines) : path_(path), tokens_(lines) {}
+    HeaderParser(const std::string& path, base::LineReader& lines) : path_(path), tokens_(lines) {}
 
     BvhHeader parse() {
         expect_first_keyword();
@@ -270,10 +270,10 @@ private:
 }  // namespace
 
 struct BvhReader::Impl {
-    explicit Impl(io::LineReader reader) : path(reader.name()), lines(std::move(reader)), header(HeaderParser(path, lines).parse()) {}
+    explicit Impl(base::LineReader reader) : path(reader.name()), lines(std::move(reader)), header(HeaderParser(path, lines).parse()) {}
 
     std::string path;
-    io::LineReader lines;
+    base::LineReader lines;
     BvhHeader header;
     long frames_read = 0;
 
@@ -327,9 +327,9 @@ struct BvhReader::Impl {
     }
 };
 
-BvhReader::BvhReader(const std::string& path) : impl_(std::make_unique<Impl>(io::LineReader(path, "file", io::max_bvh_line))) {}
+BvhReader::BvhReader(const std::string& path) : impl_(std::make_unique<Impl>(base::LineReader(path, "file", base::max_bvh_line))) {}
 BvhReader::BvhReader(std::istream& in, const std::string& name)
-    : impl_(std::make_unique<Impl>(io::LineReader(in, name, io::max_bvh_line))) {}
+    : impl_(std::make_unique<Impl>(base::LineReader(in, name, base::max_bvh_line))) {}
 BvhReader::~BvhReader() = default;
 BvhReader::BvhReader(BvhReader&&) noexcept = default;
 BvhReader& BvhReader::operator=(BvhReader&&) noexcept = default;

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "mocapseg/io/synthetic.hpp"
 
+#include "mocapseg/base/atomic_file.hpp"
 #include "mocapseg/error.hpp"
 #include "detail/math.hpp"
 
@@ -9,9 +10,8 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <functional>
 #include <sstream>
+#include <streambuf>
 #include <string_view>
 #include <system_error>
 
@@ -397,27 +397,27 @@ private:
 
 // --- Files --------------------------------------------------------------------------------------
 
-void write_atomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write) {
-    std::filesystem::path temporary = path;
-    temporary += ".tmp";
-    {
-        std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-        if (!out) throw Error(temporary.string(), "cannot open for writing");
-        write(out);
-        out.close();
-        if (!out) {
-            std::error_code ignored;
-            std::filesystem::remove(temporary, ignored);
-            throw Error(temporary.string(), "write failed (disk full?)");
+// The AMC goes to its file as it is made, through an AtomicFile: bounded memory for any length.
+class AtomicFileBuffer : public std::streambuf {
+public:
+    explicit AtomicFileBuffer(AtomicFile& file) : file_(file) {}
+
+protected:
+    std::streamsize xsputn(const char* data, std::streamsize size) override {
+        file_.write(std::string_view(data, static_cast<std::size_t>(size)));
+        return size;
+    }
+    int_type overflow(int_type c) override {
+        if (!traits_type::eq_int_type(c, traits_type::eof())) {
+            const char byte = traits_type::to_char_type(c);
+            file_.write(std::string_view(&byte, 1));
         }
+        return traits_type::not_eof(c);
     }
-    std::error_code error;
-    std::filesystem::rename(temporary, path, error);
-    if (error) {
-        std::filesystem::remove(temporary, error);
-        throw Error(path.string(), "cannot rename " + temporary.string() + " into place");
-    }
-}
+
+private:
+    AtomicFile& file_;
+};
 
 }  // namespace
 
@@ -632,11 +632,14 @@ void write_synthetic_files(const std::string& directory, const SyntheticOptions&
     std::error_code error;
     std::filesystem::create_directories(dir, error);
     if (error) throw Error(directory, "cannot create directory: " + error.message());
-    const std::string asf = synthetic_asf();
-    const std::string truth = synthetic_truth_tsv(options);
-    write_atomically(dir / (options.name + ".asf"), [&](std::ostream& out) { out << asf; });
-    write_atomically(dir / (options.name + ".amc"), [&](std::ostream& out) { write_synthetic_amc(out, options); });
-    write_atomically(dir / (options.name + "_truth.tsv"), [&](std::ostream& out) { out << truth; });
+    write_file_atomically((dir / (options.name + ".asf")).string(), synthetic_asf());
+    AtomicFile amc((dir / (options.name + ".amc")).string());
+    AtomicFileBuffer buffer(amc);
+    std::ostream out(&buffer);
+    out.exceptions(std::ios::badbit);   // a failed write's mocapseg::Error reaches the caller
+    write_synthetic_amc(out, options);
+    amc.commit();
+    write_file_atomically((dir / (options.name + "_truth.tsv")).string(), synthetic_truth_tsv(options));
 }
 
 }  // namespace mocapseg

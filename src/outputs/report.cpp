@@ -3,7 +3,7 @@
 
 #include "mocapseg/detail/format.hpp"
 #include "mocapseg/error.hpp"
-#include "mocapseg/stages/filters.hpp"
+#include "mocapseg/stages/label_runs.hpp"
 #include "detail/xml_text.hpp"
 
 #include <algorithm>

@@ -4,10 +4,10 @@
 #include "mocapseg/error.hpp"
 #include "mocapseg/eval/truth.hpp"
 #include "mocapseg/io/motion_format.hpp"
-#include "mocapseg/outputs/atomic_file.hpp"
+#include "mocapseg/base/atomic_file.hpp"
 #include "detail/paths.hpp"
 #include "detail/text_scan.hpp"
-#include "io/line_reader.hpp"
+#include "base/line_reader.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -35,7 +35,7 @@ MotionFormat format_of(const std::string& input) {
 
 // Lines with their line endings (next_raw), so that copies are byte for byte: CRLF stays CRLF, a
 // missing final newline stays missing. BVH motion lines may be long.
-io::LineReader raw_lines(const std::string& path) { return io::LineReader(path, "motion file", io::max_bvh_line); }
+base::LineReader raw_lines(const std::string& path) { return base::LineReader(path, "motion file", base::max_bvh_line); }
 
 // A line with its first token replaced by `number`; whatever surrounds the token is kept.
 std::string with_number(std::string_view line, long number) {
@@ -129,7 +129,7 @@ private:
 // AMC: the header is every line before the first frame number; a frame block is its number line
 // and every line up to the next one.
 void split_amc(const std::string& input, Pieces& pieces) {
-    io::LineReader lines = raw_lines(input);
+    base::LineReader lines = raw_lines(input);
     std::string header;
     std::string_view line;
     long frames = 0;
@@ -151,7 +151,7 @@ void split_amc(const std::string& input, Pieces& pieces) {
 // BVH: the header runs from HIERARCHY to the `Frame Time:` line, `Frames:` rewritten per piece;
 // every non-blank line after it is one frame (blank lines stay with the frame before them).
 void split_bvh(const std::string& input, Pieces& pieces) {
-    io::LineReader lines = raw_lines(input);
+    base::LineReader lines = raw_lines(input);
     std::string before_count;  // up to and including "Frames:" and the space after it
     std::string after_count;   // the rest of the Frames line and every header line after it
     enum class Part { hierarchy, frames_line, frame_time, motion } part = Part::hierarchy;

@@ -150,16 +150,6 @@ private:
 
 }  // namespace
 
-std::vector<LabelRun> label_runs(const std::vector<int>& labels) {
-    std::vector<LabelRun> runs;
-    for (std::size_t i = 0; i < labels.size(); ++i) {
-        if (runs.empty() || runs.back().label != labels[i])
-            runs.push_back({static_cast<Index>(i), 0, labels[i]});
-        ++runs.back().size;
-    }
-    return runs;
-}
-
 std::vector<int> adaptive_median_filter(const std::vector<int>& labels, int max_window) {
     require_odd_window("adaptive median filter", max_window, 3);
     std::vector<int> result(labels.size());

@@ -92,7 +92,7 @@ struct SyntheticRecording {
 SyntheticRecording make_synthetic(const SyntheticOptions& options);
 
 /// Writes DIR/NAME.asf, DIR/NAME.amc and DIR/NAME_truth.tsv (NAME = options.name), each through a
-/// temporary file renamed into place, creating DIR if needed. Throws mocapseg::Error naming the
+/// mocapseg::AtomicFile (complete or absent, the AMC streamed), creating DIR if needed. Throws mocapseg::Error naming the
 /// file that could not be written.
 void write_synthetic_files(const std::string& directory, const SyntheticOptions& options);
 

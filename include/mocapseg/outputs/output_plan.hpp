@@ -9,7 +9,7 @@
 //   outputs.add("cuts.json", json);
 //   outputs.add("report.svg", svg);
 //   outputs.commit();   // every file staged and synced first, then all renamed into place
-#include "mocapseg/outputs/atomic_file.hpp"
+#include "mocapseg/base/atomic_file.hpp"
 
 #include <string>
 #include <vector>

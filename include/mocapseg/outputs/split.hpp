@@ -14,7 +14,7 @@
 // number (AMC) and the `Frames:` count (BVH) is copied byte for byte, line endings included, so the
 // pieces put back together are the input's frames exactly. The input is streamed: memory stays
 // bounded whatever the length of the recording or of a segment.
-#include "mocapseg/outputs/atomic_file.hpp"
+#include "mocapseg/base/atomic_file.hpp"
 #include "mocapseg/outputs/output_plan.hpp"
 #include "mocapseg/result.hpp"
 

@@ -19,7 +19,7 @@
 #include "mocapseg/result.hpp"
 #include "mocapseg/stages/clip_kernel.hpp"
 #include "mocapseg/stages/cut_score.hpp"
-#include "mocapseg/stages/graph.hpp"
+#include "mocapseg/stages/similarity_band.hpp"
 
 #include <array>
 #include <cstdint>

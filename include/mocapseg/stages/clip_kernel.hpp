@@ -20,7 +20,7 @@
 // smooth motion the correction is negligible (< 0.01 h on the development recordings), while pure
 // noise, whose window means wander by chance, gets no pose structure to cut.
 #include "mocapseg/detail/option_field.hpp"
-#include "mocapseg/stages/graph.hpp"
+#include "mocapseg/stages/similarity_band.hpp"
 
 #include <Eigen/Core>
 

@@ -12,7 +12,7 @@
 // (Ward's criterion, bottom-up); too few are added by splitting the segment where one cut lowers
 // that cost most (binary segmentation). The count the pipeline found itself returns its segments
 // unchanged, and fewer cuts only remove cuts, more only add them.
-#include "mocapseg/stages/filters.hpp"
+#include "mocapseg/stages/label_runs.hpp"
 
 #include <Eigen/Core>
 

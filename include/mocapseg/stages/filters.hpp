@@ -7,6 +7,7 @@
 //   auto b = mocapseg::mode_filter(a, 5);
 //   auto c = mocapseg::merge_short_segments(b, 20);
 #include "mocapseg/detail/option_field.hpp"
+#include "mocapseg/stages/label_runs.hpp"
 
 #include <Eigen/Core>
 
@@ -30,16 +31,6 @@ struct FilterOptions {
                                             "minimum segment", "from 1 to 1000000 clips", 1, 1000000});
     }
 };
-
-/// A run of equal labels: clips [first, first + size).
-struct LabelRun {
-    Eigen::Index first = 0;
-    Eigen::Index size = 0;
-    int label = 0;
-};
-
-/// The maximal runs of equal labels, in order.
-std::vector<LabelRun> label_runs(const std::vector<int>& labels);
 
 /// Adaptive median filter (Gonzalez & Woods), window 3, 5, ... up to max_window (odd, >= 3),
 /// windows clipped at the ends of the sequence.
