@@ -265,7 +265,12 @@ int main() {
         if (same_at_every_rate(penalty)) consistent.push_back(penalty);
     std::printf("\nPenalties whose cuts on the four recordings are the same at 120, 60 and 30 fps (within 0.25 s):");
     for (const double penalty : consistent) std::printf(" %g", penalty);
-    std::printf("\n");
+    std::printf("%s\n", consistent.empty() ? " none" : "");
+    // Without a candidate, (d) has nothing to choose from: the method breaks the frame-rate promise.
+    if (consistent.empty()) {
+        std::printf("\nTargets (d): no penalty keeps the cuts of the four recordings at 120, 60 and 30 fps\nNOT MET\n");
+        return 1;
+    }
     const auto choose_penalty = [&](const std::vector<std::string>& on) {
         std::pair<double, double> best{-1e9, -1e9};
         std::vector<double> tied;
