@@ -4,6 +4,7 @@
 //   mocapseg-bench                                  # 10,616-frame case + scaling sweep 1e4, 1e5, 1e6 frames
 //   mocapseg-bench --runs 20 --skip-scaling --json bench.json
 //   mocapseg-bench --sizes 10000,100000 --cmu /path/to/cmu86
+//   mocapseg-bench --only-behaviours --shared-recordings 100,1000,10000 --many-segments-frames 200000
 //
 // The 10,616-frame case is CMU 86_01 + 86_09 + 86_01 again (cut to 10,616 frames) when the CMU data
 // is present, else the synthetic generator's motion; either is written to a temporary AMC first so
@@ -36,6 +37,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <set>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -268,6 +270,44 @@ json run_child_job(const std::string& amc, const std::string& asf, int runs) {
             {"stage_times_ms", to_json(trace.times)}};
 }
 
+/// What a child reports about --shared-behaviours over a synthetic archive of `recordings`: the
+/// grouping's time, the memory the summaries take (resident before grouping) and the peak.
+json run_archive_child(int recordings) {
+    const std::vector<bench::SegmentSummaries> archive = bench::synthetic_archive(recordings);
+    const double input_mb = static_cast<double>(status_field("VmRSS:")) / 1024.0;
+    json row = bench::time_archive_grouping(archive);
+    row["input_rss_mb"] = input_mb;
+    row["peak_rss_mb"] = peak_rss_mb();
+    return row;
+}
+
+/// Options that cut a recording into as many segments as its clips allow: the shortest segment, the
+/// penalty and the score floor at their least, and the cycle and transition merges off.
+mocapseg::Options many_segments_options() {
+    mocapseg::Options options;
+    options.cycles.longest = 0.0;
+    options.transitions.longest = 0.0;
+    options.change_points.min_segment = 1e-9;
+    options.change_points.penalty = 1e-9;
+    options.score.floor = 0.0;
+    return options;
+}
+
+/// What a child reports about one recording cut into many segments: the behaviours stage's time and
+/// the process's peak.
+json run_many_segments_child(const std::string& amc, const std::string& asf) {
+    bench::MotionFile file;
+    file.amc = amc;
+    file.asf = asf;
+    mocapseg::Trace trace(/*keep_band=*/false);
+    const mocapseg::Segmentation result = mocapseg::segment_file(file.amc, many_segments_options(), input_for(file), &trace);
+    std::set<int> behaviours;
+    for (const mocapseg::Segment& segment : result.segments) behaviours.insert(segment.behaviour);
+    return {{"frames", result.frames}, {"segments", result.segments.size()}, {"behaviours", behaviours.size()},
+            {"behaviours_ms", trace.times[mocapseg::Stage::behaviours]}, {"total_ms", trace.times.total()},
+            {"peak_rss_mb", peak_rss_mb()}};
+}
+
 /// Runs this binary again with `args` and returns what it wrote to standard output.
 std::string run_self(const std::vector<std::string>& args) {
     int pipe_ends[2];
@@ -352,6 +392,48 @@ void print_stage_line(const std::string& name, const Stats& s, const std::string
 
 const char* verdict(bool ok) { return ok ? "met" : "MISSED"; }
 
+void write_report(const json& report, const std::string& path) {
+    if (path.empty()) return;
+    std::ofstream out(path);
+    out << report.dump(2) << '\n';
+    if (!out.flush()) throw mocapseg::Error(path, "cannot write the report");
+}
+
+/// The behaviours stage at scale, each run in a fresh process: --shared-behaviours over synthetic
+/// archives of `recordings`, and one recording of `frames` frames cut into as many segments as it
+/// has clips. Prints a table and returns the rows.
+json behaviours_runs(const bench::MotionWriter& writer, const std::vector<int>& recordings, long frames) {
+    json rows = {{"shared", json::array()}};
+    if (!recordings.empty())
+        std::cout << "\n--shared-behaviours over synthetic archives (bench/shared_behaviours.hpp; peak RSS includes\n"
+                  << "the summaries, resident before grouping as 'input')\n"
+                  << pad("recordings", 11) << pad("segments", 10) << pad("behaviours", 11) << pad("ms", 11) << pad("cpu ms", 11)
+                  << pad("input MB", 10) << pad("peak MB", 9) << "  checksum\n";
+    for (const int count : recordings) {
+        std::cerr << "shared behaviours: " << count << " recordings ...\n";
+        const json row = json::parse(run_self({"--child-archive", std::to_string(count)}));
+        std::cout << pad(std::to_string(count), 11) << pad(std::to_string(row["segments"].get<long>()), 10)
+                  << pad(std::to_string(row["behaviours"].get<long>()), 11) << pad(fixed(row["ms"].get<double>(), 1), 11)
+                  << pad(fixed(row["cpu_ms"].get<double>(), 1), 11) << pad(fixed(row["input_rss_mb"].get<double>(), 1), 10) << pad(fixed(row["peak_rss_mb"].get<double>(), 1), 9)
+                  << "  " << row["checksum"].get<std::string>() << '\n';
+        rows["shared"].push_back(row);
+    }
+    if (frames > 0) {
+        std::cerr << "many segments: " << frames << " frames ...\n";
+        const bench::MotionFile file = writer.write("many-segments", frames);
+        const json row = json::parse(run_self({"--child-many-segments", file.amc, "--child-asf", file.asf}));
+        std::filesystem::remove(file.amc);
+        std::cout << "\none recording of " << frames << " frames, --min-segment-s 1e-9 --penalty-s 1e-9 --score-floor 0\n"
+                  << "--cycle-piece-s 0 --transition-s 0: "
+                  << row["segments"].get<long>() << " segments, " << row["behaviours"].get<long>() << " behaviours;\n"
+                  << "behaviours stage " << fixed(row["behaviours_ms"].get<double>(), 1) << " ms of "
+                  << fixed(row["total_ms"].get<double>(), 1) << " ms; peak RSS " << fixed(row["peak_rss_mb"].get<double>(), 1)
+                  << " MB\n";
+        rows["many_segments"] = row;
+    }
+    return rows;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -365,7 +447,11 @@ int main(int argc, char** argv) {
     std::string child_amc;
     std::string child_asf;
     std::vector<int> batch_files{1, 2, 4, 8, 16};
-    std::vector<int> shared_counts{100, 200, 400, 800};
+    std::vector<int> shared_counts{100, 1000, 10000};
+    long many_segments_frames = 200000;
+    bool only_behaviours = false;
+    int child_archive = 0;
+    std::string child_many_segments;
     long batch_frames = kMemoryTargetFrames;
 
     CLI::App app{"Benchmarks the mocapseg pipeline (default options, one thread): the 10,616-frame case end to "
@@ -384,8 +470,15 @@ int main(int argc, char** argv) {
         ->delimiter(',')->check(CLI::Range(1, 1000))->capture_default_str();
     app.add_option("--batch-frames", batch_frames, "Frames of the batch-memory runs' file")->check(CLI::Range(30L, 100000000L))
         ->capture_default_str();
-    app.add_option("--shared-recordings", shared_counts, "Recordings of the --shared-behaviours timing (none: skip)")
+    app.add_option("--shared-recordings", shared_counts,
+                   "Synthetic recordings of the --shared-behaviours runs, each in a fresh process (none: skip)")
         ->delimiter(',')->check(CLI::Range(1, 100000))->capture_default_str();
+    app.add_option("--many-segments-frames", many_segments_frames,
+                   "Frames of the recording cut into as many segments as it has clips (0: skip)")
+        ->check(CLI::Range(0L, 100000000L))->capture_default_str();
+    app.add_flag("--only-behaviours", only_behaviours, "Only the behaviours stage's runs (shared behaviours, many segments)");
+    app.add_option("--child-archive", child_archive, "internal: group this many synthetic recordings")->group("");
+    app.add_option("--child-many-segments", child_many_segments, "internal: segment this AMC into many segments")->group("");
     app.add_option("--child", child_amc, "internal: run one size of the sweep on this AMC")->group("");
     app.add_option("--child-asf", child_asf, "internal: the child's skeleton")->group("");
     CLI11_PARSE(app, argc, argv);
@@ -395,9 +488,22 @@ int main(int argc, char** argv) {
             std::cout << run_child_job(child_amc, child_asf, runs).dump() << '\n';
             return 0;
         }
+        if (child_archive > 0) {
+            std::cout << run_archive_child(child_archive).dump() << '\n';
+            return 0;
+        }
+        if (!child_many_segments.empty()) {
+            std::cout << run_many_segments_child(child_many_segments, child_asf).dump() << '\n';
+            return 0;
+        }
         const double load_before = load_average();
         const mocapseg::TemporaryFolder dir("mocapseg-bench-", temp_parent);
         const bench::MotionWriter writer(cmu_dir, dir);
+        if (only_behaviours) {
+            const json report = {{"behaviours", behaviours_runs(writer, shared_counts, many_segments_frames)}};
+            write_report(report, json_path);
+            return 0;
+        }
         const bench::MotionFile case_file = writer.write("case", kCaseFrames);
         const mocapseg::Options options;
 
@@ -513,16 +619,7 @@ int main(int argc, char** argv) {
                 }
         }
 
-        if (!shared_counts.empty()) {   // near n^2 in the segments of all recordings, not n^3
-            const json rows = bench::shared_behaviours_scaling(mocapseg::segment_file(case_file.amc, options, input_for(case_file)),
-                                                               shared_counts);
-            std::cout << "--shared-behaviours over copies of the case:\n";
-            for (const json& row : rows)
-                std::cout << pad(std::to_string(row["recordings"].get<int>()), 7) << " recordings "
-                          << pad(std::to_string(row["segments"].get<int>()), 7) << " segments "
-                          << pad(fixed(row["ms"].get<double>(), 1), 10) << " ms\n";
-            report["shared_behaviours"] = rows;
-        }
+        report["behaviours"] = behaviours_runs(writer, shared_counts, many_segments_frames);
         if (!batch_files.empty()) {   // the batch's peak may grow to two pipelines, not with the files
             const bench::MotionFile long_file = writer.write("batch", batch_frames);
             const json rows = bench::batch_memory(MOCAPSEG_BENCH_CLI, long_file, batch_files);
@@ -542,11 +639,7 @@ int main(int argc, char** argv) {
             report["targets"]["batch_memory_met"] = worst <= bench::kBatchMemoryTarget;
         }
 
-        if (!json_path.empty()) {
-            std::ofstream out(json_path);
-            out << report.dump(2) << '\n';
-            if (!out.flush()) throw mocapseg::Error(json_path, "cannot write the report");
-        }
+        write_report(report, json_path);
     } catch (const std::exception& error) {
         std::cerr << "mocapseg-bench: " << error.what() << '\n';
         return 1;
