@@ -131,4 +131,11 @@ MotionFile MotionWriter::write(const std::string& name, long frames) const {
     return file;
 }
 
+mocapseg::InputOptions input_for(const MotionFile& file) {
+    mocapseg::InputOptions input;
+    input.asf = file.asf;
+    return input;
+}
+
+
 }  // namespace bench

@@ -4,6 +4,7 @@
 // real CMU frames (86_01 then 86_09, cycled and renumbered) when the data is there, else of the
 // project's synthetic motion.
 #include "mocapseg/base/atomic_file.hpp"
+#include "mocapseg/features/motion_source.hpp"
 
 #include <cstdint>
 #include <string>
@@ -39,5 +40,8 @@ private:
     std::vector<std::string> bodies_;   // each real frame's bone lines, in playing order
     std::uintmax_t body_bytes_ = 0;
 };
+
+/// The input options that read `file` (its skeleton).
+mocapseg::InputOptions input_for(const MotionFile& file);
 
 }  // namespace bench

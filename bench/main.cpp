@@ -15,12 +15,13 @@
 // Archives on a Dask cluster against `mocapseg-cli -j N`: bench/dask_archive.py (README "Archives").
 #include "batch_memory.hpp"
 #include "bench_input.hpp"
-#include "shared_behaviours.hpp"
+#include "children.hpp"
+#include "end_to_end.hpp"
+#include "measure.hpp"
 
 #include "mocapseg/detail/format.hpp"
 #include "mocapseg/error.hpp"
-#include "mocapseg/pipeline/observer.hpp"
-#include "mocapseg/pipeline/segmenter.hpp"
+#include "mocapseg/pipeline/options.hpp"
 #include "mocapseg/stages/graph.hpp"
 
 #include <CLI/CLI.hpp>
@@ -28,28 +29,18 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <chrono>
-#include <cstdio>
-#include <cstdlib>
-#include <ctime>
 #include <filesystem>
 #include <fstream>
-#include <functional>
-#include <set>
 #include <iostream>
-#include <sstream>
 #include <string>
 #include <vector>
 
-#include <sys/resource.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using namespace bench;
 using json = nlohmann::json;
 
 constexpr long kCaseFrames = 10616;
@@ -60,285 +51,7 @@ constexpr double kMethodRatioTarget = 1.3;     // default (kernel) method end to
 constexpr long kMemoryTargetFrames = 1000000;
 constexpr long kSweepFrameBudget = 2000000;     // a child repeats its size until about this many frames
 
-double ms_since(Clock::time_point start) {
-    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
-/// CPU time of this thread in milliseconds: unlike wall time, hardly inflated when other processes
-/// compete for the cores.
-double thread_cpu_ms() {
-    timespec t{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-    return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
-}
-
-double median_of(std::vector<double> samples) {
-    std::sort(samples.begin(), samples.end());
-    const std::size_t n = samples.size();
-    return n % 2 == 1 ? samples[n / 2] : 0.5 * (samples[n / 2 - 1] + samples[n / 2]);
-}
-
-struct Stats {
-    double median = 0, min = 0, max = 0;   // wall time
-    double cpu_median = 0;                 // thread CPU time
-    int runs = 0;
-};
-
-/// Times one call at a time: start() before it, stop() after it.
-class Stopwatch {
-public:
-    void start() {
-        wall_start_ = Clock::now();
-        cpu_start_ = thread_cpu_ms();
-    }
-    void stop() {
-        wall_.push_back(ms_since(wall_start_));
-        cpu_.push_back(thread_cpu_ms() - cpu_start_);
-    }
-    Stats stats() const {
-        Stats s;
-        s.runs = static_cast<int>(wall_.size());
-        s.min = *std::min_element(wall_.begin(), wall_.end());
-        s.max = *std::max_element(wall_.begin(), wall_.end());
-        s.median = median_of(wall_);
-        s.cpu_median = median_of(cpu_);
-        return s;
-    }
-
-private:
-    Clock::time_point wall_start_;
-    double cpu_start_ = 0.0;
-    std::vector<double> wall_;
-    std::vector<double> cpu_;
-};
-
-json to_json(const Stats& s) {
-    return {{"median_ms", s.median}, {"min_ms", s.min}, {"max_ms", s.max}, {"cpu_median_ms", s.cpu_median}, {"runs", s.runs}};
-}
-
-/// A number field of /proc/self/status ("Threads:", "VmHWM:" in KiB, ...); -1 if unreadable.
-long status_field(const std::string& name) {
-    std::ifstream status("/proc/self/status");
-    std::string line;
-    while (std::getline(status, line))
-        if (line.rfind(name, 0) == 0) return std::atol(line.c_str() + name.size());
-    return -1;
-}
-
-int thread_count() { return static_cast<int>(status_field("Threads:")); }
-
-/// getrusage's peak resident memory. On Linux ru_maxrss survives execve, so in a child it is at least
-/// what the parent had resident when it forked; the child's own peak is VmHWM.
-double ru_maxrss_mb() {
-    rusage usage{};
-    getrusage(RUSAGE_SELF, &usage);
-    return static_cast<double>(usage.ru_maxrss) / 1024.0;  // Linux reports KiB
-}
-
-/// Peak resident memory of this process image (VmHWM), else ru_maxrss.
-double peak_rss_mb() {
-    const long kib = status_field("VmHWM:");
-    return kib >= 0 ? static_cast<double>(kib) / 1024.0 : ru_maxrss_mb();
-}
-
-double load_average() {
-    double load = 0.0;
-    return getloadavg(&load, 1) == 1 ? load : -1.0;
-}
-
-mocapseg::InputOptions input_for(const bench::MotionFile& file) {
-    mocapseg::InputOptions input;
-    input.asf = file.asf;
-    return input;
-}
-
-// ---- the 10,616-frame case, end to end and stage by stage ----------------------------------------
-
-struct StageResult {
-    std::string name;
-    Stats stats;
-};
-
-/// Each stage's time as segment_file itself measures it, run after run: the product's own code
-/// and float band, told through the pipeline's observer rather than re-enacted here.
-class StageRecorder : public mocapseg::Observer {
-public:
-    std::vector<int> final_labels;   // each clip's final label in the latest run (either method)
-
-    void on_labels(mocapseg::LabelStage stage, const std::vector<int>& labels) override {
-        if (stage == mocapseg::LabelStage::final) final_labels = labels;
-    }
-    void on_stage_time(mocapseg::Stage stage, double ms) override {
-        samples_[static_cast<std::size_t>(stage)].push_back(ms);
-    }
-    std::vector<StageResult> stages() const {
-        std::vector<StageResult> stages;
-        for (const mocapseg::Stage stage : mocapseg::all_stages) {
-            const std::vector<double>& ms = samples_[static_cast<std::size_t>(stage)];
-            if (ms.empty()) continue;   // a stage of the other method
-            Stats s;
-            s.runs = static_cast<int>(ms.size());
-            s.median = median_of(ms);
-            s.min = *std::min_element(ms.begin(), ms.end());
-            s.max = *std::max_element(ms.begin(), ms.end());
-            s.cpu_median = std::nan("");   // the segmenter measures wall time only
-            stages.push_back({mocapseg::stage_key(stage), s});
-        }
-        return stages;
-    }
-    mocapseg::StageTimes median_times() const {
-        mocapseg::StageTimes t;
-        for (const mocapseg::Stage stage : mocapseg::all_stages)
-            if (!samples_[static_cast<std::size_t>(stage)].empty()) t.add(stage, median_of(samples_[static_cast<std::size_t>(stage)]));
-        return t;
-    }
-
-private:
-    std::array<std::vector<double>, mocapseg::stage_count> samples_;
-};
-
-struct EndToEnd {
-    Stats stats;
-    std::vector<StageResult> stages;      // inside segment_file, from its observer
-    mocapseg::StageTimes median_times;    // the median of each
-    long clips = 0;
-    std::size_t cuts = 0;
-    bool deterministic = true;
-};
-
-std::vector<long> cut_frames(const mocapseg::Segmentation& s) {
-    std::vector<long> frames;
-    for (const mocapseg::Cut& cut : s.cuts) frames.push_back(cut.frame);
-    return frames;
-}
-
-EndToEnd time_end_to_end(const bench::MotionFile& file, const mocapseg::Options& options, int runs) {
-    EndToEnd e;
-    mocapseg::Trace first_trace(/*keep_band=*/false);
-    const mocapseg::Segmentation first = mocapseg::segment_file(file.amc, options, input_for(file), &first_trace);  // warm-up
-    e.clips = first.clips;
-    e.cuts = first.cuts.size();
-    Stopwatch watch;
-    StageRecorder recorder;
-    for (int r = 0; r < runs; ++r) {
-        watch.start();
-        const mocapseg::Segmentation result = mocapseg::segment_file(file.amc, options, input_for(file), &recorder);
-        watch.stop();
-        e.deterministic = e.deterministic && cut_frames(result) == cut_frames(first) &&
-                          recorder.final_labels == first_trace.labels(mocapseg::LabelStage::final);
-    }
-    e.stats = watch.stats();
-    e.stages = recorder.stages();
-    e.median_times = recorder.median_times();
-    return e;
-}
-
-json to_json(const mocapseg::StageTimes& t) {
-    json j;
-    for (const mocapseg::Stage stage : mocapseg::all_stages)
-        if (t.ran(stage)) j[mocapseg::stage_key(stage)] = t[stage];
-    j["total"] = t.total();
-    return j;
-}
-
 // ---- the scaling sweep ---------------------------------------------------------------------------
-
-/// What a child process reports about one size: `runs` runs of segment_file on its AMC.
-json run_child_job(const std::string& amc, const std::string& asf, int runs) {
-    bench::MotionFile file;
-    file.amc = amc;
-    file.asf = asf;
-    Stopwatch watch;
-    mocapseg::Segmentation result;
-    mocapseg::Trace trace(/*keep_band=*/false);
-    double first_run_peak_mb = 0.0;
-    for (int r = 0; r < runs; ++r) {
-        watch.start();
-        result = mocapseg::segment_file(file.amc, mocapseg::Options{}, input_for(file), &trace);
-        watch.stop();
-        if (r == 0) first_run_peak_mb = peak_rss_mb();
-    }
-    // Later runs can only add the allocator's fragmentation to the peak of one job.
-    return {{"frames", result.frames},
-            {"clips", result.clips},
-            {"cuts", result.cuts.size()},
-            {"wall", to_json(watch.stats())},
-            {"peak_rss_mb", first_run_peak_mb},
-            {"peak_rss_all_runs_mb", peak_rss_mb()},
-            {"ru_maxrss_mb", ru_maxrss_mb()},
-            {"threads", thread_count()},
-            {"stage_times_ms", to_json(trace.times)}};
-}
-
-/// What a child reports about --shared-behaviours over a synthetic archive of `recordings`: the
-/// grouping's time, the memory the summaries take (resident before grouping) and the peak.
-json run_archive_child(int recordings) {
-    const std::vector<bench::SegmentSummaries> archive = bench::synthetic_archive(recordings);
-    const double input_mb = static_cast<double>(status_field("VmRSS:")) / 1024.0;
-    json row = bench::time_archive_grouping(archive);
-    row["input_rss_mb"] = input_mb;
-    row["peak_rss_mb"] = peak_rss_mb();
-    return row;
-}
-
-/// Options that cut a recording into as many segments as its clips allow: the shortest segment, the
-/// penalty and the score floor at their least, and the cycle and transition merges off.
-mocapseg::Options many_segments_options() {
-    mocapseg::Options options;
-    options.cycles.longest = 0.0;
-    options.transitions.longest = 0.0;
-    options.change_points.min_segment = 1e-9;
-    options.change_points.penalty = 1e-9;
-    options.score.floor = 0.0;
-    return options;
-}
-
-/// What a child reports about one recording cut into many segments: the behaviours stage's time and
-/// the process's peak.
-json run_many_segments_child(const std::string& amc, const std::string& asf) {
-    bench::MotionFile file;
-    file.amc = amc;
-    file.asf = asf;
-    mocapseg::Trace trace(/*keep_band=*/false);
-    const mocapseg::Segmentation result = mocapseg::segment_file(file.amc, many_segments_options(), input_for(file), &trace);
-    std::set<int> behaviours;
-    for (const mocapseg::Segment& segment : result.segments) behaviours.insert(segment.behaviour);
-    return {{"frames", result.frames}, {"segments", result.segments.size()}, {"behaviours", behaviours.size()},
-            {"behaviours_ms", trace.times[mocapseg::Stage::behaviours]}, {"total_ms", trace.times.total()},
-            {"peak_rss_mb", peak_rss_mb()}};
-}
-
-/// Runs this binary again with `args` and returns what it wrote to standard output.
-std::string run_self(const std::vector<std::string>& args) {
-    int pipe_ends[2];
-    if (pipe(pipe_ends) != 0) throw mocapseg::Error("cannot create a pipe to the child process");
-    const pid_t pid = fork();
-    if (pid < 0) throw mocapseg::Error("cannot fork the child process");
-    if (pid == 0) {
-        dup2(pipe_ends[1], STDOUT_FILENO);
-        close(pipe_ends[0]);
-        close(pipe_ends[1]);
-        std::vector<char*> argv;
-        std::string self = "/proc/self/exe";
-        argv.push_back(self.data());
-        std::vector<std::string> copies = args;
-        for (std::string& arg : copies) argv.push_back(arg.data());
-        argv.push_back(nullptr);
-        execv(self.c_str(), argv.data());
-        _exit(127);
-    }
-    close(pipe_ends[1]);
-    std::string output;
-    char buffer[4096];
-    for (ssize_t n; (n = read(pipe_ends[0], buffer, sizeof buffer)) > 0;) output.append(buffer, static_cast<std::size_t>(n));
-    close(pipe_ends[0]);
-    int status = 0;
-    waitpid(pid, &status, 0);
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-        throw mocapseg::Error("child process for " + args.front() + " " + args[1] + " failed (status " +
-                              std::to_string(status) + ")");
-    return output;
-}
 
 struct SweepRow {
     long frames = 0;
@@ -349,7 +62,7 @@ struct SweepRow {
     }
 };
 
-std::vector<SweepRow> run_sweep(const bench::MotionWriter& writer, const mocapseg::TemporaryFolder& dir,
+std::vector<SweepRow> run_sweep(const MotionWriter& writer, const mocapseg::TemporaryFolder& dir,
                                 const std::vector<long>& sizes, int runs) {
     std::vector<SweepRow> rows;
     for (const long frames : sizes) {
@@ -361,7 +74,7 @@ std::vector<SweepRow> run_sweep(const bench::MotionWriter& writer, const mocapse
             continue;
         }
         std::cerr << "scaling: " << frames << " frames ...\n";
-        const bench::MotionFile file = writer.write("sweep", frames);
+        const MotionFile file = writer.write("sweep", frames);
         const long child_runs = std::clamp<long>(kSweepFrameBudget / frames, 1, runs);
         SweepRow row;
         row.frames = frames;
@@ -402,7 +115,7 @@ void write_report(const json& report, const std::string& path) {
 /// The behaviours stage at scale, each run in a fresh process: --shared-behaviours over synthetic
 /// archives of `recordings`, and one recording of `frames` frames cut into as many segments as it
 /// has clips. Prints a table and returns the rows.
-json behaviours_runs(const bench::MotionWriter& writer, const std::vector<int>& recordings, long frames) {
+json behaviours_runs(const MotionWriter& writer, const std::vector<int>& recordings, long frames) {
     json rows = {{"shared", json::array()}};
     if (!recordings.empty())
         std::cout << "\n--shared-behaviours over synthetic archives (bench/shared_behaviours.hpp; peak RSS includes\n"
@@ -420,7 +133,7 @@ json behaviours_runs(const bench::MotionWriter& writer, const std::vector<int>& 
     }
     if (frames > 0) {
         std::cerr << "many segments: " << frames << " frames ...\n";
-        const bench::MotionFile file = writer.write("many-segments", frames);
+        const MotionFile file = writer.write("many-segments", frames);
         const json row = json::parse(run_self({"--child-many-segments", file.amc, "--child-asf", file.asf}));
         std::filesystem::remove(file.amc);
         std::cout << "\none recording of " << frames << " frames, --min-segment-s 1e-9 --penalty-s 1e-9 --score-floor 0\n"
@@ -432,6 +145,150 @@ json behaviours_runs(const bench::MotionWriter& writer, const std::vector<int>& 
         rows["many_segments"] = row;
     }
     return rows;
+}
+
+// The 10,616-frame case, both methods end to end and the default's stages: prints the table and
+// returns the report's first part.
+json report_case(const MotionWriter& writer, const MotionFile& case_file, int runs, double load_before) {
+    const mocapseg::Options options;
+
+    const EndToEnd end_to_end = time_end_to_end(case_file, options, runs);
+    mocapseg::Options paper_options;
+    paper_options.method = mocapseg::Method::paper;
+    const EndToEnd paper = time_end_to_end(case_file, paper_options, runs);
+    const std::vector<StageResult>& stages = end_to_end.stages;
+    const int threads_after_case = thread_count();
+
+    std::cout << "mocapseg-bench: " << writer.description() << ", " << kCaseFrames << " frames ("
+              << fixed(static_cast<double>(case_file.bytes) / 1e6, 1) << " MB of AMC), " << end_to_end.clips
+              << " clips, " << end_to_end.cuts << " cuts\n"
+              << "default (kernel) method: clips of " << options.kernel.clip_duration << " s, penalty "
+              << options.change_points.penalty << " s, segments " << options.change_points.min_segment << " to "
+              << options.change_points.max_segment << " s; --method paper: k = " << paper_options.clips.length
+              << ", m = " << paper_options.kmeans.clusters << ", sigma = " << paper_options.graph.sigma << " clips (band "
+              << mocapseg::band_width(paper_options.graph.sigma) << "), K = " << paper_options.graph.neighbours << "; "
+              << runs << " runs after 1 warm-up\n"
+              << "threads: Eigen " << Eigen::nbThreads() << ", process " << threads_after_case
+              << "; load average " << fixed(load_before, 2)
+              << " before the case (on a loaded machine trust min more than median)\n\n";
+
+    std::cout << pad("stage (in segment_file)", 28, true) << pad("median", 10) << pad("min", 10) << pad("max", 10)
+              << pad("cpu", 10) << "   (ms, as the segmenter times them; cpu = median thread CPU time)\n";
+    Stats sum;
+    for (const StageResult& s : stages) {
+        print_stage_line(s.name, s.stats);
+        sum.median += s.stats.median;
+        sum.min += s.stats.min;
+        sum.max += s.stats.max;
+        sum.cpu_median += s.stats.cpu_median;
+    }
+    print_stage_line("sum of stages", sum);
+    const bool case_ok = end_to_end.stats.median <= kCaseTargetMs;
+    print_stage_line("end to end (segment_file)", end_to_end.stats,
+                     std::string("target <= ") + fixed(kCaseTargetMs, 0) + " ms median: " + verdict(case_ok));
+    print_stage_line("paper method end to end", paper.stats);
+    // The kernel method may cost at most 1.3 times the paper's method, measured in the same run.
+    const double ratio = std::min(end_to_end.stats.median / paper.stats.median, end_to_end.stats.min / paper.stats.min);
+    const bool ratio_ok = ratio <= kMethodRatioTarget;
+    std::cout << "default over paper method: " << fixed(end_to_end.stats.median / paper.stats.median, 2) << "x (median), "
+              << fixed(end_to_end.stats.min / paper.stats.min, 2) << "x (min); target <= " << fixed(kMethodRatioTarget, 1)
+              << "x: " << verdict(ratio_ok) << "\n";
+    std::cout << "deterministic (same cuts and labels every run): "
+              << (end_to_end.deterministic && paper.deterministic ? "yes" : "NO") << "\n";
+
+    json report = {
+        {"input", {{"source", writer.description()}, {"frames", kCaseFrames}, {"amc_bytes", case_file.bytes},
+                   {"clips", end_to_end.clips}, {"cuts", end_to_end.cuts}}},
+        {"options", {{"method", "kernel"}, {"clip_duration_s", options.kernel.clip_duration},
+                     {"penalty_s", options.change_points.penalty}, {"min_segment_s", options.change_points.min_segment},
+                     {"max_segment_s", options.change_points.max_segment}}},
+        {"paper_options", {{"k", paper_options.clips.length}, {"m", paper_options.kmeans.clusters},
+                           {"sigma", paper_options.graph.sigma}, {"K", paper_options.graph.neighbours},
+                           {"band", mocapseg::band_width(paper_options.graph.sigma)}}},
+        {"machine", {{"cpus", sysconf(_SC_NPROCESSORS_ONLN)}, {"eigen_threads", Eigen::nbThreads()},
+                     {"process_threads", threads_after_case}, {"load_before", load_before}}},
+        {"runs", runs},
+        {"end_to_end", to_json(end_to_end.stats)},
+        {"end_to_end_stage_times_ms", to_json(end_to_end.median_times)},
+        {"paper_end_to_end", to_json(paper.stats)},
+        {"paper_end_to_end_stage_times_ms", to_json(paper.median_times)},
+        {"deterministic", end_to_end.deterministic && paper.deterministic},
+        {"targets", {{"end_to_end_median_ms", kCaseTargetMs}, {"end_to_end_met", case_ok},
+                     {"over_paper_max", kMethodRatioTarget}, {"over_paper", ratio}, {"over_paper_met", ratio_ok}}}};
+    for (const StageResult& s : stages) report["stages"].push_back({{"stage", s.name}, {"stats", to_json(s.stats)}});
+
+    return report;
+}
+
+// The scaling sweep, each size in a fresh process: prints the table and the linearity and memory
+// verdicts, and adds them to `report`.
+void report_sweep(const std::vector<SweepRow>& sweep, json& report) {
+    if (sweep.empty()) return;
+    std::cout << "\nscaling (each size in a fresh process; wall = segment_file from AMC on disk to cuts;\n"
+              << "peak RSS = VmHWM of the child after its first run)\n"
+              << pad("frames", 10) << pad("clips", 8) << pad("AMC MB", 9) << pad("runs", 6)
+              << pad("median ms", 12) << pad("min ms", 11) << pad("cpu ms", 11) << pad("us/frame", 10) << pad("(min)", 8)
+              << pad("peak RSS MB", 13) << pad("threads", 9) << '\n';
+    for (const SweepRow& row : sweep) {
+        const json& c = row.child;
+        std::cout << pad(std::to_string(row.frames), 10) << pad(std::to_string(c["clips"].get<long>()), 8)
+                  << pad(fixed(static_cast<double>(row.bytes) / 1e6, 1), 9)
+                  << pad(std::to_string(c["wall"]["runs"].get<int>()), 6)
+                  << pad(fixed(c["wall"]["median_ms"].get<double>(), 1), 12)
+                  << pad(fixed(c["wall"]["min_ms"].get<double>(), 1), 11)
+                  << pad(fixed(c["wall"]["cpu_median_ms"].get<double>(), 1), 11)
+                  << pad(fixed(row.per_frame_us("median_ms"), 3), 10) << pad(fixed(row.per_frame_us("min_ms"), 3), 8)
+                  << pad(fixed(c["peak_rss_mb"].get<double>(), 1), 13)
+                  << pad(std::to_string(c["threads"].get<int>()), 9) << '\n';
+        json entry = c;
+        entry["amc_bytes"] = row.bytes;
+        entry["us_per_frame_median"] = row.per_frame_us("median_ms");
+        entry["us_per_frame_min"] = row.per_frame_us("min_ms");
+        report["scaling"].push_back(entry);
+    }
+    const SweepRow& smallest = sweep.front();
+    const SweepRow& largest = sweep.back();
+    if (sweep.size() > 1) {
+        const double growth_median = largest.per_frame_us("median_ms") / smallest.per_frame_us("median_ms");
+        const double growth_min = largest.per_frame_us("min_ms") / smallest.per_frame_us("min_ms");
+        const bool linear_ok = std::min(growth_median, growth_min) <= kLinearTarget;
+        std::cout << "time per frame at " << largest.frames << " over " << smallest.frames << " frames: "
+                  << fixed(growth_median, 2) << "x (median), " << fixed(growth_min, 2) << "x (min); target <= "
+                  << fixed(kLinearTarget, 1) << "x: " << verdict(linear_ok) << '\n';
+        report["targets"]["linear_growth_max"] = kLinearTarget;
+        report["targets"]["linear_growth_median"] = growth_median;
+        report["targets"]["linear_growth_min"] = growth_min;
+        report["targets"]["linear_growth_met"] = linear_ok;
+    }
+    for (const SweepRow& row : sweep)
+        if (row.frames == kMemoryTargetFrames) {
+            const double rss = row.child["peak_rss_mb"].get<double>();
+            std::cout << "peak resident memory at " << row.frames << " frames: " << fixed(rss, 1)
+                      << " MB; target <= " << fixed(kMemoryTargetMb, 0) << " MB: " << verdict(rss <= kMemoryTargetMb) << '\n';
+            report["targets"]["peak_rss_mb_max"] = kMemoryTargetMb;
+            report["targets"]["peak_rss_met"] = rss <= kMemoryTargetMb;
+        }
+}
+
+// A batch's peak memory (mocapseg-cli -j 2 over 1, 2, 4 ... copies of one long file; the peak may grow
+// to two pipelines, not with the files): prints the rows and the verdict, and adds them to `report`.
+void report_batch_memory(const MotionWriter& writer, const std::vector<int>& batch_files, long batch_frames, json& report) {
+    const MotionFile long_file = writer.write("batch", batch_frames);
+    const json rows = batch_memory(MOCAPSEG_BENCH_CLI, long_file, batch_files);
+    std::filesystem::remove(long_file.amc);
+    double worst = 0.0;
+    std::cout << "batch peak resident memory, mocapseg-cli -j 2, files of " << batch_frames << " frames:\n";
+    for (const json& row : rows) {
+        std::cout << pad(std::to_string(row["files"].get<int>()), 6) << " files "
+                  << pad(fixed(row["peak_rss_mb"].get<double>(), 1), 8) << " MB "
+                  << pad(fixed(row["over_one_file"].get<double>(), 2), 6) << "x one file\n";
+        worst = std::max(worst, row["over_one_file"].get<double>());
+    }
+    std::cout << "batch peak over one file's: " << fixed(worst, 2) << "x; target <= " << fixed(kBatchMemoryTarget, 1)
+              << "x: " << verdict(worst <= kBatchMemoryTarget) << '\n';
+    report["batch_memory"] = rows;
+    report["targets"]["batch_memory_max"] = kBatchMemoryTarget;
+    report["targets"]["batch_memory_met"] = worst <= kBatchMemoryTarget;
 }
 
 }  // namespace
@@ -498,147 +355,19 @@ int main(int argc, char** argv) {
         }
         const double load_before = load_average();
         const mocapseg::TemporaryFolder dir("mocapseg-bench-", temp_parent);
-        const bench::MotionWriter writer(cmu_dir, dir);
+        const MotionWriter writer(cmu_dir, dir);
         if (only_behaviours) {
             const json report = {{"behaviours", behaviours_runs(writer, shared_counts, many_segments_frames)}};
             write_report(report, json_path);
             return 0;
         }
-        const bench::MotionFile case_file = writer.write("case", kCaseFrames);
-        const mocapseg::Options options;
-
-        const EndToEnd end_to_end = time_end_to_end(case_file, options, runs);
-        mocapseg::Options paper_options;
-        paper_options.method = mocapseg::Method::paper;
-        const EndToEnd paper = time_end_to_end(case_file, paper_options, runs);
-        const std::vector<StageResult>& stages = end_to_end.stages;
-        const int threads_after_case = thread_count();
-        const std::vector<SweepRow> sweep = skip_scaling ? std::vector<SweepRow>{} : run_sweep(writer, dir, sizes, runs);
-        const double load_after = load_average();
-
-        std::cout << "mocapseg-bench: " << writer.description() << ", " << kCaseFrames << " frames ("
-                  << fixed(static_cast<double>(case_file.bytes) / 1e6, 1) << " MB of AMC), " << end_to_end.clips
-                  << " clips, " << end_to_end.cuts << " cuts\n"
-                  << "default (kernel) method: clips of " << options.kernel.clip_duration << " s, penalty "
-                  << options.change_points.penalty << " s, segments " << options.change_points.min_segment << " to "
-                  << options.change_points.max_segment << " s; --method paper: k = " << paper_options.clips.length
-                  << ", m = " << paper_options.kmeans.clusters << ", sigma = " << paper_options.graph.sigma << " clips (band "
-                  << mocapseg::band_width(paper_options.graph.sigma) << "), K = " << paper_options.graph.neighbours << "; "
-                  << runs << " runs after 1 warm-up\n"
-                  << "threads: Eigen " << Eigen::nbThreads() << ", process " << threads_after_case
-                  << "; load average " << fixed(load_before, 2) << " before, " << fixed(load_after, 2)
-                  << " after (on a loaded machine trust min more than median)\n\n";
-
-        std::cout << pad("stage (in segment_file)", 28, true) << pad("median", 10) << pad("min", 10) << pad("max", 10)
-                  << pad("cpu", 10) << "   (ms, as the segmenter times them; cpu = median thread CPU time)\n";
-        Stats sum;
-        for (const StageResult& s : stages) {
-            print_stage_line(s.name, s.stats);
-            sum.median += s.stats.median;
-            sum.min += s.stats.min;
-            sum.max += s.stats.max;
-            sum.cpu_median += s.stats.cpu_median;
-        }
-        print_stage_line("sum of stages", sum);
-        const bool case_ok = end_to_end.stats.median <= kCaseTargetMs;
-        print_stage_line("end to end (segment_file)", end_to_end.stats,
-                         std::string("target <= ") + fixed(kCaseTargetMs, 0) + " ms median: " + verdict(case_ok));
-        print_stage_line("paper method end to end", paper.stats);
-        // The kernel method may cost at most 1.3 times the paper's method, measured in the same run.
-        const double ratio = std::min(end_to_end.stats.median / paper.stats.median, end_to_end.stats.min / paper.stats.min);
-        const bool ratio_ok = ratio <= kMethodRatioTarget;
-        std::cout << "default over paper method: " << fixed(end_to_end.stats.median / paper.stats.median, 2) << "x (median), "
-                  << fixed(end_to_end.stats.min / paper.stats.min, 2) << "x (min); target <= " << fixed(kMethodRatioTarget, 1)
-                  << "x: " << verdict(ratio_ok) << "\n";
-        std::cout << "deterministic (same cuts and labels every run): "
-                  << (end_to_end.deterministic && paper.deterministic ? "yes" : "NO") << "\n";
-
-        json report = {
-            {"input", {{"source", writer.description()}, {"frames", kCaseFrames}, {"amc_bytes", case_file.bytes},
-                       {"clips", end_to_end.clips}, {"cuts", end_to_end.cuts}}},
-            {"options", {{"k", options.clips.length}, {"m", options.kmeans.clusters}, {"sigma", options.graph.sigma},
-                         {"K", options.graph.neighbours}, {"band", mocapseg::band_width(options.graph.sigma)}}},
-            {"machine", {{"cpus", sysconf(_SC_NPROCESSORS_ONLN)}, {"eigen_threads", Eigen::nbThreads()},
-                         {"process_threads", threads_after_case}, {"load_before", load_before},
-                         {"load_after", load_after}}},
-            {"runs", runs},
-            {"end_to_end", to_json(end_to_end.stats)},
-            {"end_to_end_stage_times_ms", to_json(end_to_end.median_times)},
-            {"paper_end_to_end", to_json(paper.stats)},
-            {"paper_end_to_end_stage_times_ms", to_json(paper.median_times)},
-            {"deterministic", end_to_end.deterministic && paper.deterministic},
-            {"targets", {{"end_to_end_median_ms", kCaseTargetMs}, {"end_to_end_met", case_ok},
-                         {"over_paper_max", kMethodRatioTarget}, {"over_paper", ratio}, {"over_paper_met", ratio_ok}}}};
-        for (const StageResult& s : stages) report["stages"].push_back({{"stage", s.name}, {"stats", to_json(s.stats)}});
-
-        if (!sweep.empty()) {
-            std::cout << "\nscaling (each size in a fresh process; wall = segment_file from AMC on disk to cuts;\n"
-                      << "peak RSS = VmHWM of the child after its first run)\n"
-                      << pad("frames", 10) << pad("clips", 8) << pad("AMC MB", 9) << pad("runs", 6)
-                      << pad("median ms", 12) << pad("min ms", 11) << pad("cpu ms", 11) << pad("us/frame", 10) << pad("(min)", 8)
-                      << pad("peak RSS MB", 13) << pad("threads", 9) << '\n';
-            for (const SweepRow& row : sweep) {
-                const json& c = row.child;
-                std::cout << pad(std::to_string(row.frames), 10) << pad(std::to_string(c["clips"].get<long>()), 8)
-                          << pad(fixed(static_cast<double>(row.bytes) / 1e6, 1), 9)
-                          << pad(std::to_string(c["wall"]["runs"].get<int>()), 6)
-                          << pad(fixed(c["wall"]["median_ms"].get<double>(), 1), 12)
-                          << pad(fixed(c["wall"]["min_ms"].get<double>(), 1), 11)
-                          << pad(fixed(c["wall"]["cpu_median_ms"].get<double>(), 1), 11)
-                          << pad(fixed(row.per_frame_us("median_ms"), 3), 10) << pad(fixed(row.per_frame_us("min_ms"), 3), 8)
-                          << pad(fixed(c["peak_rss_mb"].get<double>(), 1), 13)
-                          << pad(std::to_string(c["threads"].get<int>()), 9) << '\n';
-                json entry = c;
-                entry["amc_bytes"] = row.bytes;
-                entry["us_per_frame_median"] = row.per_frame_us("median_ms");
-                entry["us_per_frame_min"] = row.per_frame_us("min_ms");
-                report["scaling"].push_back(entry);
-            }
-            const SweepRow& smallest = sweep.front();
-            const SweepRow& largest = sweep.back();
-            if (sweep.size() > 1) {
-                const double growth_median = largest.per_frame_us("median_ms") / smallest.per_frame_us("median_ms");
-                const double growth_min = largest.per_frame_us("min_ms") / smallest.per_frame_us("min_ms");
-                const bool linear_ok = std::min(growth_median, growth_min) <= kLinearTarget;
-                std::cout << "time per frame at " << largest.frames << " over " << smallest.frames << " frames: "
-                          << fixed(growth_median, 2) << "x (median), " << fixed(growth_min, 2) << "x (min); target <= "
-                          << fixed(kLinearTarget, 1) << "x: " << verdict(linear_ok) << '\n';
-                report["targets"]["linear_growth_max"] = kLinearTarget;
-                report["targets"]["linear_growth_median"] = growth_median;
-                report["targets"]["linear_growth_min"] = growth_min;
-                report["targets"]["linear_growth_met"] = linear_ok;
-            }
-            for (const SweepRow& row : sweep)
-                if (row.frames == kMemoryTargetFrames) {
-                    const double rss = row.child["peak_rss_mb"].get<double>();
-                    std::cout << "peak resident memory at " << row.frames << " frames: " << fixed(rss, 1)
-                              << " MB; target <= " << fixed(kMemoryTargetMb, 0) << " MB: "
-                              << verdict(rss <= kMemoryTargetMb) << '\n';
-                    report["targets"]["peak_rss_mb_max"] = kMemoryTargetMb;
-                    report["targets"]["peak_rss_met"] = rss <= kMemoryTargetMb;
-                }
-        }
-
+        const MotionFile case_file = writer.write("case", kCaseFrames);
+        json report = report_case(writer, case_file, runs, load_before);
+        if (!skip_scaling) report_sweep(run_sweep(writer, dir, sizes, runs), report);
         report["behaviours"] = behaviours_runs(writer, shared_counts, many_segments_frames);
-        if (!batch_files.empty()) {   // the batch's peak may grow to two pipelines, not with the files
-            const bench::MotionFile long_file = writer.write("batch", batch_frames);
-            const json rows = bench::batch_memory(MOCAPSEG_BENCH_CLI, long_file, batch_files);
-            std::filesystem::remove(long_file.amc);
-            double worst = 0.0;
-            std::cout << "batch peak resident memory, mocapseg-cli -j 2, files of " << batch_frames << " frames:\n";
-            for (const json& row : rows) {
-                std::cout << pad(std::to_string(row["files"].get<int>()), 6) << " files "
-                          << pad(fixed(row["peak_rss_mb"].get<double>(), 1), 8) << " MB "
-                          << pad(fixed(row["over_one_file"].get<double>(), 2), 6) << "x one file\n";
-                worst = std::max(worst, row["over_one_file"].get<double>());
-            }
-            std::cout << "batch peak over one file's: " << fixed(worst, 2) << "x; target <= "
-                      << fixed(bench::kBatchMemoryTarget, 1) << "x: " << verdict(worst <= bench::kBatchMemoryTarget) << '\n';
-            report["batch_memory"] = rows;
-            report["targets"]["batch_memory_max"] = bench::kBatchMemoryTarget;
-            report["targets"]["batch_memory_met"] = worst <= bench::kBatchMemoryTarget;
-        }
-
+        if (!batch_files.empty()) report_batch_memory(writer, batch_files, batch_frames, report);
+        report["machine"]["load_after"] = load_average();
+        std::cout << "\nload average after: " << fixed(report["machine"]["load_after"].get<double>(), 2) << "\n";
         write_report(report, json_path);
     } catch (const std::exception& error) {
         std::cerr << "mocapseg-bench: " << error.what() << '\n';
