@@ -11,6 +11,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -96,7 +97,8 @@ public:
             const Accessor& x = accessors_[a];
             views += std::string(a ? "," : "") + "{\"buffer\":0,\"byteOffset\":" + std::to_string(x.offset) +
                      ",\"byteLength\":" + std::to_string(x.bytes) + "}";
-            accessors += std::string(a ? "," : "") + "{\"bufferView\":" + std::to_string(a) + ",\"componentType\":5126,\"count\":" +
+            accessors += std::string(a ? "," : "") + "{\"bufferView\":" + std::to_string(a) + ",\"componentType\":" +
+                         std::to_string(x.component) + ",\"count\":" +
                          std::to_string(x.count) + ",\"type\":\"" + x.type + "\"" + x.bounds + "}";
         }
         for (std::size_t a = 0; a < animations_.size(); ++a) {
@@ -111,13 +113,51 @@ public:
             animations += std::string(a ? "," : "") + "{\"name\":\"" + animations_[a].name + "\",\"samplers\":[" + samplers +
                           "],\"channels\":[" + channels + "]}";
         }
+        if (!skin_.empty()) {   // the skinned mesh's node, a root of its own
+            roots += (roots.empty() ? "" : ",") + std::to_string(nodes_.size());
+            nodes += std::string(nodes_.empty() ? "" : ",") + "{\"name\":\"Body\",\"mesh\":0,\"skin\":0}";
+        }
         std::string text = "{\"asset\":{\"version\":\"2.0\"},\"scene\":0,\"scenes\":[{\"nodes\":[" + roots + "]}],\"nodes\":[" + nodes + "]";
+        if (!skin_.empty()) text += skin_;
         if (!buffer_.empty())
             text += ",\"buffers\":[{\"byteLength\":" + std::to_string(buffer_.size()) +
                     ",\"uri\":\"data:application/octet-stream;base64," + base64(buffer_) + "\"}],\"bufferViews\":[" + views +
                     "],\"accessors\":[" + accessors + "]";
         if (!animations.empty()) text += ",\"animations\":[" + animations + "]";
         return text + "}";
+    }
+
+    // A mesh skinned to `joints`, whose bind pose is given by their world `binds` (the rest pose a
+    // file's skin records, whatever pose its nodes' own transforms store): one vertex on each joint.
+    void skin(const std::vector<int>& joints, const std::vector<Eigen::Affine3d>& binds) {
+        std::vector<float> positions, weights, inverse_binds;
+        std::string joint_bytes;
+        for (std::size_t j = 0; j < joints.size(); ++j) {
+            const Eigen::Vector3d at = binds[j].translation();
+            for (int i = 0; i < 3; ++i) positions.push_back(static_cast<float>(at[i]));
+            for (int i = 0; i < 4; ++i) weights.push_back(i == 0 ? 1.0f : 0.0f);
+            joint_bytes += std::string{static_cast<char>(j), 0, 0, 0};
+            const Eigen::Matrix4d inverse = binds[j].inverse().matrix();
+            for (int c = 0; c < 4; ++c)   // column-major, as glTF stores matrices
+                for (int r = 0; r < 4; ++r) inverse_binds.push_back(static_cast<float>(inverse(r, c)));
+        }
+        Eigen::Vector3f low = Eigen::Vector3f::Constant(1e30f), high = -low;
+        for (std::size_t v = 0; v < joints.size(); ++v)
+            for (int i = 0; i < 3; ++i) {
+                low[i] = std::min(low[i], positions[3 * v + static_cast<std::size_t>(i)]);
+                high[i] = std::max(high[i], positions[3 * v + static_cast<std::size_t>(i)]);
+            }
+        const std::size_t count = joints.size();
+        const std::size_t position = add_accessor(positions, count, "VEC3", ",\"min\":[" + number(low.x()) + "," + number(low.y()) + "," +
+                                                  number(low.z()) + "],\"max\":[" + number(high.x()) + "," + number(high.y()) + "," + number(high.z()) + "]");
+        const std::size_t weight = add_accessor(weights, count, "VEC4", "");
+        const std::size_t joint = add_bytes(joint_bytes, count, "VEC4", 5121);
+        const std::size_t inverse = add_accessor(inverse_binds, count, "MAT4", "");
+        std::string list;
+        for (int j : joints) list += (list.empty() ? "" : ",") + std::to_string(j);
+        skin_ = ",\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":" + std::to_string(position) + ",\"JOINTS_0\":" +
+                std::to_string(joint) + ",\"WEIGHTS_0\":" + std::to_string(weight) + "},\"mode\":0}]}],\"skins\":[{\"joints\":[" + list +
+                "],\"inverseBindMatrices\":" + std::to_string(inverse) + "}]";
     }
 
     std::string write(const std::string& name) const {
@@ -137,6 +177,7 @@ private:
     struct Accessor {
         std::size_t offset, bytes, count;
         std::string type, bounds;
+        int component = 5126;   // float; 5121 unsigned byte
     };
     struct Channel {
         int node;
@@ -148,11 +189,15 @@ private:
         std::vector<Channel> channels;
     };
 
-    std::size_t add_accessor(const std::vector<float>& values, std::size_t count, const std::string& type, const std::string& bounds) {
+    std::size_t add_bytes(const std::string& bytes, std::size_t count, const std::string& type, int component, const std::string& bounds = "") {
+        while (buffer_.size() % 4) buffer_ += '\0';   // accessors start on a multiple of their component size
         const std::size_t offset = buffer_.size();
-        buffer_.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(float));
-        accessors_.push_back({offset, values.size() * sizeof(float), count, type, bounds});
+        buffer_ += bytes;
+        accessors_.push_back({offset, bytes.size(), count, type, bounds, component});
         return accessors_.size() - 1;
+    }
+    std::size_t add_accessor(const std::vector<float>& values, std::size_t count, const std::string& type, const std::string& bounds) {
+        return add_bytes(std::string(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(float)), count, type, 5126, bounds);
     }
     void add_channel(int animation, int node, const std::vector<double>& times, const std::vector<float>& values,
                      const std::string& path, const std::string& type) {
@@ -166,6 +211,7 @@ private:
     std::vector<Animation> animations_;
     std::vector<Accessor> accessors_;
     std::string buffer_;
+    std::string skin_;   // the meshes and skins of the JSON, when skin() was called
 };
 
 // A three-joint chain animated as BVH joints would be: each joint's rotation R_j(t) relative to a
@@ -185,6 +231,37 @@ struct Chain {
             bvh[1].push_back(about(2, -15 * s) * about(0, 25 * s));
             bvh[2].push_back(about(0, 40 * s) * about(1, -10 * s) * about(2, 7 * s));
         }
+    }
+
+    // The rest local rotation of joint j, B_parent^-1 B_j, and its local rotation in key k, B_parent^-1 R_j B_j.
+    Quaternion rest_local(std::size_t j) const { return parent_bone(j).conjugate() * bones[j]; }
+    Quaternion key_local(std::size_t j, std::size_t k) const { return parent_bone(j).conjugate() * bvh[j][k] * bones[j]; }
+    Quaternion parent_bone(std::size_t j) const { return j == 0 ? Quaternion::Identity() : bones[j - 1]; }
+
+    // As gltf() with an identity armature, but each joint node's own transform is the pose of key
+    // `stored` (as Blender's FBX export writes a bone's node), and a skinned mesh records the rest pose.
+    Gltf posed_with_skin(std::size_t stored) const {
+        Gltf g;
+        const int armature = g.node("Armature", -1, Quaternion::Identity());
+        const char* names[] = {"Hips", "Spine", "Head"};
+        int parent = armature;
+        std::vector<int> nodes;
+        std::vector<Eigen::Affine3d> binds;
+        Eigen::Affine3d rest = Eigen::Affine3d::Identity();
+        for (std::size_t j = 0; j < 3; ++j) {
+            parent = g.node(names[j], parent, key_local(j, stored), Eigen::Vector3d(0, 1, 0));
+            nodes.push_back(parent);
+            rest = rest * Eigen::Translation3d(0, 1, 0) * rest_local(j);
+            binds.push_back(rest);
+        }
+        const int animation = g.animation("walk");
+        for (std::size_t j = 0; j < 3; ++j) {
+            std::vector<Quaternion> locals;
+            for (std::size_t k = 0; k < times.size(); ++k) locals.push_back(key_local(j, k));
+            g.rotation_keys(animation, nodes[j], times, locals);
+        }
+        g.skin(nodes, binds);
+        return g;
     }
 
     Gltf gltf(const Quaternion& axes, double scale) const {
@@ -246,6 +323,16 @@ bool same_rotation(const Quaternion& a, const Quaternion& b, double tolerance) {
     return std::abs(std::abs(a.normalized().dot(b.normalized())) - 1.0) < tolerance;
 }
 
+// Every frame of the chain's three joints (motion joints 1..3) reads as the BVH rotation that made it.
+void check_rotations(const mocapseg::BvhMotion& motion, const Chain& chain, double tolerance) {
+    REQUIRE(motion.values.rows() == static_cast<Eigen::Index>(chain.times.size()));
+    for (Eigen::Index f = 0; f < motion.values.rows(); ++f)
+        for (int j = 0; j < 3; ++j) {
+            INFO("frame " << f << " joint " << j);
+            CHECK(same_rotation(joint_rotation(motion, f, j + 1), chain.bvh[static_cast<std::size_t>(j)][static_cast<std::size_t>(f)], tolerance));
+        }
+}
+
 std::string error_of(const std::string& path, const mocapseg::SceneOptions& options = {}) {
     try {
         mocapseg::read_scene_motion(path, options);
@@ -283,12 +370,17 @@ TEST_CASE("a scene joint reads as the BVH rotation that made it, whatever the bo
     CHECK(motion.hierarchy.joints[3].name == "Head");
     CHECK(motion.hierarchy.joints[3].parent == 2);
     CHECK(motion.frame_time == Approx(0.1));        // keys 0.1 s apart: 10 fps
-    REQUIRE(motion.values.rows() == 4);
-    for (Eigen::Index f = 0; f < 4; ++f)
-        for (int j = 0; j < 3; ++j) {
-            INFO("frame " << f << " joint " << j);
-            CHECK(same_rotation(joint_rotation(motion, f, j + 1), chain.bvh[static_cast<std::size_t>(j)][static_cast<std::size_t>(f)], 1e-10));
-        }
+    check_rotations(motion, chain, 1e-10);
+}
+
+TEST_CASE("a skinned scene's joints read from the skin's bind pose, whatever pose the nodes store") {
+    const Chain chain;
+    for (std::size_t stored : {std::size_t{1}, std::size_t{3}}) {
+        INFO("nodes store the pose of key " << stored);
+        const mocapseg::BvhMotion motion = mocapseg::read_scene_motion(chain.posed_with_skin(stored).write("skin-" + std::to_string(stored)));
+        REQUIRE(motion.hierarchy.joints.size() == 4);
+        check_rotations(motion, chain, 1e-9);   // the bind matrices are 32-bit floats too
+    }
 }
 
 TEST_CASE("a scene's axis convention and unit scale do not change its joint rotations") {

@@ -227,10 +227,12 @@ const aiAnimation& choose_animation(const aiScene& scene, const std::string& pat
 
 Eigen::Quaterniond to_eigen(const aiQuaternion& q) { return Eigen::Quaterniond(q.w, q.x, q.y, q.z); }
 
-Eigen::Quaterniond rest_rotation(const aiNode& node) {
+// The rotation part of a transform (its scale and translation dropped); the identity for a
+// degenerate one (a zero scale, a hostile file's NaN).
+Eigen::Quaterniond rotation_of(const aiMatrix4x4& transform) {
     aiVector3D scaling, position;
     aiQuaternion rotation;
-    node.mTransformation.Decompose(scaling, rotation, position);
+    transform.Decompose(scaling, rotation, position);
     Eigen::Quaterniond q = to_eigen(rotation);
     if (!std::isfinite(q.squaredNorm()) || q.squaredNorm() < 1e-12) return Eigen::Quaterniond::Identity();
     return q.normalized();
@@ -245,7 +247,8 @@ struct Joint {
     const aiNode* node = nullptr;
     int parent = -1;
     const aiNodeAnim* channel = nullptr;     // null: held at its rest pose
-    Eigen::Quaterniond rest_inverse;         // of the node's own rotation
+    Eigen::Quaterniond stored;               // the node's own rotation (what Assimp holds outside the keys)
+    Eigen::Quaterniond rest_inverse;         // of its rest rotation relative to its parent
     Eigen::Quaterniond frame;                // G: rest orientation relative to the node above the skeleton
     std::vector<Eigen::Quaterniond> keys;    // the channel's rotation keys, checked and normalised
     std::vector<double> times;               // their times in ticks
@@ -279,11 +282,12 @@ public:
         if (channels_.empty())
             throw Error(path, "no skeleton: animation " + text::in_quotes(name_of(animation.mName)) + " moves no node of the scene");
         top_ = skeleton_top();
+        find_rest_poses(scene);
     }
 
     std::vector<Joint> joints() {
         std::vector<Joint> joints;
-        add(*top_, -1, Eigen::Quaterniond::Identity(), joints);
+        add(*top_, -1, joints);
         int animated = 0;
         for (const Joint& joint : joints) animated += joint.channel != nullptr;
         if (joints.size() < 2 || animated < 2)
@@ -322,6 +326,50 @@ private:
         return ancestor;
     }
 
+    // Every node's rest transform in scene space: a skinned bone's bind pose (its mesh's node
+    // transform times the inverse of the bone's offset matrix, which takes mesh space to bone space at
+    // bind time; the first mesh it skins decides), else its parent's rest transform times the node's
+    // own transform -- which is all a file without a skin says of its rest pose.
+    void find_rest_poses(const aiScene& scene) {
+        if (!scene.mRootNode) return;
+        std::map<const aiNode*, aiMatrix4x4> binds;
+        std::vector<std::pair<const aiNode*, aiMatrix4x4>> stack{{scene.mRootNode, scene.mRootNode->mTransformation}};
+        while (!stack.empty()) {   // the nodes' transforms as stored, and the binds from them
+            const auto [node, global] = stack.back();
+            stack.pop_back();
+            for (unsigned i = 0; i < node->mNumMeshes; ++i) {
+                if (node->mMeshes[i] >= scene.mNumMeshes) continue;
+                const aiMesh& mesh = *scene.mMeshes[node->mMeshes[i]];
+                for (unsigned b = 0; b < mesh.mNumBones; ++b) {
+                    const aiBone& bone = *mesh.mBones[b];
+                    const aiNode* joint = scene.mRootNode->FindNode(bone.mName);
+                    aiMatrix4x4 offset = bone.mOffsetMatrix;
+                    const float determinant = offset.Determinant();
+                    if (!joint || binds.count(joint) || !std::isfinite(determinant) || determinant == 0.0f) continue;
+                    binds[joint] = global * offset.Inverse();
+                }
+            }
+            for (unsigned i = 0; i < node->mNumChildren; ++i) stack.emplace_back(node->mChildren[i], global * node->mChildren[i]->mTransformation);
+        }
+        std::vector<std::pair<const aiNode*, aiMatrix4x4>> rest{{scene.mRootNode, aiMatrix4x4()}};
+        while (!rest.empty()) {
+            auto [node, parent] = rest.back();
+            rest.pop_back();
+            const auto bound = binds.find(node);
+            const aiMatrix4x4 global = bound != binds.end() ? bound->second : parent * node->mTransformation;
+            rest_[node] = global;
+            for (unsigned i = 0; i < node->mNumChildren; ++i) rest.emplace_back(node->mChildren[i], global);
+        }
+    }
+
+    const aiMatrix4x4& rest_global(const aiNode& node) const { return rest_.at(&node); }
+
+    // The rotation from `from`'s rest transform to `to`'s.
+    Eigen::Quaterniond rest_between(const aiMatrix4x4& from, const aiMatrix4x4& to) const {
+        aiMatrix4x4 inverse = from;
+        return rotation_of(inverse.Inverse() * to);
+    }
+
     bool leads_to_channel(const aiNode& node) const {
         if (channels_.count(&node)) return true;
         for (unsigned i = 0; i < node.mNumChildren; ++i)
@@ -329,26 +377,26 @@ private:
         return false;
     }
 
-    void add(const aiNode& node, int parent, const Eigen::Quaterniond& parent_frame, std::vector<Joint>& joints) const {
+    void add(const aiNode& node, int parent, std::vector<Joint>& joints) const {
         Joint joint;
         joint.node = &node;
         joint.parent = parent;
-        const Eigen::Quaterniond rest = rest_rotation(node);
-        joint.rest_inverse = rest.conjugate();
-        joint.frame = parent < 0 ? Eigen::Quaterniond::Identity() : (parent_frame * rest).normalized();
+        joint.stored = rotation_of(node.mTransformation);
+        const aiMatrix4x4 rest = rest_global(node);
+        joint.rest_inverse = (node.mParent ? rest_between(rest_global(*node.mParent), rest) : rotation_of(rest)).conjugate();
+        // The top node's own rotation is the scene's convention, not a joint's: frames start below it.
+        joint.frame = parent < 0 ? Eigen::Quaterniond::Identity() : rest_between(rest_global(*top_), rest);
         const auto found = channels_.find(&node);
         if (found != channels_.end()) joint.channel = found->second;
         const int index = static_cast<int>(joints.size());
-        const Eigen::Quaterniond frame = joint.frame;
-        // The top node's own rotation is the scene's convention, not a joint's: children start from identity.
-        const Eigen::Quaterniond children_frame = parent < 0 ? Eigen::Quaterniond::Identity() : frame;
         joints.push_back(std::move(joint));
         for (unsigned i = 0; i < node.mNumChildren; ++i)
-            if (leads_to_channel(*node.mChildren[i])) add(*node.mChildren[i], index, children_frame, joints);
+            if (leads_to_channel(*node.mChildren[i])) add(*node.mChildren[i], index, joints);
     }
 
     std::string path_;
     std::map<const aiNode*, const aiNodeAnim*> channels_;
+    std::map<const aiNode*, aiMatrix4x4> rest_;   // every node's rest transform, in scene space
     const aiNode* top_ = nullptr;
 };
 
@@ -392,14 +440,14 @@ void load_keys(Joint& joint, const std::string& path) {
 }
 
 // The joint's local rotation at `tick`: the keys' slerp, and more than `slack` ticks outside them
-// what the channel's pre/post state says (its rest rotation by default, else the nearest key, or a
+// what the channel's pre/post state says (the node's own rotation by default, else the nearest key, or a
 // repeat); within the slack, float times (glTF) are rounding and the nearest key holds.
 Eigen::Quaterniond local_rotation(Joint& joint, double tick, double slack) {
     const std::vector<double>& times = joint.times;
     const aiNodeAnim& channel = *joint.channel;
     if (times.size() > 1 && (tick < times.front() - slack || tick > times.back() + slack)) {
         const aiAnimBehaviour state = tick < times.front() ? channel.mPreState : channel.mPostState;
-        if (state == aiAnimBehaviour_DEFAULT) return joint.rest_inverse.conjugate();
+        if (state == aiAnimBehaviour_DEFAULT) return joint.stored;
         if (state == aiAnimBehaviour_REPEAT) {
             const double span = times.back() - times.front();
             tick = times.front() + std::fmod(std::fmod(tick - times.front(), span) + span, span);

@@ -17,6 +17,7 @@ installed, or the recordings (../shared/data) are absent, the tests skip and say
 """
 
 import json
+import math
 import os
 import pathlib
 import subprocess
@@ -172,3 +173,118 @@ def test_scene_lists_its_animation(scene_files):
     assert animation["key_rate"] == 120.0
     assert animation["keys"] == frames
     assert abs(animation["duration"] - (frames - 1) / 120) < 1e-3
+
+
+# A hand-made BVH whose first frame is far from its rest pose (channels 0): Blender's FBX export
+# writes each bone's node transform as the pose of the frame it exports at, so only a skin's bind
+# pose still says where the rest pose is.
+POSE_JOINTS = ["Hips", "Spine", "Neck", "Head", "LeftLeg"]
+POSE_FRAMES = [  # Hips (x y z, then z x y degrees), then z x y degrees for each other joint
+    [0, 90, 0, 30, -20, 45, 50, -30, 20, -40, 25, 10, 15, 60, -35, 70, 10, -25],
+    [1, 90, 0, 20, -10, 30, 35, -20, 10, -30, 15, 5, 5, 45, -20, 50, 5, -10],
+    [2, 91, 0, 10, 0, 15, 20, -10, 0, -20, 5, 0, -5, 30, -5, 30, 0, 5],
+    [3, 91, 0, 0, 10, 0, 5, 0, -10, -10, -5, -5, -15, 15, 10, 10, -5, 20],
+    [4, 90, 0, -10, 20, -15, -10, 10, -20, 0, -15, -10, -25, 0, 25, -10, -10, 35],
+]
+
+
+def pose_bvh(path):
+    joint = "  CHANNELS 3 Zrotation Xrotation Yrotation\n"
+    text = ("HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+            "  JOINT Spine\n  {\n    OFFSET 0 10 0\n  " + joint +
+            "    JOINT Neck\n    {\n      OFFSET 0 10 2\n    " + joint +
+            "      JOINT Head\n      {\n        OFFSET 0 5 0\n      " + joint +
+            "        End Site\n        {\n          OFFSET 0 5 0\n        }\n      }\n    }\n  }\n"
+            "  JOINT LeftLeg\n  {\n    OFFSET 5 -2 0\n  " + joint +
+            "    End Site\n    {\n      OFFSET 0 -20 0\n    }\n  }\n}\n"
+            f"MOTION\nFrames: {len(POSE_FRAMES)}\nFrame Time: 0.04\n" +
+            "".join(" ".join(str(v) for v in frame) + "\n" for frame in POSE_FRAMES))
+    path.write_text(text)
+
+
+def quaternion_product(a, b):
+    aw, ax, ay, az = a
+    bw, bx, by, bz = b
+    return (aw * bw - ax * bx - ay * by - az * bz, aw * bx + ax * bw + ay * bz - az * by,
+            aw * by - ax * bz + ay * bw + az * bx, aw * bz + ax * by - ay * bx + az * bw)
+
+
+def bvh_rotations(path):
+    """{joint: [quaternion (w, x, y, z) of each frame]} of a BVH file, from its rotation channels
+    (listed outermost first, as BVH applies them)."""
+    lines = path.read_text().split("\n")
+    joints, order = [], []
+    for line in lines[:lines.index("MOTION")]:
+        words = line.split()
+        if words and words[0] in ("ROOT", "JOINT"):
+            joints.append(words[1])
+        elif words and words[0] == "CHANNELS":
+            order += [(joints[-1], channel) for channel in words[2:]]
+    frames = [[float(v) for v in line.split()] for line in lines[lines.index("MOTION") + 3:] if line.strip()]
+    rotations = {name: [] for name in joints}
+    for values in frames:
+        q = {name: (1.0, 0.0, 0.0, 0.0) for name in joints}
+        for (name, channel), value in zip(order, values):
+            if channel.endswith("rotation"):
+                half = math.radians(value) / 2
+                axis = [0.0, 0.0, 0.0]
+                axis["XYZ".index(channel[0])] = math.sin(half)
+                q[name] = quaternion_product(q[name], (math.cos(half), *axis))
+        for name in joints:
+            rotations[name].append(q[name])
+    return rotations
+
+
+def angle_between(a, b):
+    return 2 * math.acos(min(1.0, abs(sum(x * y for x, y in zip(a, b)))))
+
+
+@pytest.fixture(scope="session")
+def pose_files():
+    """Folder with pose.bvh and Blender's exports of it (make_scene_files.py --skinned)."""
+    tool = cli()
+    out = scene_dir() / "rest-pose"
+    out.mkdir(parents=True, exist_ok=True)
+    bvh = out / "pose.bvh"
+    pose_bvh(bvh)
+    made = subprocess.run([blender_python(), str(HERE / "make_scene_files.py"), "--skinned", str(out), str(bvh)],
+                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    assert made.returncode == 0, f"Blender failed making the rest-pose files:\n{made.stdout[-3000:]}"
+    for variant in ("bare.fbx", "skin.fbx", "skin-last.fbx", "skin.glb"):
+        run = subprocess.run([tool, "convert", "--to", "bvh", str(out / f"pose.{variant}"), "-o", str(out / f"pose.{variant}.bvh")],
+                             capture_output=True, text=True)
+        assert run.returncode == 0, f"mocapseg-cli convert pose.{variant}: {run.stderr.strip()}"
+    return out
+
+
+# Blender imports a BVH's Y-up motion into its Z-up armature space (a quarter turn about x); glTF
+# export turns the armature back to Y up, FBX export puts the turn in the armature's node, above
+# the skeleton, so an FBX's joints read as the BVH's rotations in Z-up axes: Q R Q^-1.
+Z_UP = (math.cos(math.pi / 4), math.sin(math.pi / 4), 0.0, 0.0)
+
+
+def in_z_up(q):
+    return quaternion_product(quaternion_product(Z_UP, q), (Z_UP[0], -Z_UP[1], 0.0, 0.0))
+
+
+@pytest.mark.parametrize("variant", ["skin.fbx", "skin-last.fbx", "skin.glb"])
+def test_a_skinned_scene_reads_rotations_from_the_rest_pose_not_the_stored_pose(pose_files, variant):
+    truth = bvh_rotations(pose_files / "pose.bvh")
+    if variant.endswith(".fbx"):
+        truth = {joint: [in_z_up(q) for q in frames] for joint, frames in truth.items()}
+    got = bvh_rotations(pose_files / f"pose.{variant}.bvh")
+    assert len(got["Spine"]) == len(POSE_FRAMES)
+    worst = max(angle_between(a, b) for joint in POSE_JOINTS for a, b in zip(truth[joint], got[joint]))
+    # FBX and glTF keep 32-bit floats: rotations to some 1e-6 rad.
+    assert worst < 1e-4, f"pose.{variant}: a joint rotation {math.degrees(worst):.4f} degrees from the BVH's"
+
+
+def test_an_fbx_without_a_skin_reads_rotations_from_the_pose_blender_stored(pose_files):
+    """Without a skin the node transform is all a file says of its rest: Blender stores the first
+    frame's pose there, so the rotations read are relative to that pose (and, the BVH's first frame
+    being far from its rest, not the BVH's)."""
+    truth = bvh_rotations(pose_files / "pose.bvh")
+    got = bvh_rotations(pose_files / "pose.bare.fbx.bvh")
+    for joint in POSE_JOINTS[1:]:
+        assert angle_between(got[joint][0], (1.0, 0.0, 0.0, 0.0)) < 1e-4, joint
+        assert angle_between(truth[joint][0], (1.0, 0.0, 0.0, 0.0)) > 0.5, joint

@@ -15,14 +15,19 @@
 // What is read. Of the chosen animation (option 'animation': its name or index; by default the only
 // one), the rotation keys of each node: the keys at their times, slerp between them (Assimp's rotation
 // keys are quaternions, interpolated spherically), before the first key and after the last as the
-// channel's pre/post state says (its rest rotation by default). Position and scaling keys, meshes,
+// channel's pre/post state says (the node's own rotation by default). Position and scaling keys, meshes,
 // cameras and morph targets are not read. The frame rate is the keys' own (the animation's uniform key
 // interval); option 'fps' samples at another rate instead, which also reads animations whose keys are
 // not uniform. The skeleton is every node an animation channel rotates, with the nodes between them.
 //
-// Why units and axes cannot change a cut. Each joint's feature is its rotation relative to its rest
-// pose (the node's own transform), rest^-1 * local(t), expressed in the skeleton's frame: conjugated
-// by the joint's rest orientation G relative to the node above the skeleton, q = G (rest^-1 local) G^-1.
+// The rest pose. Each joint's feature is its rotation relative to its rest pose, rest^-1 * local(t),
+// expressed in the skeleton's frame: conjugated by the joint's rest orientation G relative to the node
+// above the skeleton, q = G (rest^-1 local) G^-1. Where a mesh is skinned to the joint, its rest pose
+// is the skin's bind pose (Assimp's aiBone offset matrices: FBX clusters, glTF inverse bind
+// matrices, Collada skins), whatever pose the file stores as the node's own transform; else that
+// transform, which is all such a file says of its rest.
+//
+// Why units and axes cannot change a cut.
 // - Units are lengths: a scale (FBX's centimetres, glTF's metres) changes translations and scale
 //   factors, and only the rotation part of each transform is read.
 // - An axis convention (Y-up, Z-up, a left-handed source) is a fixed rotation C of the whole scene.
@@ -32,12 +37,17 @@
 //   rotation's angle, the feature w, is unchanged and its axis turned by C, so distances between
 //   poses are kept, but the cut placement's per-component scaling may then move a cut by a frame.)
 // So the same motion exported in cm/Y-up and m/Z-up gives the same features to rounding, hence the
-// same cuts. What "rest" is depends on the exporter: a glTF node's transform is its rest pose, so a
-// glTF made from a BVH reads as that BVH's rotations (q = R for a BVH joint R, whose rest pose is
-// aligned with its parent; to 5e-5, glTF's float precision); Blender writes an FBX bone's transform
-// as the pose of the frame it exported at, so such an FBX reads as rotations from its first pose,
-// whose cuts still fell within a frame of the BVH's on all four development recordings
-// (tools/blender/test_scene_files.py checks these).
+// same cuts. Without a skin, what "rest" is depends on the exporter: a glTF node's transform is its
+// rest pose, so a glTF made from a BVH reads as that BVH's rotations (q = R for a BVH joint R, whose
+// rest pose is aligned with its parent; to 5e-5, glTF's float precision); Blender writes an FBX
+// bone's transform as the pose of the frame it exported at (its first, unless the scene was at
+// another), so an FBX of an armature alone reads as rotations from that pose, P^-1 local instead of
+// rest^-1 local. That multiplies each joint's rotations by one constant rotation A = P^-1 rest, which
+// keeps every distance between two frames' quaternions but not the sign that makes w >= 0 nor the
+// cut placement's per-feature scaling: such files' cuts fell within a frame of the BVH's on all four
+// development recordings. With a skinned mesh the same FBX reads as the BVH's rotations (in Blender's
+// Z-up armature axes, Q R Q^-1 for its quarter turn Q) to 3e-5 degrees, exported at the first frame
+// or the last (tools/blender/test_scene_files.py checks these).
 //
 // Bounds. Assimp loads a whole scene before anything can be sampled. Measured (Assimp 5.2, Blender 5.0
 // exports of the 31-joint CMU skeleton, peak resident memory of mocapseg-cli segmenting the file,
