@@ -383,6 +383,28 @@ TEST_CASE("a skinned scene's joints read from the skin's bind pose, whatever pos
     }
 }
 
+TEST_CASE("a scene in memory reads as the same scene in a file, given its format") {
+    const Chain chain;
+    const Gltf g = chain.gltf(Quaternion::Identity(), 1.0);
+    const mocapseg::BvhMotion file = mocapseg::read_scene_motion(g.write("memory"));
+    const mocapseg::BvhMotion memory = mocapseg::read_scene_motion_bytes(g.text(), "gltf", "walk.gltf");
+    REQUIRE(memory.values.rows() == file.values.rows());
+    CHECK(memory.values == file.values);
+    try {
+        mocapseg::read_scene_motion_bytes(g.text(), "obj", "walk");
+        FAIL("a format that is no scene format");
+    } catch (const mocapseg::OptionError& e) {
+        CHECK_THAT(e.what(), Catch::Contains("walk: ") && Catch::Contains("\"fbx\", \"gltf\", \"glb\" or \"dae\", found 'obj'"));
+    }
+    try {
+        mocapseg::read_scene_motion_bytes(g.text().substr(0, 200), "gltf", "walk.gltf");
+        FAIL("a truncated scene");
+    } catch (const mocapseg::Error& e) {
+        CHECK_THAT(e.what(), Catch::StartsWith("walk.gltf: Assimp cannot read this file"));
+    }
+    CHECK_THROWS_WITH(mocapseg::read_scene_motion_bytes("", "glb", "empty.glb"), Catch::Contains("empty.glb: empty file"));
+}
+
 TEST_CASE("a scene's axis convention and unit scale do not change its joint rotations") {
     const Chain chain;
     const mocapseg::BvhMotion y_up = mocapseg::read_scene_motion(chain.gltf(Quaternion::Identity(), 1.0).write("y-up"));

@@ -45,41 +45,63 @@ private:
 
 std::string megabytes(std::uintmax_t bytes) { return detail::fixed(static_cast<double>(bytes) / (1 << 20), 1) + " MiB"; }
 
-// One import, shared by the caller and the thread that runs it.
+// One import, shared by the caller and the thread that runs it (which the bytes read must outlive).
 struct Import {
     Assimp::Importer importer;
     StopRequest* stop = new StopRequest;   // the importer owns and deletes it
+    std::string bytes;                     // a scene read from memory
     const aiScene* scene = nullptr;
     std::string error;
 };
+
+// Where a scene comes from: a file at `name`, or `bytes` in the format `hint` ("fbx", "glb" ...)
+// with `name` naming them in errors.
+struct SceneSource {
+    std::string name;
+    const std::string* bytes = nullptr;
+    std::string hint;
+};
+
+void refuse_size(const std::string& name, std::uintmax_t bytes) {
+    if (bytes == 0) throw Error(name, "empty file, expected an FBX, glTF or Collada scene");
+    if (bytes > max_scene_file_bytes)
+        throw Error(name, "the file is " + megabytes(bytes) + ", more than the " + megabytes(max_scene_file_bytes) +
+                              " read through Assimp, which loads a whole scene at once (about 5 times its size in memory)");
+}
 
 // The imported scene. Assimp runs on a thread of its own, so that a file it takes too long over (a
 // hostile one may make it loop) fails alone: the caller stops waiting at the deadline and the import,
 // asked to stop, runs on detached until it ends or the program does.
 class LoadedScene {
 public:
-    LoadedScene(const std::string& path, double seconds) {
+    LoadedScene(const SceneSource& source, double seconds) {
+        const std::string& path = source.name;
         if (!(seconds > 0.0) || !std::isfinite(seconds))
             throw OptionError(path, "the import time limit must be a number of seconds > 0, found " + detail::shortest(seconds));
-        std::error_code error;
-        const fs::file_status status = fs::status(path, error);
-        if (error || !fs::exists(status)) throw Error(path, "cannot open: no such file");
-        if (!fs::is_regular_file(status)) throw Error(path, "cannot read: not a regular file");
-        const std::uintmax_t bytes = fs::file_size(path, error);
-        if (error) throw Error(path, "cannot read its size: " + error.message());
-        if (bytes == 0) throw Error(path, "empty file, expected an FBX, glTF or Collada scene");
-        if (bytes > max_scene_file_bytes)
-            throw Error(path, "the file is " + megabytes(bytes) + ", more than the " + megabytes(max_scene_file_bytes) +
-                                  " read through Assimp, which loads a whole scene at once (about 5 times its size in memory)");
         import_ = std::make_shared<Import>();
+        if (source.bytes) {
+            refuse_size(path, source.bytes->size());
+            import_->bytes = *source.bytes;
+        } else {
+            std::error_code error;
+            const fs::file_status status = fs::status(path, error);
+            if (error || !fs::exists(status)) throw Error(path, "cannot open: no such file");
+            if (!fs::is_regular_file(status)) throw Error(path, "cannot read: not a regular file");
+            const std::uintmax_t bytes = fs::file_size(path, error);
+            if (error) throw Error(path, "cannot read its size: " + error.message());
+            refuse_size(path, bytes);
+        }
         // Pivot helper nodes ($AssimpFbx$_PreRotation ...) folded into each joint: one node per joint.
         import_->importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, false);
         import_->importer.SetProgressHandler(import_->stop);
         std::promise<void> done;
         std::future<void> finished = done.get_future();
-        std::thread([import = import_, path, done = std::move(done)]() mutable {
+        std::thread([import = import_, path, hint = source.hint, from_memory = source.bytes != nullptr,
+                     done = std::move(done)]() mutable {
             try {
-                import->scene = import->importer.ReadFile(path, aiProcess_ValidateDataStructure);
+                constexpr unsigned steps = aiProcess_ValidateDataStructure;
+                import->scene = from_memory ? import->importer.ReadFileFromMemory(import->bytes.data(), import->bytes.size(), steps, hint.c_str())
+                                            : import->importer.ReadFile(path, steps);
                 if (!import->scene) import->error = import->importer.GetErrorString();
             } catch (const std::bad_alloc&) {
                 import->error = "out of memory importing the scene";
@@ -530,17 +552,32 @@ BvhMotion sample(const aiScene& scene, const std::string& path, const SceneOptio
 bool scene_reader_available() { return true; }
 
 std::vector<SceneAnimation> read_scene(const std::string& path) {
-    const LoadedScene loaded(path, max_scene_import_seconds);
+    const LoadedScene loaded({path, nullptr, {}}, max_scene_import_seconds);
     return list_animations(loaded.scene());
 }
 
-BvhMotion read_scene_motion(const std::string& path, const SceneOptions& options) {
-    const LoadedScene loaded(path, options.import_seconds);
+namespace {
+
+BvhMotion read_motion(const SceneSource& source, const SceneOptions& options) {
+    const LoadedScene loaded(source, options.import_seconds);
     try {
-        return sample(loaded.scene(), path, options);
+        return sample(loaded.scene(), source.name, options);
     } catch (const std::bad_alloc&) {
-        throw Error(path, "out of memory sampling the animation");
+        throw Error(source.name, "out of memory sampling the animation");
     }
+}
+
+}  // namespace
+
+BvhMotion read_scene_motion(const std::string& path, const SceneOptions& options) { return read_motion({path, nullptr, {}}, options); }
+
+BvhMotion read_scene_motion_bytes(const std::string& bytes, const std::string& format, const std::string& name,
+                                  const SceneOptions& options) {
+    static const char* const formats[] = {"fbx", "gltf", "glb", "dae"};
+    if (std::find(std::begin(formats), std::end(formats), format) == std::end(formats))
+        throw OptionError(name, "a scene in memory needs its format: expected \"fbx\", \"gltf\", \"glb\" or \"dae\", found " +
+                                    text::in_quotes(format));
+    return read_motion({name, &bytes, format}, options);
 }
 
 }  // namespace mocapseg

@@ -20,4 +20,8 @@ std::vector<SceneAnimation> read_scene(const std::string& path) { unavailable(pa
 
 BvhMotion read_scene_motion(const std::string& path, const SceneOptions&) { unavailable(path); }
 
+BvhMotion read_scene_motion_bytes(const std::string&, const std::string&, const std::string& name, const SceneOptions&) {
+    unavailable(name);
+}
+
 }  // namespace mocapseg

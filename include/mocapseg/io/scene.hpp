@@ -105,4 +105,10 @@ std::vector<SceneAnimation> read_scene(const std::string& path);
 /// translation, or a file that is corrupt, truncated or too large.
 BvhMotion read_scene_motion(const std::string& path, const SceneOptions& options = {});
 
+/// As read_scene_motion(), for a scene held in memory: `bytes` in `format` ("fbx", "gltf", "glb" or
+/// "dae"; anything else is an OptionError), `name` naming it in errors. A glTF read from memory has
+/// only the buffers it embeds (data: URIs, or GLB's own).
+BvhMotion read_scene_motion_bytes(const std::string& bytes, const std::string& format, const std::string& name,
+                                  const SceneOptions& options = {});
+
 }  // namespace mocapseg
