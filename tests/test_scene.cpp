@@ -543,7 +543,7 @@ TEST_CASE("rotation keys out of time order are refused") {
     CHECK_THAT(error_of(path, {"", 10.0}), Catch::Contains("expected increasing times"));
 }
 
-TEST_CASE("mocapseg-cli reads a scene's animation and says which ones it has") {
+TEST_CASE("mocapseg-cli: a scene's animation not chosen, or chosen wrongly, is a usage error (exit 2)") {
     Gltf g;
     const auto [hips, spine] = two_joints(g);
     for (const char* name : {"walk", "run"}) {
@@ -552,11 +552,36 @@ TEST_CASE("mocapseg-cli reads a scene's animation and says which ones it has") {
         g.rotation_keys(a, spine, {0.0, 1.0}, {about(0, 0), about(0, 10)});
     }
     const std::string path = g.write("cli-two");
-    const cli_run::Run none = cli_run::cli(cli_run::quoted(path));
-    CHECK(none.status != 0);
-    CHECK_THAT(none.err, Catch::Contains("--animation") && Catch::Contains("0 'walk'") && Catch::Contains("1 'run'"));
+    const std::string bvh = (cli_run::scratch("cli-two-out") / "two.bvh").string();
+    // Not chosen: the listing gives index, name, duration and key count of each.
+    for (const std::string& command : {std::string(), "convert --to bvh -o " + cli_run::quoted(bvh) + " "}) {
+        INFO(command);
+        const cli_run::Run none = cli_run::cli(command + cli_run::quoted(path));
+        CHECK(none.status == 2);
+        CHECK_THAT(none.err, Catch::Contains("--animation") && Catch::Contains("0 'walk' (1.00 s, 2 keys)") &&
+                                 Catch::Contains("1 'run' (1.00 s, 2 keys)") && Catch::Contains("run with --help"));
+        CHECK(std::count(none.err.begin(), none.err.end(), '\n') == 1);
+        for (const char* wrong : {"jump", "2", "-1"}) {
+            const cli_run::Run bad = cli_run::cli(command + "--animation=" + wrong + " " + cli_run::quoted(path));
+            CHECK(bad.status == 2);
+            CHECK_THAT(bad.err, Catch::Contains(std::string("no animation '") + wrong + "'") && Catch::Contains("1 'run'"));
+        }
+    }
+    CHECK_FALSE(fs::exists(bvh));
+    // Chosen well, the same file converts.
+    CHECK(cli_run::cli("convert --to bvh -o " + cli_run::quoted(bvh) + " --animation run " + cli_run::quoted(path)).status == 0);
+    CHECK(mocapseg::read_bvh(bvh).values.rows() == 2);
+    // In a batch the other files are still segmented; the run's exit says the mistake was usage.
+    const std::string amc = cli_run::quoted(test_support::sample_data("sample.amc"));
+    const cli_run::Run batch = cli_run::cli(amc + " " + cli_run::quoted(path));
+    CHECK(batch.status == 2);
+    CHECK_THAT(batch.out, Catch::Contains("sample.amc") && Catch::Contains("--animation"));
     // --animation on a file with one motion is a mistake, not ignored.
-    const cli_run::Run on_amc = cli_run::cli("--animation walk " + cli_run::quoted(test_support::sample_data("sample.amc")));
-    CHECK(on_amc.status != 0);
+    const cli_run::Run on_amc = cli_run::cli("--animation walk " + amc);
+    CHECK(on_amc.status == 2);
     CHECK_THAT(on_amc.err, Catch::Contains("--animation chooses a scene's animation"));
+    // A scene that cannot be read is the file's fault: exit 1.
+    const fs::path broken = cli_run::scratch("cli-broken") / "broken.gltf";
+    std::ofstream(broken, std::ios::binary) << g.text().substr(0, 100);
+    CHECK(cli_run::cli(cli_run::quoted(broken.string())).status == 1);
 }

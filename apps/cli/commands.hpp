@@ -100,6 +100,14 @@ void add_pipeline_options(CLI::App& app, mocapseg::Options& options, mocapseg::I
 /// option of the method not chosen, or options of both methods.
 void choose_method(const CLI::App& app, mocapseg::Options& options);
 
+/// Exit code of a run whose files were each done or failed: a usage error (mocapseg::OptionError,
+/// e.g. --animation naming no animation of a scene, --asf for a BVH file) in any file's failure
+/// makes it 2, as it would be before any file is read; another failure 1.
+int exit_status(bool failed, bool usage_failed);
+
+/// The one line mocapseg-cli prints for a file's failure: a usage error says where usage is told.
+std::string failure_line(const std::string& message, bool usage);
+
 /// Writes `content` atomically to `path`, or to stdout when `path` is empty; throws mocapseg::Error.
 void write_output(const std::string& path, const std::string& content);
 

@@ -242,6 +242,7 @@ int EvalCommand::run() {
     mocapseg::TruthSet truth;
     Predictions predictions;
     bool failed = false;
+    bool usage_failed = false;
     try {
         if (!output_.empty()) mocapseg::check_outputs(files_read(predictions_, input_, truth_files_), {output_});
         for (const std::string& file : truth_files_) truth = mocapseg::merge_truth(std::move(truth), mocapseg::read_truth(file));
@@ -257,11 +258,13 @@ int EvalCommand::run() {
         failed = !failures.empty();
         std::vector<std::optional<mocapseg::Prediction>> segmented(motions.size());
         std::vector<std::string> errors(motions.size());
+        std::vector<char> usage(motions.size(), 0);   // the error is a usage error (mocapseg::OptionError)
         parallel_for(motions.size(), jobs_, [&](std::size_t i) {
             try {
                 segmented[i] = mocapseg::to_prediction(mocapseg::segment_file(motions[i], options_, input_));
             } catch (const mocapseg::Error& e) {
                 errors[i] = e.what();
+                usage[i] = dynamic_cast<const mocapseg::OptionError*>(&e) != nullptr;
             } catch (const std::exception& e) {  // e.g. std::bad_alloc: still name the file
                 errors[i] = motions[i] + ": " + e.what();
             }
@@ -270,18 +273,19 @@ int EvalCommand::run() {
         for (std::size_t i = 0; i < motions.size(); ++i) {
             if (segmented[i]) predictions[mocapseg::trial_name(motions[i])] = *segmented[i];
             else {
-                std::cerr << "mocapseg-cli: " << with_flags(errors[i]) << "\n";
+                std::cerr << failure_line(errors[i], usage[i]) << "\n";
                 failed = true;
+                usage_failed = usage_failed || usage[i];
             }
         }
-        if (predictions.empty()) return exit_failed;
+        if (predictions.empty()) return exit_status(failed, usage_failed);
         const mocapseg::Evaluation evaluation = mocapseg::evaluate(predictions, truth, {tolerance_s_});
         write_output(output_, format_ == "json" ? json(evaluation, tolerance_s_) : table(evaluation, tolerance_s_));
     } catch (const mocapseg::Error& e) {
         std::cerr << "mocapseg-cli: " << with_flags(e.what()) << "\n";
         return exit_failed;
     }
-    return failed ? exit_failed : exit_ok;
+    return exit_status(failed, usage_failed);
 }
 
 }  // namespace cli

@@ -94,6 +94,12 @@ void write_output(const std::string& path, const std::string& content) {
     if (!std::cout) throw mocapseg::Error("<stdout>", "cannot write output");
 }
 
+int exit_status(bool failed, bool usage_failed) { return usage_failed ? exit_usage : failed ? exit_failed : exit_ok; }
+
+std::string failure_line(const std::string& message, bool usage) {
+    return "mocapseg-cli: " + with_flags(message) + (usage ? " (run with --help for usage)" : "");
+}
+
 std::string with_flags(const std::string& message) {
     static const std::string mark = "option '";
     std::string out;
@@ -387,6 +393,7 @@ int SegmentCommand::run() {
         std::optional<mocapseg::Segmentation> segmentation;
         mocapseg::StageTimes times;
         std::string error;
+        bool usage = false;   // the error is a usage error (mocapseg::OptionError)
     };
     std::vector<Done> done(files_.size());
     Progress progress(progress_, input_sizes(paths), stderr_is_terminal());
@@ -398,6 +405,7 @@ int SegmentCommand::run() {
     std::string out;                          // formatted, not yet written
     bool placed_any = false;                  // a file's result (or in a batch its error) in the output
     bool failed = false;
+    bool usage_failed = false;
     bool stdout_failed = false;
 
     // Formats file i's outcome; called under `mutex`, in input order.
@@ -405,8 +413,9 @@ int SegmentCommand::run() {
         Done& d = done[i];
         if (!d.segmentation) {
             const std::string error = with_flags(d.error);
-            progress.print_line("mocapseg-cli: " + error);
+            progress.print_line(failure_line(d.error, d.usage));
             failed = true;
+            usage_failed = usage_failed || d.usage;
             if (several && format_ == "json") out += (placed_any ? ",\n" : "[\n") + json_error(files_[i], error);
             if (several && format_ == "csv") out += csv_error_row(files_[i], error, !placed_any);
             placed_any = placed_any || (several && (format_ == "json" || format_ == "csv"));
@@ -446,6 +455,7 @@ int SegmentCommand::run() {
             else if (timing_) d.times = timing.times;
         } catch (const mocapseg::Error& e) {
             d.error = stdin_copy ? stdin_copy->named(e.what()) : e.what();
+            d.usage = dynamic_cast<const mocapseg::OptionError*>(&e) != nullptr;
         } catch (const std::exception& e) {
             d.error = files_[i] + ": " + e.what();
         }
@@ -471,7 +481,7 @@ int SegmentCommand::run() {
         mocapseg::group_behaviours(batch, options_.behaviours);
         while (next_out < files_.size()) emit(next_out++);
     }
-    if (!placed_any) return exit_failed;    // nothing to show: write no output at all
+    if (!placed_any) return exit_status(failed, usage_failed);    // nothing to show: write no output at all
     if (format_ == "json" && several) out += "]\n";
     try {
         if (stdout_failed) throw mocapseg::Error("<stdout>", "cannot write output");
@@ -490,7 +500,7 @@ int SegmentCommand::run() {
         std::cerr << "mocapseg-cli: " << with_flags(e.what()) << "\n";
         return exit_failed;
     }
-    return failed ? exit_failed : exit_ok;
+    return exit_status(failed, usage_failed);
 }
 
 }  // namespace cli
