@@ -16,9 +16,14 @@
 //
 // A BVH joint rotates about axes aligned with its parent's at rest, an ASF bone about its own `axis`
 // frame C, so a bone's BVH rotation is C M C^-1 for its AMC rotation M (the world pose of every frame
-// is the AMC's exactly). Its angle is M's: the features' w is unchanged and their x, y, z are turned
-// by C. Angles are written with 17 significant digits, each frame's the solution nearest the
-// previous frame's, so curves stay continuous for tools that interpolate them.
+// is the AMC's exactly). It cannot be M: a BVH has no rest orientation per joint, so with the ASF's
+// rest pose and the AMC's world pose every joint's rotation is forced to W_parent^-1 W_bone = C M C^-1.
+// Its feature block is then (w, C v) for the AMC's (w, v): the same angle, the vector part turned by
+// C, so the rows differ from the AMC's where C is not the identity (by up to 1.4 on CMU 86_01), but
+// every distance between two frames' rows is the AMC's (to 1e-15), and the cuts of the four
+// development recordings are the AMC's, frame for frame (tests/test_bvh_export.cpp). Angles are
+// written with 17 significant digits, each frame's the solution nearest the previous frame's, so
+// curves stay continuous for tools that interpolate them.
 #include "mocapseg/io/amc.hpp"
 #include "mocapseg/io/bvh.hpp"
 #include "mocapseg/io/skeleton.hpp"
