@@ -8,6 +8,7 @@
 #include <mocapseg/io/amc.hpp>
 #include <mocapseg/io/asf.hpp>
 #include <mocapseg/io/bvh.hpp>
+#include <mocapseg/io/scene.hpp>
 #include <mocapseg/error.hpp>
 #include <mocapseg/outputs/atomic_file.hpp>
 #include <mocapseg/outputs/formats.hpp>
@@ -102,4 +103,21 @@ TEST_CASE("JSON output of an input whose name is not UTF-8 is valid JSON, not an
     result.segments.push_back({1, 30, 0.0, 0.25, 0});
     const std::string json = mocapseg::to_json(result, mocapseg::parameters(mocapseg::Options{}), "caf\xE9.amc");
     CHECK(nlohmann::json::parse(json).at("input") == "caf\xEF\xBF\xBD.amc");  // U+FFFD REPLACEMENT CHARACTER
+}
+
+TEST_CASE("a Collada file that fails one of Assimp's internal checks is an error naming it, not an abort") {
+    if (!mocapseg::scene_reader_available()) {
+        WARN("skipped: this build reads no scenes (MOCAPSEG_WITH_ASSIMP is OFF)");
+        return;
+    }
+    // fuzz-scene's find: an animation whose keys outrun its values (ColladaLoader.cpp:1743), on
+    // which Debian's Assimp, built with its checks on, called abort().
+    const std::string path = test_data("fuzz_scene_assimp_check.dae");
+    try {
+        mocapseg::read_scene_motion(path);
+        FAIL("read");
+    } catch (const mocapseg::Error& e) {
+        CHECK(e.file() == path);
+        CHECK_THAT(e.what(), Catch::Contains("Assimp cannot read this file") && Catch::Contains("internal check of Assimp failed"));
+    }
 }

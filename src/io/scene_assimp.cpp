@@ -26,7 +26,23 @@
 #include <memory>
 #include <new>
 #include <optional>
+#include <stdexcept>
+#include <string>
 #include <thread>
+
+// Debian's Assimp is built with its internal checks on (ASSIMP_BUILD_DEBUG), and a check that fails
+// aborts the process: one hostile Collada file (fuzz-scene found an animation whose keys outrun its
+// values, ColladaLoader.cpp:1743) would end a whole batch. Assimp calls this function through its
+// dynamic symbol table, so this definition takes the place of its own: the failed check becomes an
+// exception, which Assimp's importer (or the import thread below) turns into a failed import, one
+// error naming the file. With a build of Assimp without the checks it is never called.
+namespace Assimp {
+__attribute__((visibility("default"))) void aiAssertViolation(const char* expression, const char* file, int line);
+void aiAssertViolation(const char* expression, const char* file, int line) {
+    throw std::runtime_error(std::string("an internal check of Assimp failed: ") + (expression ? expression : "?") + " (" +
+                             (file ? file : "?") + ":" + std::to_string(line) + ")");
+}
+}  // namespace Assimp
 
 namespace mocapseg {
 namespace {
