@@ -24,13 +24,14 @@ get_filename_component(MOCAPSEG_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/.. ABSOLUTE)
 set(FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g -O1)
 
 file(GLOB_RECURSE MOCAPSEG_SOURCES CONFIGURE_DEPENDS ${MOCAPSEG_ROOT}/src/*.cpp)
-# The harnesses fuzz mocapseg's own parsers; Assimp's (FBX, glTF, Collada) are Assimp's to fuzz, and an
-# uninstrumented library's crash would only be noise here, so the scene reader is the one without it.
-list(FILTER MOCAPSEG_SOURCES EXCLUDE REGEX "/src/io/scene_assimp\\.cpp$")
+# The scene reader over the system's Assimp (uninstrumented: the fuzzer steers by and checks
+# mocapseg's code around it; see README.md for what that means for fuzz-scene).
+find_package(assimp REQUIRED)
+list(FILTER MOCAPSEG_SOURCES EXCLUDE REGEX "/src/io/scene_without_assimp\\.cpp$")
 add_library(mocapseg_fuzz_library OBJECT ${MOCAPSEG_SOURCES})
 target_compile_options(mocapseg_fuzz_library PRIVATE ${FUZZ_FLAGS})
 target_include_directories(mocapseg_fuzz_library PUBLIC ${MOCAPSEG_ROOT}/include PRIVATE ${MOCAPSEG_ROOT}/src)
-target_link_libraries(mocapseg_fuzz_library PUBLIC Eigen3::Eigen PRIVATE Spectra::Spectra nlohmann_json::nlohmann_json)
+target_link_libraries(mocapseg_fuzz_library PUBLIC Eigen3::Eigen assimp::assimp PRIVATE Spectra::Spectra nlohmann_json::nlohmann_json)
 
 file(GLOB HARNESSES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.cpp)
 foreach(harness ${HARNESSES})

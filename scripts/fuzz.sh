@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
-# Fuzzes the ASF, AMC, BVH, truth and joint-map readers, the whole pipeline and the CLI's output
-# and option planning with libFuzzer under ASan + UBSan:
+# Fuzzes the ASF, AMC, BVH, truth and joint-map readers, the scene reader (FBX, glTF, Collada
+# through Assimp), the whole pipeline and the CLI's output and option planning with libFuzzer under
+# ASan + UBSan:
 # builds fuzz/ with clang into build-fuzz/ (outside the CMake test build), then runs each harness
 # for SECONDS (default 60). Fails on any crash, leak, timeout (one input > 10 s), memory use
 # > 2048 MB or sanitizer report; the input at fault is saved as build-fuzz/artifacts/<harness>-*.
 # Installs nothing (scripts/install-deps.sh provides clang and libclang-rt-14-dev).
 #
-#   scripts/fuzz.sh              # 60 s for each of asf amc bvh segment truth joint_map plan
+#   scripts/fuzz.sh              # 60 s for each of asf amc bvh segment truth joint_map plan scene
 #   scripts/fuzz.sh 300 amc bvh  # 5 min each, two harnesses
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,7 +16,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-60}
 [ $# -gt 0 ] && shift
 harnesses=("$@")
-[ ${#harnesses[@]} -gt 0 ] || harnesses=(asf amc bvh segment truth joint_map plan)
+[ ${#harnesses[@]} -gt 0 ] || harnesses=(asf amc bvh segment truth joint_map plan scene)
 build=${FUZZ_BUILD:-build-fuzz}
 
 if ! command -v clang++ >/dev/null; then
@@ -46,8 +47,12 @@ for harness in "${harnesses[@]}"; do
   mkdir -p "$corpus"
   max_len=8192
   [ "$harness" = segment ] && max_len=12288   # a dozen frames of the sample skeleton
+  [ "$harness" = scene ] && max_len=32768     # Blender's smallest FBX (two bones, three frames) is 29 kB
+  # A harness's LeakSanitizer suppressions (fuzz/scene.lsan: leaks allocated inside Assimp).
+  suppressions=""
+  [ -f "fuzz/$harness.lsan" ] && suppressions="suppressions=$PWD/fuzz/$harness.lsan:print_suppressions=0"
   status=ok
-  "$binary" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len="$max_len" \
+  LSAN_OPTIONS="${suppressions}${LSAN_OPTIONS:+:$LSAN_OPTIONS}" "$binary" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len="$max_len" \
     -dict="fuzz/$harness.dict" -print_final_stats=1 -artifact_prefix="$build/artifacts/$harness-" \
     "$corpus" "fuzz/corpus/$harness" >"$log" 2>&1 || status=FAILED
   grep -aq "runtime error:" "$log" && status=FAILED
