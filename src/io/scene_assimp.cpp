@@ -325,7 +325,7 @@ public:
 
     std::vector<Joint> joints() {
         std::vector<Joint> joints;
-        add(*top_, -1, joints);
+        add(*top_, -1, Eigen::Quaterniond::Identity(), joints);
         int animated = 0;
         for (const Joint& joint : joints) animated += joint.channel != nullptr;
         if (joints.size() < 2 || animated < 2)
@@ -370,7 +370,7 @@ private:
     // own transform -- which is all a file without a skin says of its rest pose.
     void find_rest_poses(const aiScene& scene) {
         if (!scene.mRootNode) return;
-        std::map<const aiNode*, aiMatrix4x4> binds;
+        std::map<const aiNode*, aiMatrix4x4>& binds = binds_;
         std::vector<std::pair<const aiNode*, aiMatrix4x4>> stack{{scene.mRootNode, scene.mRootNode->mTransformation}};
         while (!stack.empty()) {   // the nodes' transforms as stored, and the binds from them
             const auto [node, global] = stack.back();
@@ -415,25 +415,31 @@ private:
         return false;
     }
 
-    void add(const aiNode& node, int parent, std::vector<Joint>& joints) const {
+    void add(const aiNode& node, int parent, const Eigen::Quaterniond& parent_frame, std::vector<Joint>& joints) const {
         Joint joint;
         joint.node = &node;
         joint.parent = parent;
         joint.stored = rotation_of(node.mTransformation);
-        const aiMatrix4x4 rest = rest_global(node);
-        joint.rest_inverse = (node.mParent ? rest_between(rest_global(*node.mParent), rest) : rotation_of(rest)).conjugate();
-        // The top node's own rotation is the scene's convention, not a joint's: frames start below it.
-        joint.frame = parent < 0 ? Eigen::Quaterniond::Identity() : rest_between(rest_global(*top_), rest);
+        // A skinned joint's rest rotation is its bind pose's relative to its parent's rest; any
+        // other joint's is its own transform's, read as it is (no float matrix products).
+        const auto bound = binds_.find(&node);
+        const Eigen::Quaterniond rest =
+            bound != binds_.end() && node.mParent ? rest_between(rest_global(*node.mParent), bound->second) : joint.stored;
+        joint.rest_inverse = rest.conjugate();
+        joint.frame = parent < 0 ? Eigen::Quaterniond::Identity() : (parent_frame * rest).normalized();
         const auto found = channels_.find(&node);
         if (found != channels_.end()) joint.channel = found->second;
         const int index = static_cast<int>(joints.size());
+        // The top node's own rotation is the scene's convention, not a joint's: children start from identity.
+        const Eigen::Quaterniond children_frame = parent < 0 ? Eigen::Quaterniond::Identity() : joint.frame;
         joints.push_back(std::move(joint));
         for (unsigned i = 0; i < node.mNumChildren; ++i)
-            if (leads_to_channel(*node.mChildren[i])) add(*node.mChildren[i], index, joints);
+            if (leads_to_channel(*node.mChildren[i])) add(*node.mChildren[i], index, children_frame, joints);
     }
 
     std::string path_;
     std::map<const aiNode*, const aiNodeAnim*> channels_;
+    std::map<const aiNode*, aiMatrix4x4> binds_;  // skinned joints' bind poses, in scene space
     std::map<const aiNode*, aiMatrix4x4> rest_;   // every node's rest transform, in scene space
     const aiNode* top_ = nullptr;
 };
