@@ -62,6 +62,17 @@ def test_read_needs_a_choice_among_animations_and_takes_a_name_or_index(tmp_path
         mocapseg.read(path, animation="jump")
 
 
+def test_an_animation_not_chosen_or_none_of_the_files_raises_what_a_bad_option_value_raises(tmp_path):
+    path = quarter_turns_gltf(tmp_path / "two.gltf", [("walk", 1.0), ("run", 2.0)])
+    raised = []
+    for call in (lambda: mocapseg.read(path), lambda: mocapseg.read(path, animation=5),
+                 lambda: mocapseg.segment(path, animation="jump"), lambda: mocapseg.segment(SAMPLE, method="spectral")):
+        with pytest.raises(ValueError) as caught:
+            call()
+        raised.append(type(caught.value))
+    assert raised == [mocapseg.Error] * 4
+
+
 def test_a_scene_reads_through_a_joint_map(tmp_path):
     path = quarter_turns_gltf(tmp_path / "one.gltf", [("walk", 1.0)])
     joint_map = tmp_path / "rig.map"
