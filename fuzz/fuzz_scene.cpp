@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // The scene reader (FBX, glTF, GLB, Collada through Assimp) on bytes in memory: the first byte's
 // low two bits choose the format Assimp is told the rest is in, and its next bit whether the motion
-// is sampled at the keys' rate or resampled at 30 fps (which also takes uneven keys). The outcome is
+// is sampled at the keys' rate or resampled at 30 fps (which also takes uneven keys), at most 7,200
+// frames of it (the reader's own limit, 24 hours, is no fuzzer's 10 s). The outcome is
 // a motion with a consistent hierarchy, at least one frame and finite values, or a mocapseg::Error.
 // Assimp itself is the system's, uninstrumented: see README.md for what this harness can find.
 #include "fuzz_support.hpp"
@@ -17,6 +18,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::string format = formats[data[0] & 3];
     mocapseg::SceneOptions options;
     if (data[0] & 4) options.fps = 30.0;
+    // Up to 24 hours of frames are read, minutes under the sanitizers: a minute at 120 fps here.
+    options.max_frames = 7200;
     const std::string bytes(reinterpret_cast<const char*>(data + 1), size - 1);
     fuzz::expect_only_mocapseg_errors([&] {
         const mocapseg::BvhMotion motion = mocapseg::read_scene_motion_bytes(bytes, format, "fuzz." + format, options);

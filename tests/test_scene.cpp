@@ -538,6 +538,19 @@ TEST_CASE("an import that takes longer than its time limit fails that file alone
     CHECK(mocapseg::read_scene_motion(path).values.rows() == 300000);
 }
 
+TEST_CASE("keys a microsecond apart, or more frames than the limit, are refused") {
+    const std::string dense = turning("dense", {0.0, 1e-7, 2e-7}, {0, 10, 20}, {0.0, 1e-7, 2e-7}, {0, 10, 20});
+    CHECK_THAT(error_of(dense), Catch::Contains("1e-07 s apart, more than 1e+06 frames per second") && Catch::Contains("option 'fps'"));
+    const std::string path = turning("limit", {0.0, 0.1, 0.2}, {0, 10, 20}, {0.0, 0.1, 0.2}, {0, 10, 20});
+    mocapseg::SceneOptions limited;
+    limited.max_frames = 3;
+    CHECK(mocapseg::read_scene_motion(path, limited).values.rows() == 3);
+    limited.max_frames = 2;
+    CHECK_THAT(error_of(path, limited), Catch::Contains("0.2 s long, more than 2 frames at 10 fps"));
+    limited.max_frames = 0;
+    CHECK_THROWS_AS(mocapseg::read_scene_motion(path, limited), mocapseg::OptionError);
+}
+
 TEST_CASE("rotation keys out of time order are refused") {
     const std::string path = turning("backwards", {0.0, 0.2, 0.1}, {0, 10, 20}, {0.0, 0.1, 0.2}, {0, 10, 20});
     CHECK_THAT(error_of(path, {"", 10.0}), Catch::Contains("expected increasing times"));

@@ -64,10 +64,12 @@ std::string megabytes(std::uintmax_t bytes) { return detail::fixed(static_cast<d
 // One import, shared by the caller and the thread that runs it (which the bytes read must outlive).
 struct Import {
     Assimp::Importer importer;
-    StopRequest* stop = new StopRequest;   // the importer owns and deletes it
+    StopRequest* stop = new StopRequest;   // the importer's from here on, which deletes it
     std::string bytes;                     // a scene read from memory
     const aiScene* scene = nullptr;
     std::string error;
+
+    Import() { importer.SetProgressHandler(stop); }
 };
 
 // Where a scene comes from: a file at `name`, or `bytes` in the format `hint` ("fbx", "glb" ...)
@@ -94,10 +96,8 @@ public:
         const std::string& path = source.name;
         if (!(seconds > 0.0) || !std::isfinite(seconds))
             throw OptionError(path, "the import time limit must be a number of seconds > 0, found " + detail::shortest(seconds));
-        import_ = std::make_shared<Import>();
         if (source.bytes) {
             refuse_size(path, source.bytes->size());
-            import_->bytes = *source.bytes;
         } else {
             std::error_code error;
             const fs::file_status status = fs::status(path, error);
@@ -107,9 +107,10 @@ public:
             if (error) throw Error(path, "cannot read its size: " + error.message());
             refuse_size(path, bytes);
         }
+        import_ = std::make_shared<Import>();
+        if (source.bytes) import_->bytes = *source.bytes;
         // Pivot helper nodes ($AssimpFbx$_PreRotation ...) folded into each joint: one node per joint.
         import_->importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, false);
-        import_->importer.SetProgressHandler(import_->stop);
         std::promise<void> done;
         std::future<void> finished = done.get_future();
         std::thread([import = import_, path, hint = source.hint, from_memory = source.bytes != nullptr,
@@ -528,15 +529,22 @@ BvhMotion sample(const aiScene& scene, const std::string& path, const SceneOptio
     if (fps <= 0.0) {
         const KeyRate rate = key_rate(animation);
         if (rate.rate <= 0.0) throw Error(path, rate.irregular + "; sample it at a frame rate with option 'fps'");
+        // The bound of option 'fps': keys microseconds apart are no motion capture's frames.
+        if (rate.rate > max_scene_key_rate)
+            throw Error(path, "the rotation keys are " + detail::shortest(1.0 / rate.rate) + " s apart, more than " +
+                                  detail::shortest(max_scene_key_rate) + " frames per second; sample it at a frame rate with option 'fps'");
         fps = rate.rate;
     } else if (tps <= 0.0) {
         throw Error(path, "the animation does not say how many ticks make a second, so its keys have no times");
     }
     const auto [first, last] = key_span(animation);
     const double frames_exact = (last - first) / tps * fps;
-    if (!(frames_exact < static_cast<double>(max_scene_frames)))
+    if (options.max_frames < 1 || options.max_frames > max_scene_frames)
+        throw OptionError(path, "the frame limit must be from 1 to " + std::to_string(max_scene_frames) + ", found " +
+                                    std::to_string(options.max_frames));
+    if (!(frames_exact < static_cast<double>(options.max_frames)))
         throw Error(path, "the animation is " + detail::shortest((last - first) / tps) + " s long, more than " +
-                              std::to_string(max_scene_frames) + " frames at " + detail::shortest(fps) + " fps");
+                              std::to_string(options.max_frames) + " frames at " + detail::shortest(fps) + " fps");
     // glTF's float seconds put the last of 4579 keys at 4577.9995 frames: a hundredth of a frame is rounding.
     const long frames = static_cast<long>(std::floor(frames_exact + 0.01)) + 1;
 

@@ -57,7 +57,8 @@
 // refused before loading. Assimp imports on a thread of its own: one still running after
 // max_scene_import_seconds fails the file (Assimp cannot be interrupted, so the import is asked to
 // stop at its next progress report and otherwise runs on, detached, until it ends or the program
-// does). An animation longer than max_scene_frames at the sampling rate is refused. Each is one
+// does). An animation longer than max_scene_frames (or SceneOptions::max_frames) at the sampling
+// rate is refused, and so are keys more than 1e6 a second apart (option 'fps''s bound). Each is one
 // mocapseg::Error naming the file, so a batch fails that file alone and goes on.
 #include "mocapseg/io/bvh.hpp"
 
@@ -71,6 +72,8 @@ namespace mocapseg {
 constexpr std::uintmax_t max_scene_file_bytes = std::uintmax_t{512} << 20;
 /// Imports running longer than this (seconds) fail; the import, asked to stop, runs on detached.
 constexpr double max_scene_import_seconds = 120.0;
+/// Keys closer than 1 / this (seconds) give no frame rate: the bound of option 'fps' (1e6 frames per second).
+constexpr double max_scene_key_rate = 1e6;
 /// Animations longer than this many frames at the sampling rate are refused (24 hours at 120 fps).
 constexpr long max_scene_frames = 24L * 3600 * 120;
 
@@ -90,6 +93,7 @@ struct SceneOptions {
     std::string animation;
     double fps = 0.0;
     double import_seconds = max_scene_import_seconds;   // how long Assimp may take to import the file
+    long max_frames = max_scene_frames;                 // longer animations are refused (1 .. max_scene_frames)
 };
 
 /// True when this build reads scenes (MOCAPSEG_WITH_ASSIMP); otherwise the functions below throw
