@@ -8,6 +8,7 @@
 #include <mocapseg/io/amc.hpp>
 #include <mocapseg/io/asf.hpp>
 #include <mocapseg/io/bvh.hpp>
+#include <mocapseg/io/scene.hpp>
 #include <mocapseg/error.hpp>
 #include <mocapseg/base/atomic_file.hpp>
 #include <mocapseg/outputs/formats.hpp>
@@ -128,4 +129,20 @@ TEST_CASE("a path of thousands of bytes is shown shortened in a message, its sta
     // A path of 200 characters is still shown whole.
     const std::string short_enough(200, 'p');
     CHECK(std::string(mocapseg::Error(short_enough, "m").what()) == short_enough + ": m");
+
+TEST_CASE("a Collada file that fails one of Assimp's internal checks is an error naming it, not an abort") {
+    if (!mocapseg::scene_reader_available()) {
+        WARN("skipped: this build reads no scenes (MOCAPSEG_WITH_ASSIMP is OFF)");
+        return;
+    }
+    // fuzz-scene's find: an animation whose keys outrun its values (ColladaLoader.cpp:1743), on
+    // which Debian's Assimp, built with its checks on, called abort().
+    const std::string path = test_data("fuzz_scene_assimp_check.dae");
+    try {
+        mocapseg::read_scene_motion(path);
+        FAIL("read");
+    } catch (const mocapseg::Error& e) {
+        CHECK(e.file() == path);
+        CHECK_THAT(e.what(), Catch::Contains("Assimp cannot read this file") && Catch::Contains("internal check of Assimp failed"));
+    }
 }

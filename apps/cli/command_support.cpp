@@ -24,6 +24,12 @@ void write_output(const std::string& path, const std::string& content) {
     if (!std::cout) throw mocapseg::Error("<stdout>", "cannot write output");
 }
 
+int exit_status(bool failed, bool usage_failed) { return usage_failed ? exit_usage : failed ? exit_failed : exit_ok; }
+
+std::string failure_line(const std::string& message, bool usage) {
+    return "mocapseg-cli: " + with_flags(message) + (usage ? " (run with --help for usage)" : "");
+}
+
 void release_freed_memory() {
 #ifdef __GLIBC__
     malloc_trim(0);

@@ -53,6 +53,7 @@ struct Done {
     std::optional<mocapseg::Segmentation> segmentation;
     mocapseg::StageTimes times;
     std::string error;
+    bool usage = false;   // the error is a usage error (mocapseg::OptionError)
 };
 
 }  // namespace
@@ -177,6 +178,7 @@ int SegmentCommand::run() {
     std::mutex mutex;
     std::size_t next_out = 0;
     bool failed = false;
+    bool usage_failed = false;   // a file's error was a usage error: exit 2
     bool stdout_failed = false;
     std::string pending;   // formatted, not yet written
 
@@ -185,8 +187,9 @@ int SegmentCommand::run() {
         Done& d = done[i];
         if (!d.segmentation) {
             const std::string error = with_flags(d.error);
-            progress.print_line("mocapseg-cli: " + error);
+            progress.print_line(failure_line(d.error, d.usage));
             failed = true;
+            usage_failed = usage_failed || d.usage;
             out.add_error(files_[i], error);
             return;
         }
@@ -211,6 +214,7 @@ int SegmentCommand::run() {
             else if (timing_) d.times = timing.times;
         } catch (const mocapseg::Error& e) {
             d.error = stdin_copy ? stdin_copy->named(e.what()) : e.what();
+            d.usage = dynamic_cast<const mocapseg::OptionError*>(&e) != nullptr;
         } catch (const std::exception& e) {
             d.error = files_[i] + ": " + e.what();
         }
@@ -237,7 +241,7 @@ int SegmentCommand::run() {
         mocapseg::group_behaviours(batch, options_.behaviours);
         while (next_out < files_.size()) emit(next_out++);
     }
-    if (!out.placed_any()) return exit_failed;    // nothing to show: write no output at all
+    if (!out.placed_any()) return exit_status(failed, usage_failed);    // nothing to show: write no output at all
     out.finish();
     pending += out.take();
     try {
@@ -258,7 +262,7 @@ int SegmentCommand::run() {
         std::cerr << "mocapseg-cli: " << with_flags(e.what()) << "\n";
         return exit_failed;
     }
-    return failed ? exit_failed : exit_ok;
+    return exit_status(failed, usage_failed);
 }
 
 }  // namespace cli

@@ -26,7 +26,23 @@
 #include <memory>
 #include <new>
 #include <optional>
+#include <stdexcept>
+#include <string>
 #include <thread>
+
+// Debian's Assimp is built with its internal checks on (ASSIMP_BUILD_DEBUG), and a check that fails
+// aborts the process: one hostile Collada file (fuzz-scene found an animation whose keys outrun its
+// values, ColladaLoader.cpp:1743) would end a whole batch. Assimp calls this function through its
+// dynamic symbol table, so this definition takes the place of its own: the failed check becomes an
+// exception, which Assimp's importer (or the import thread below) turns into a failed import, one
+// error naming the file. With a build of Assimp without the checks it is never called.
+namespace Assimp {
+__attribute__((visibility("default"))) void aiAssertViolation(const char* expression, const char* file, int line);
+void aiAssertViolation(const char* expression, const char* file, int line) {
+    throw std::runtime_error(std::string("an internal check of Assimp failed: ") + (expression ? expression : "?") + " (" +
+                             (file ? file : "?") + ":" + std::to_string(line) + ")");
+}
+}  // namespace Assimp
 
 namespace mocapseg {
 namespace {
@@ -45,41 +61,64 @@ private:
 
 std::string megabytes(std::uintmax_t bytes) { return detail::fixed(static_cast<double>(bytes) / (1 << 20), 1) + " MiB"; }
 
-// One import, shared by the caller and the thread that runs it.
+// One import, shared by the caller and the thread that runs it (which the bytes read must outlive).
 struct Import {
     Assimp::Importer importer;
-    StopRequest* stop = new StopRequest;   // the importer owns and deletes it
+    StopRequest* stop = new StopRequest;   // the importer's from here on, which deletes it
+    std::string bytes;                     // a scene read from memory
     const aiScene* scene = nullptr;
     std::string error;
+
+    Import() { importer.SetProgressHandler(stop); }
 };
+
+// Where a scene comes from: a file at `name`, or `bytes` in the format `hint` ("fbx", "glb" ...)
+// with `name` naming them in errors.
+struct SceneSource {
+    std::string name;
+    const std::string* bytes = nullptr;
+    std::string hint;
+};
+
+void refuse_size(const std::string& name, std::uintmax_t bytes) {
+    if (bytes == 0) throw Error(name, "empty file, expected an FBX, glTF or Collada scene");
+    if (bytes > max_scene_file_bytes)
+        throw Error(name, "the file is " + megabytes(bytes) + ", more than the " + megabytes(max_scene_file_bytes) +
+                              " read through Assimp, which loads a whole scene at once (about 5 times its size in memory)");
+}
 
 // The imported scene. Assimp runs on a thread of its own, so that a file it takes too long over (a
 // hostile one may make it loop) fails alone: the caller stops waiting at the deadline and the import,
 // asked to stop, runs on detached until it ends or the program does.
 class LoadedScene {
 public:
-    LoadedScene(const std::string& path, double seconds) {
+    LoadedScene(const SceneSource& source, double seconds) {
+        const std::string& path = source.name;
         if (!(seconds > 0.0) || !std::isfinite(seconds))
             throw OptionError(path, "the import time limit must be a number of seconds > 0, found " + detail::shortest(seconds));
-        std::error_code error;
-        const fs::file_status status = fs::status(path, error);
-        if (error || !fs::exists(status)) throw Error(path, "cannot open: no such file");
-        if (!fs::is_regular_file(status)) throw Error(path, "cannot read: not a regular file");
-        const std::uintmax_t bytes = fs::file_size(path, error);
-        if (error) throw Error(path, "cannot read its size: " + error.message());
-        if (bytes == 0) throw Error(path, "empty file, expected an FBX, glTF or Collada scene");
-        if (bytes > max_scene_file_bytes)
-            throw Error(path, "the file is " + megabytes(bytes) + ", more than the " + megabytes(max_scene_file_bytes) +
-                                  " read through Assimp, which loads a whole scene at once (about 5 times its size in memory)");
+        if (source.bytes) {
+            refuse_size(path, source.bytes->size());
+        } else {
+            std::error_code error;
+            const fs::file_status status = fs::status(path, error);
+            if (error || !fs::exists(status)) throw Error(path, "cannot open: no such file");
+            if (!fs::is_regular_file(status)) throw Error(path, "cannot read: not a regular file");
+            const std::uintmax_t bytes = fs::file_size(path, error);
+            if (error) throw Error(path, "cannot read its size: " + error.message());
+            refuse_size(path, bytes);
+        }
         import_ = std::make_shared<Import>();
+        if (source.bytes) import_->bytes = *source.bytes;
         // Pivot helper nodes ($AssimpFbx$_PreRotation ...) folded into each joint: one node per joint.
         import_->importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, false);
-        import_->importer.SetProgressHandler(import_->stop);
         std::promise<void> done;
         std::future<void> finished = done.get_future();
-        std::thread([import = import_, path, done = std::move(done)]() mutable {
+        std::thread([import = import_, path, hint = source.hint, from_memory = source.bytes != nullptr,
+                     done = std::move(done)]() mutable {
             try {
-                import->scene = import->importer.ReadFile(path, aiProcess_ValidateDataStructure);
+                constexpr unsigned steps = aiProcess_ValidateDataStructure;
+                import->scene = from_memory ? import->importer.ReadFileFromMemory(import->bytes.data(), import->bytes.size(), steps, hint.c_str())
+                                            : import->importer.ReadFile(path, steps);
                 if (!import->scene) import->error = import->importer.GetErrorString();
             } catch (const std::bad_alloc&) {
                 import->error = "out of memory importing the scene";
@@ -227,10 +266,12 @@ const aiAnimation& choose_animation(const aiScene& scene, const std::string& pat
 
 Eigen::Quaterniond to_eigen(const aiQuaternion& q) { return Eigen::Quaterniond(q.w, q.x, q.y, q.z); }
 
-Eigen::Quaterniond rest_rotation(const aiNode& node) {
+// The rotation part of a transform (its scale and translation dropped); the identity for a
+// degenerate one (a zero scale, a hostile file's NaN).
+Eigen::Quaterniond rotation_of(const aiMatrix4x4& transform) {
     aiVector3D scaling, position;
     aiQuaternion rotation;
-    node.mTransformation.Decompose(scaling, rotation, position);
+    transform.Decompose(scaling, rotation, position);
     Eigen::Quaterniond q = to_eigen(rotation);
     if (!std::isfinite(q.squaredNorm()) || q.squaredNorm() < 1e-12) return Eigen::Quaterniond::Identity();
     return q.normalized();
@@ -245,7 +286,8 @@ struct Joint {
     const aiNode* node = nullptr;
     int parent = -1;
     const aiNodeAnim* channel = nullptr;     // null: held at its rest pose
-    Eigen::Quaterniond rest_inverse;         // of the node's own rotation
+    Eigen::Quaterniond stored;               // the node's own rotation (what Assimp holds outside the keys)
+    Eigen::Quaterniond rest_inverse;         // of its rest rotation relative to its parent
     Eigen::Quaterniond frame;                // G: rest orientation relative to the node above the skeleton
     std::vector<Eigen::Quaterniond> keys;    // the channel's rotation keys, checked and normalised
     std::vector<double> times;               // their times in ticks
@@ -279,6 +321,7 @@ public:
         if (channels_.empty())
             throw Error(path, "no skeleton: animation " + text::in_quotes(name_of(animation.mName)) + " moves no node of the scene");
         top_ = skeleton_top();
+        find_rest_poses(scene);
     }
 
     std::vector<Joint> joints() {
@@ -322,6 +365,50 @@ private:
         return ancestor;
     }
 
+    // Every node's rest transform in scene space: a skinned bone's bind pose (its mesh's node
+    // transform times the inverse of the bone's offset matrix, which takes mesh space to bone space at
+    // bind time; the first mesh it skins decides), else its parent's rest transform times the node's
+    // own transform -- which is all a file without a skin says of its rest pose.
+    void find_rest_poses(const aiScene& scene) {
+        if (!scene.mRootNode) return;
+        std::map<const aiNode*, aiMatrix4x4>& binds = binds_;
+        std::vector<std::pair<const aiNode*, aiMatrix4x4>> stack{{scene.mRootNode, scene.mRootNode->mTransformation}};
+        while (!stack.empty()) {   // the nodes' transforms as stored, and the binds from them
+            const auto [node, global] = stack.back();
+            stack.pop_back();
+            for (unsigned i = 0; i < node->mNumMeshes; ++i) {
+                if (node->mMeshes[i] >= scene.mNumMeshes) continue;
+                const aiMesh& mesh = *scene.mMeshes[node->mMeshes[i]];
+                for (unsigned b = 0; b < mesh.mNumBones; ++b) {
+                    const aiBone& bone = *mesh.mBones[b];
+                    const aiNode* joint = scene.mRootNode->FindNode(bone.mName);
+                    aiMatrix4x4 offset = bone.mOffsetMatrix;
+                    const float determinant = offset.Determinant();
+                    if (!joint || binds.count(joint) || !std::isfinite(determinant) || determinant == 0.0f) continue;
+                    binds[joint] = global * offset.Inverse();
+                }
+            }
+            for (unsigned i = 0; i < node->mNumChildren; ++i) stack.emplace_back(node->mChildren[i], global * node->mChildren[i]->mTransformation);
+        }
+        std::vector<std::pair<const aiNode*, aiMatrix4x4>> rest{{scene.mRootNode, aiMatrix4x4()}};
+        while (!rest.empty()) {
+            auto [node, parent] = rest.back();
+            rest.pop_back();
+            const auto bound = binds.find(node);
+            const aiMatrix4x4 global = bound != binds.end() ? bound->second : parent * node->mTransformation;
+            rest_[node] = global;
+            for (unsigned i = 0; i < node->mNumChildren; ++i) rest.emplace_back(node->mChildren[i], global);
+        }
+    }
+
+    const aiMatrix4x4& rest_global(const aiNode& node) const { return rest_.at(&node); }
+
+    // The rotation from `from`'s rest transform to `to`'s.
+    Eigen::Quaterniond rest_between(const aiMatrix4x4& from, const aiMatrix4x4& to) const {
+        aiMatrix4x4 inverse = from;
+        return rotation_of(inverse.Inverse() * to);
+    }
+
     bool leads_to_channel(const aiNode& node) const {
         if (channels_.count(&node)) return true;
         for (unsigned i = 0; i < node.mNumChildren; ++i)
@@ -333,15 +420,19 @@ private:
         Joint joint;
         joint.node = &node;
         joint.parent = parent;
-        const Eigen::Quaterniond rest = rest_rotation(node);
+        joint.stored = rotation_of(node.mTransformation);
+        // A skinned joint's rest rotation is its bind pose's relative to its parent's rest; any
+        // other joint's is its own transform's, read as it is (no float matrix products).
+        const auto bound = binds_.find(&node);
+        const Eigen::Quaterniond rest =
+            bound != binds_.end() && node.mParent ? rest_between(rest_global(*node.mParent), bound->second) : joint.stored;
         joint.rest_inverse = rest.conjugate();
         joint.frame = parent < 0 ? Eigen::Quaterniond::Identity() : (parent_frame * rest).normalized();
         const auto found = channels_.find(&node);
         if (found != channels_.end()) joint.channel = found->second;
         const int index = static_cast<int>(joints.size());
-        const Eigen::Quaterniond frame = joint.frame;
         // The top node's own rotation is the scene's convention, not a joint's: children start from identity.
-        const Eigen::Quaterniond children_frame = parent < 0 ? Eigen::Quaterniond::Identity() : frame;
+        const Eigen::Quaterniond children_frame = parent < 0 ? Eigen::Quaterniond::Identity() : joint.frame;
         joints.push_back(std::move(joint));
         for (unsigned i = 0; i < node.mNumChildren; ++i)
             if (leads_to_channel(*node.mChildren[i])) add(*node.mChildren[i], index, children_frame, joints);
@@ -349,6 +440,8 @@ private:
 
     std::string path_;
     std::map<const aiNode*, const aiNodeAnim*> channels_;
+    std::map<const aiNode*, aiMatrix4x4> binds_;  // skinned joints' bind poses, in scene space
+    std::map<const aiNode*, aiMatrix4x4> rest_;   // every node's rest transform, in scene space
     const aiNode* top_ = nullptr;
 };
 
@@ -392,14 +485,14 @@ void load_keys(Joint& joint, const std::string& path) {
 }
 
 // The joint's local rotation at `tick`: the keys' slerp, and more than `slack` ticks outside them
-// what the channel's pre/post state says (its rest rotation by default, else the nearest key, or a
+// what the channel's pre/post state says (the node's own rotation by default, else the nearest key, or a
 // repeat); within the slack, float times (glTF) are rounding and the nearest key holds.
 Eigen::Quaterniond local_rotation(Joint& joint, double tick, double slack) {
     const std::vector<double>& times = joint.times;
     const aiNodeAnim& channel = *joint.channel;
     if (times.size() > 1 && (tick < times.front() - slack || tick > times.back() + slack)) {
         const aiAnimBehaviour state = tick < times.front() ? channel.mPreState : channel.mPostState;
-        if (state == aiAnimBehaviour_DEFAULT) return joint.rest_inverse.conjugate();
+        if (state == aiAnimBehaviour_DEFAULT) return joint.stored;
         if (state == aiAnimBehaviour_REPEAT) {
             const double span = times.back() - times.front();
             tick = times.front() + std::fmod(std::fmod(tick - times.front(), span) + span, span);
@@ -436,15 +529,22 @@ BvhMotion sample(const aiScene& scene, const std::string& path, const SceneOptio
     if (fps <= 0.0) {
         const KeyRate rate = key_rate(animation);
         if (rate.rate <= 0.0) throw Error(path, rate.irregular + "; sample it at a frame rate with option 'fps'");
+        // The bound of option 'fps': keys microseconds apart are no motion capture's frames.
+        if (rate.rate > max_scene_key_rate)
+            throw Error(path, "the rotation keys are " + detail::shortest(1.0 / rate.rate) + " s apart, more than " +
+                                  detail::shortest(max_scene_key_rate) + " frames per second; sample it at a frame rate with option 'fps'");
         fps = rate.rate;
     } else if (tps <= 0.0) {
         throw Error(path, "the animation does not say how many ticks make a second, so its keys have no times");
     }
     const auto [first, last] = key_span(animation);
     const double frames_exact = (last - first) / tps * fps;
-    if (!(frames_exact < static_cast<double>(max_scene_frames)))
+    if (options.max_frames < 1 || options.max_frames > max_scene_frames)
+        throw OptionError(path, "the frame limit must be from 1 to " + std::to_string(max_scene_frames) + ", found " +
+                                    std::to_string(options.max_frames));
+    if (!(frames_exact < static_cast<double>(options.max_frames)))
         throw Error(path, "the animation is " + detail::shortest((last - first) / tps) + " s long, more than " +
-                              std::to_string(max_scene_frames) + " frames at " + detail::shortest(fps) + " fps");
+                              std::to_string(options.max_frames) + " frames at " + detail::shortest(fps) + " fps");
     // glTF's float seconds put the last of 4579 keys at 4577.9995 frames: a hundredth of a frame is rounding.
     const long frames = static_cast<long>(std::floor(frames_exact + 0.01)) + 1;
 
@@ -482,17 +582,32 @@ BvhMotion sample(const aiScene& scene, const std::string& path, const SceneOptio
 bool scene_reader_available() { return true; }
 
 std::vector<SceneAnimation> read_scene(const std::string& path) {
-    const LoadedScene loaded(path, max_scene_import_seconds);
+    const LoadedScene loaded({path, nullptr, {}}, max_scene_import_seconds);
     return list_animations(loaded.scene());
 }
 
-BvhMotion read_scene_motion(const std::string& path, const SceneOptions& options) {
-    const LoadedScene loaded(path, options.import_seconds);
+namespace {
+
+BvhMotion read_motion(const SceneSource& source, const SceneOptions& options) {
+    const LoadedScene loaded(source, options.import_seconds);
     try {
-        return sample(loaded.scene(), path, options);
+        return sample(loaded.scene(), source.name, options);
     } catch (const std::bad_alloc&) {
-        throw Error(path, "out of memory sampling the animation");
+        throw Error(source.name, "out of memory sampling the animation");
     }
+}
+
+}  // namespace
+
+BvhMotion read_scene_motion(const std::string& path, const SceneOptions& options) { return read_motion({path, nullptr, {}}, options); }
+
+BvhMotion read_scene_motion_bytes(const std::string& bytes, const std::string& format, const std::string& name,
+                                  const SceneOptions& options) {
+    static const char* const formats[] = {"fbx", "gltf", "glb", "dae"};
+    if (std::find(std::begin(formats), std::end(formats), format) == std::end(formats))
+        throw OptionError(name, "a scene in memory needs its format: expected \"fbx\", \"gltf\", \"glb\" or \"dae\", found " +
+                                    text::in_quotes(format));
+    return read_motion({name, &bytes, format}, options);
 }
 
 }  // namespace mocapseg
