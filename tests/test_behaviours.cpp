@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: MIT
+#include "detail/behaviour_grouping.hpp"
 #include "mocapseg/error.hpp"
+#include "mocapseg/pipeline/segmenter.hpp"
 #include "mocapseg/stages/behaviours.hpp"
 
 #include "test_support.hpp"
@@ -8,6 +10,7 @@
 #include <limits>
 #include <map>
 #include <random>
+#include <set>
 
 namespace {
 
@@ -293,6 +296,75 @@ TEST_CASE("group_behaviours on segmentations sets every segment's behaviour from
 
 namespace {
 
+using Batch = std::vector<std::vector<mocapseg::SegmentSummary>>;
+
+std::vector<std::vector<int>> group_within(const Batch& batch, const mocapseg::BehaviourOptions& options,
+                                           std::size_t exact_segments, std::size_t chunk_groups) {
+    std::vector<const std::vector<mocapseg::SegmentSummary>*> pointers;
+    for (const auto& recording : batch) pointers.push_back(&recording);
+    mocapseg::detail::GroupingLimits limits;
+    limits.exact_segments = exact_segments;
+    limits.exact_groups = limits.chunk_groups = chunk_groups;
+    return mocapseg::detail::group_summaries(pointers, options, limits);
+}
+
+// True when the ids are numbered by first appearance: each new id is one more than the largest before.
+bool numbered_by_first_appearance(const std::vector<std::vector<int>>& ids) {
+    int next = 0;
+    for (const auto& recording : ids)
+        for (const int id : recording) {
+            if (id > next) return false;
+            if (id == next) ++next;
+        }
+    return true;
+}
+
+// True when segments i and j of `part` share an id in `a` exactly when they do in `b`.
+bool same_partition(const std::vector<int>& a, const std::vector<int>& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i)
+        for (std::size_t j = 0; j < a.size(); ++j)
+            if ((a[i] == a[j]) != (b[i] == b[j])) return false;
+    return true;
+}
+
+// A random batch as in the definition test above: positive unit subspaces (so every pair distance is in
+// [0, 1] and the mean of a group's pairs is 1 - <mean_A, mean_B>), poses and motions in 4 dimensions.
+Batch random_batch(std::mt19937_64& random, std::size_t recordings, std::size_t max_segments) {
+    std::uniform_real_distribution<double> uniform(0.0, 1.0);
+    const auto unit = [&](std::size_t size, bool positive) {
+        std::vector<float> v(size);
+        double norm = 0.0;
+        for (float& x : v) {
+            x = static_cast<float>(positive ? uniform(random) : uniform(random) - 0.5);
+            norm += static_cast<double>(x) * x;
+        }
+        for (float& x : v) x = static_cast<float>(x / std::sqrt(norm));
+        return v;
+    };
+    Batch batch(recordings);
+    for (auto& recording : batch)
+        for (std::size_t i = 0, n = 1 + static_cast<std::size_t>(uniform(random) * static_cast<double>(max_segments)); i < n; ++i) {
+            std::vector<float> pose = unit(4, false);
+            for (float& x : pose) x *= static_cast<float>(uniform(random));
+            recording.push_back(summary(pose, unit(4, false), unit(11, true)));   // 4 x 5 / 2 + 1 subspace values
+        }
+    return batch;
+}
+
+// Scales for random_batch()'s spread, so that its groups are neither all one nor all apart.
+mocapseg::BehaviourOptions random_batch_options() {
+    mocapseg::BehaviourOptions options;
+    options.motion_scale = 0.5;
+    options.pose_scale = 0.6;
+    options.cross_threshold = 0.3;
+    return options;
+}
+
+}  // namespace
+
+namespace {
+
 // Average linkage by its definition, for the test below: clusters as lists of items, the closest pair
 // (mean of `distance` over their members' pairs, from scratch every time) merged first while that mean
 // is at most `limit`. O(n^4); only for small n.
@@ -324,30 +396,10 @@ std::vector<std::vector<std::size_t>> average_linkage(std::vector<std::vector<st
 
 TEST_CASE("grouping gives the clusters of average linkage by its definition, on random summaries") {
     std::mt19937_64 random(2026);
-    std::uniform_real_distribution<double> uniform(0.0, 1.0);
-    const auto unit = [&](std::size_t size, bool positive) {
-        std::vector<float> v(size);
-        double norm = 0.0;
-        for (float& x : v) {
-            x = static_cast<float>(positive ? uniform(random) : uniform(random) - 0.5);
-            norm += static_cast<double>(x) * x;
-        }
-        for (float& x : v) x = static_cast<float>(x / std::sqrt(norm));
-        return v;
-    };
-    mocapseg::BehaviourOptions options;
-    options.motion_scale = 0.5;
-    options.pose_scale = 0.6;
-    options.cross_threshold = 0.3;
+    const mocapseg::BehaviourOptions options = random_batch_options();
     for (int trial = 0; trial < 30; ++trial) {
         const std::size_t recordings = 1 + static_cast<std::size_t>(trial % 5);
-        std::vector<std::vector<mocapseg::SegmentSummary>> batch(recordings);
-        for (auto& recording : batch)
-            for (std::size_t i = 0, n = 1 + static_cast<std::size_t>(uniform(random) * 12); i < n; ++i) {
-                std::vector<float> pose = unit(4, false);
-                for (float& x : pose) x *= static_cast<float>(uniform(random));
-                recording.push_back(summary(pose, unit(4, false), unit(11, true)));   // 4 x 5 / 2 + 1 subspace values
-            }
+        const Batch batch = random_batch(random, recordings, 12);
         const std::vector<std::vector<int>> ids = mocapseg::group_summaries(batch, options);
         // Step 1 by definition, then step 2 on its groups (a group spans the recordings of its members).
         std::vector<std::vector<std::size_t>> groups;   // items as (recording << 16) | segment
@@ -410,5 +462,147 @@ TEST_CASE("grouping gives the clusters of average linkage by its definition, on 
                 for (std::size_t s = 0; s < recordings; ++s)
                     for (std::size_t j = 0; j < batch[s].size(); ++j)
                         CHECK((ids[r][i] == ids[s][j]) == (expected[(r << 16) | i] == expected[(s << 16) | j]));
+    }
+}
+
+
+TEST_CASE("across recordings, groups reduced chunk by chunk give the hand-computed behaviours when alike is clear-cut") {
+    // Three motions, each with its own subspace (orthogonal to the others) and motion profile, done by
+    // twelve recordings in different orders, every recording's poses shifted (another subject).
+    // Recording 0 does motions 2, 0, 1, so by first appearance motion 2 is behaviour 0, motion 0 is 1
+    // and motion 1 is 2, in every recording; a motion repeated in one recording is one group there.
+    const std::vector<std::vector<float>> subspace{{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}};
+    const std::vector<std::vector<float>> motion{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    const std::vector<std::vector<int>> orders{{2, 0, 1}, {0, 1}, {1, 1, 2}, {2}, {0, 2, 0, 1}, {1, 0},
+                                               {2, 1}, {0}, {1, 2, 0}, {0, 0}, {2, 0}, {1}};
+    const int behaviour_of_motion[] = {1, 2, 0};
+    Batch batch;
+    std::vector<std::vector<int>> expected;
+    for (std::size_t r = 0; r < orders.size(); ++r) {
+        const float shift = 0.05f * static_cast<float>(r);
+        auto& recording = batch.emplace_back();
+        auto& ids = expected.emplace_back();
+        for (const int m : orders[r]) {
+            recording.push_back(summary({shift, shift, shift}, motion[static_cast<std::size_t>(m)], subspace[static_cast<std::size_t>(m)]));
+            ids.push_back(behaviour_of_motion[m]);
+        }
+    }
+    CHECK(mocapseg::group_summaries(batch) == expected);
+    for (const std::size_t chunk : {2, 3, 4, 7}) {
+        INFO("chunks of " << chunk << " groups");
+        CHECK(group_within(batch, {}, 2048, chunk) == expected);
+    }
+}
+
+TEST_CASE("across recordings in chunks, a batch only renames, ids follow first appearance, and the exact stopping rule holds once one chunk holds all") {
+    std::mt19937_64 random(77);
+    const mocapseg::BehaviourOptions options = random_batch_options();
+    int stopped_in_one_chunk = 0;
+    for (int trial = 0; trial < 40; ++trial) {
+        const Batch batch = random_batch(random, 3 + static_cast<std::size_t>(trial % 4), 6);
+        const std::size_t chunk = 2 + static_cast<std::size_t>(trial % 12);
+        const auto ids = group_within(batch, options, 2048, chunk);
+        INFO("trial " << trial << ", chunks of " << chunk);
+        CHECK(numbered_by_first_appearance(ids));
+        for (std::size_t r = 0; r < batch.size(); ++r) CHECK(same_partition(ids[r], mocapseg::group_summaries({batch[r]}, options)[0]));
+        // Once the clusters fit one chunk the last round is exact average linkage over them, so no two
+        // that share no recording are within the threshold on average (by definition, pair by pair).
+        std::map<int, std::vector<std::pair<std::size_t, std::size_t>>> members;
+        for (std::size_t r = 0; r < batch.size(); ++r)
+            for (std::size_t i = 0; i < batch[r].size(); ++i) members[ids[r][i]].push_back({r, i});
+        if (members.size() > chunk) continue;
+        ++stopped_in_one_chunk;
+        for (const auto& [a, in_a] : members)
+            for (const auto& [b, in_b] : members) {
+                if (a >= b) continue;
+                bool share = false;
+                double sum = 0.0;
+                for (const auto& [ra, ia] : in_a)
+                    for (const auto& [rb, ib] : in_b) {
+                        share = share || ra == rb;
+                        sum += mocapseg::subspace_distance(batch[ra][ia], batch[rb][ib]);
+                    }
+                if (!share) CHECK(sum / static_cast<double>(in_a.size() * in_b.size()) > options.cross_threshold - 1e-6);
+            }
+    }
+    CHECK(stopped_in_one_chunk >= 10);   // the stopping rule was checked, not skipped
+}
+
+TEST_CASE("beyond the exact window, a recording of many segments keeps each window's grouping and joins alike groups across windows") {
+    // Thirty segments cycling through three motions (each a little off the last in pose): exactly
+    // three behaviours, 0, 1, 2, 0, 1, 2, ..., whether grouped at once or in windows of four.
+    const std::vector<std::vector<float>> motion{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    std::vector<mocapseg::SegmentSummary> recording;
+    std::vector<int> expected;
+    for (int i = 0; i < 30; ++i) {
+        const float drift = 0.002f * static_cast<float>(i);
+        recording.push_back(summary({drift, 0, 0}, motion[static_cast<std::size_t>(i % 3)], {1, 0, 0, 0}));
+        expected.push_back(i % 3);
+    }
+    CHECK(mocapseg::group_summaries({recording})[0] == expected);
+    for (const std::size_t window : {2, 4, 7}) {
+        INFO("windows of at most " << window << " segments");
+        CHECK(group_within({recording}, {}, window, 2048)[0] == expected);
+        CHECK(group_within({recording}, {}, window, 3)[0] == expected);
+    }
+
+    // Random segments: each window (ceil(n / ceil(n / window)) consecutive segments) is grouped as it
+    // would be alone, and groups of one window never merge.
+    std::mt19937_64 random(5);
+    const mocapseg::BehaviourOptions options = random_batch_options();
+    for (int trial = 0; trial < 20; ++trial) {
+        const Batch batch = random_batch(random, 1, 40);
+        const std::size_t window = 3 + static_cast<std::size_t>(trial % 5), n = batch[0].size();
+        const auto ids = group_within(batch, options, window, 2048)[0];
+        INFO("trial " << trial << ", " << n << " segments in windows of at most " << window);
+        CHECK(numbered_by_first_appearance({ids}));
+        const std::size_t windows = (n + window - 1) / window, size = (n + windows - 1) / windows;
+        for (std::size_t first = 0; first < n; first += size) {
+            const std::size_t last = std::min(n, first + size);
+            const std::vector<mocapseg::SegmentSummary> part(batch[0].begin() + static_cast<std::ptrdiff_t>(first),
+                                                             batch[0].begin() + static_cast<std::ptrdiff_t>(last));
+            CHECK(same_partition({ids.begin() + static_cast<std::ptrdiff_t>(first), ids.begin() + static_cast<std::ptrdiff_t>(last)},
+                                 mocapseg::group_summaries({part}, options)[0]));
+        }
+    }
+}
+
+TEST_CASE("on the development recordings, shared behaviours in chunks agree with the exact ones but for the order of merges") {
+    MOCAPSEG_REQUIRE_DEVELOPMENT_DATA();
+    // The four recordings, each segmented at three penalties: twelve real recordings whose segments
+    // differ in extent, so their summaries differ (no ties of copies).
+    Batch batch;
+    for (const std::string& path : {test_support::cmu_data("86_01.amc"), test_support::cmu_data("86_09.amc"),
+                                    test_support::exercise_data("13_29.amc"), test_support::exercise_data("14_14.amc")})
+        for (const double penalty : {0.8, 1.25, 2.0}) {
+            mocapseg::Options options;
+            options.change_points.penalty = penalty;
+            batch.push_back(mocapseg::segment_file(path, options).summaries);
+        }
+    const auto exact = mocapseg::group_summaries(batch);
+    std::vector<int> flat_exact;
+    for (const auto& recording : exact) flat_exact.insert(flat_exact.end(), recording.begin(), recording.end());
+    const std::set<int> behaviours(flat_exact.begin(), flat_exact.end());
+    // Something to group (not one behaviour, not one per segment), fewer than the smallest chunk
+    // below, so that every chunked run ends on a round over all that is left.
+    CHECK(behaviours.size() > 3);
+    CHECK(behaviours.size() <= 16);
+    CHECK(group_within(batch, {}, 2048, flat_exact.size()) == exact);   // one chunk: the exact method itself
+    for (const std::size_t chunk : {16, 24, 32}) {
+        INFO("chunks of " << chunk << " groups");
+        const auto chunked = group_within(batch, {}, 2048, chunk);
+        CHECK(numbered_by_first_appearance(chunked));
+        std::vector<int> flat;
+        for (const auto& recording : chunked) flat.insert(flat.end(), recording.begin(), recording.end());
+        // Pairs of segments on which both say "alike" or both "not alike" (the Rand index): merges
+        // taken in another order move a segment or two, no more.
+        double agree = 0.0, pairs = 0.0;
+        for (std::size_t i = 0; i < flat.size(); ++i)
+            for (std::size_t j = i + 1; j < flat.size(); ++j) {
+                agree += (flat[i] == flat[j]) == (flat_exact[i] == flat_exact[j]) ? 1.0 : 0.0;
+                pairs += 1.0;
+            }
+        CHECK(agree / pairs >= 0.97);   // measured: 97.4 % in chunks of 16, 99.3 % and 100 % in 24 and 32
+        for (std::size_t r = 0; r < batch.size(); ++r) CHECK(same_partition(chunked[r], mocapseg::group_summaries({batch[r]})[0]));
     }
 }

@@ -22,8 +22,9 @@
 - ``shared_behaviours=True`` names the behaviours of the whole archive in one space, exactly as
   ``mocapseg-cli --shared-behaviours`` does for the files of one call: the workers segment and
   summarise, the summaries (6.6 kB per segment) are gathered in a tree of tasks, one task groups
-  them all, and each file's rows get the shared ids. The grouping's time grows between the square and the
-  cube of the number of behaviour groups found in the files (README "Archives" gives measurements).
+  them all, and each file's rows get the shared ids. The grouping is exact up to 2,048 behaviour groups
+  and beyond that works in rounds over chunks with bounded memory: 10,000 files take 10 to 13 s of one
+  core and about 30 MB beside the gathered summaries (README "Archives" gives measurements).
 - Options are those of :func:`mocapseg.segment` (``method``, ``penalty_s``, ...), checked before
   anything is read, plus ``asf``, ``joint_map`` (a path the workers can read), ``joints``, ``fps``.
 - Progress: nothing of mocapseg's own; use Dask's, ``dask.distributed.progress(table.persist())``

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "mocapseg/stages/behaviours.hpp"
 
+#include "detail/behaviour_grouping.hpp"
 #include "mocapseg/error.hpp"
 
 #include <algorithm>
@@ -86,9 +87,9 @@ std::vector<int> numbered(const std::vector<std::size_t>& slots) {
     return labels;
 }
 
-// Step 1: one recording's segments, average linkage on within_dissimilarity.
-std::vector<int> group_recording(const std::vector<SegmentSummary>& segments, const BehaviourOptions& options) {
-    const std::size_t n = segments.size();
+// Step 1 on `n` consecutive segments of one recording: exact average linkage on within_dissimilarity,
+// with every pair's dissimilarity in a table (n(n-1)/2 floats: 8 MB at GroupingLimits' 2,048).
+std::vector<int> group_window(const SegmentSummary* segments, std::size_t n, const BehaviourOptions& options) {
     // Sums of pair dissimilarities between clusters; the averages divide by the product of the sizes.
     std::vector<float> sums(n < 2 ? 0 : n * (n - 1) / 2);
     for (std::size_t i = 0; i < n; ++i)
@@ -103,6 +104,205 @@ std::vector<int> group_recording(const std::vector<SegmentSummary>& segments, co
                 if (z != a && z != b) sum(a, z) += sum(b, z);
             size[a] += size[b];
         }));
+}
+
+// A cluster while groups merge: its segments (indices into the batch, ascending) and the sources they
+// come from (recordings, or windows of one recording), ascending; clusters that share a source never
+// merge, because an exact grouping already kept their parts apart.
+struct Group {
+    std::vector<std::size_t> members;
+    std::vector<std::size_t> sources;
+};
+
+bool share_a_source(const Group& a, const Group& b) {
+    for (auto x = a.sources.begin(), y = b.sources.begin(); x != a.sources.end() && y != b.sources.end();) {
+        if (*x == *y) return true;
+        *x < *y ? ++x : ++y;
+    }
+    return false;
+}
+
+// Exact average linkage over the n groups at `groups`, merging only groups that share no source.
+// `fill_sums(sums)` sets, per pair (packed upper triangle), the sum of the linkage's term over the two
+// groups' member pairs; `score(sum, size_a, size_b)` normalises a sum so that at most 1 merges. A
+// merged group's sums are the sums of its parts', so member pairs are never revisited. n(n-1)/2 x 9
+// bytes: 19 MB at GroupingLimits' 2,048. Returns per group the slot of its cluster (its lowest group).
+template <class FillSums, class Score>
+std::vector<std::size_t> agglomerate_groups(const Group* groups, std::size_t n, FillSums fill_sums, Score score) {
+    std::vector<double> sums(n < 2 ? 0 : n * (n - 1) / 2);
+    fill_sums(sums);
+    std::vector<char> share(sums.size());
+    for (std::size_t a = 0; a < n; ++a)
+        for (std::size_t b = a + 1; b < n; ++b) share[pair_index(n, a, b)] = share_a_source(groups[a], groups[b]);
+    std::vector<double> size(n);
+    for (std::size_t i = 0; i < n; ++i) size[i] = static_cast<double>(groups[i].members.size());
+    const auto at = [n](std::size_t a, std::size_t b) { return a < b ? pair_index(n, a, b) : pair_index(n, b, a); };
+    return agglomerate(
+        n,
+        [&](std::size_t a, std::size_t b) {
+            const std::size_t pair = pair_index(n, a, b);
+            return share[pair] ? kInfinity : score(sums[pair], size[a], size[b]);
+        },
+        [&](std::size_t a, std::size_t b) {
+            for (std::size_t z = 0; z < n; ++z) {
+                if (z == a || z == b) continue;
+                sums[at(a, z)] += sums[at(b, z)];
+                share[at(a, z)] = share[at(a, z)] || share[at(b, z)];
+            }
+            size[a] += size[b];
+        });
+}
+
+// Rounds beyond which reduce_in_chunks() stops even if rounds still merge: bounds its time at
+// kMaxRounds x (groups x chunk) linkage terms.
+constexpr int kMaxRounds = 16;
+
+// Groups (in order of first appearance) reduced by rounds of agglomerate_chunk(first group, count), each
+// on the clusters of the one before: one round over all of them once they are at most `exact` (exact
+// average linkage over what is left, and the last round), else over consecutive chunks of at most
+// `chunk`. Chunked rounds take four arrangements in turn: sorted by `key(group)` (a coarse label of
+// what the group does, so that alike groups anywhere in the batch meet in one chunk) or in order of
+// first appearance, each with chunk boundaries as they fall and then moved by half a chunk (so that
+// neighbours across a boundary meet). Ends after the round over all, after four chunked rounds in a
+// row (every arrangement) that merged nothing, or after kMaxRounds. Returns the clusters, in order of
+// first appearance.
+template <class AgglomerateChunk, class Key>
+std::vector<Group> reduce_in_chunks(std::vector<Group> groups, std::size_t exact, std::size_t chunk,
+                                    AgglomerateChunk agglomerate_chunk, Key key) {
+    exact = std::max<std::size_t>(exact, 2);
+    chunk = std::clamp<std::size_t>(chunk, 2, exact);
+    const auto first_appearance = [](const Group& a, const Group& b) { return a.members.front() < b.members.front(); };
+    int idle_rounds = 0;
+    for (int round = 0;; ++round) {
+        const std::size_t n = groups.size();
+        const bool all = n <= exact, sorted = !all && round % 2 == 0;
+        if (sorted) {
+            std::vector<std::size_t> keys;
+            for (const Group& group : groups) keys.push_back(key(group));
+            std::vector<std::size_t> order(n);
+            for (std::size_t i = 0; i < n; ++i) order[i] = i;
+            std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return keys[a] < keys[b]; });
+            std::vector<Group> by_key;
+            for (const std::size_t i : order) by_key.push_back(std::move(groups[i]));
+            groups = std::move(by_key);
+        }
+        std::vector<std::size_t> bounds{0};
+        if (!all) {
+            const std::size_t chunks = (n + chunk - 1) / chunk;
+            const std::size_t size = (n + chunks - 1) / chunks;   // balanced, each at most `chunk`
+            for (std::size_t at = round % 4 >= 2 ? std::max<std::size_t>(size / 2, 1) : size; at < n; at += size)
+                bounds.push_back(at);
+        }
+        bounds.push_back(n);
+        std::vector<Group> next;
+        for (std::size_t c = 0; c + 1 < bounds.size(); ++c) {
+            const std::size_t first = bounds[c], count = bounds[c + 1] - first;
+            const std::vector<std::size_t> slot = agglomerate_chunk(groups.data() + first, count);
+            // A cluster's slot is its lowest group in the chunk, which comes first.
+            std::vector<std::size_t> merged_into(count);
+            for (std::size_t i = 0; i < count; ++i) {
+                Group& group = groups[first + i];
+                if (slot[i] == i) {
+                    merged_into[i] = next.size();
+                    next.push_back(std::move(group));
+                    continue;
+                }
+                Group& into = next[merged_into[slot[i]]];
+                for (const auto list : {&Group::members, &Group::sources}) {   // sources never repeat: sharers do not merge
+                    std::vector<std::size_t>& target = into.*list;
+                    const std::size_t middle = target.size();
+                    target.insert(target.end(), (group.*list).begin(), (group.*list).end());
+                    std::inplace_merge(target.begin(), target.begin() + static_cast<std::ptrdiff_t>(middle), target.end());
+                }
+            }
+        }
+        if (sorted) std::sort(next.begin(), next.end(), first_appearance);
+        if (all) return next;
+        idle_rounds = next.size() == n ? idle_rounds + 1 : 0;
+        groups = std::move(next);
+        if (idle_rounds == 4 || round + 1 == kMaxRounds) return groups;
+    }
+}
+
+// The coordinate in which the sum of `values(segment)` over a group's members is largest: alike
+// groups have nearly equal means, so nearly always the same one.
+template <class Values>
+std::size_t largest_coordinate(const Group& group, Values values) {
+    std::vector<double> sum;
+    for (const std::size_t s : group.members) {
+        const std::vector<float>& v = values(s);
+        sum.resize(v.size(), 0.0);
+        for (std::size_t k = 0; k < v.size(); ++k) sum[k] += v[k];
+    }
+    return static_cast<std::size_t>(std::max_element(sum.begin(), sum.end()) - sum.begin());
+}
+
+// Per segment of the batch, the number of its cluster by first appearance (clusters are in that order).
+std::vector<int> cluster_numbers(const std::vector<Group>& clusters, std::size_t segments) {
+    std::vector<int> number(segments);
+    for (std::size_t c = 0; c < clusters.size(); ++c)
+        for (const std::size_t s : clusters[c].members) number[s] = static_cast<int>(c);
+    return number;
+}
+
+// A group's mean summary for within_dissimilarity beyond one window: its members' mean pose and the
+// mean of their unit motion profiles (zero, i.e. still, only if every member holds still).
+SegmentSummary mean_summary(const SegmentSummary* segments, const Group& group) {
+    const std::size_t d = segments[group.members.front()].pose.size();
+    std::vector<double> pose(d, 0.0), motion(d, 0.0);
+    for (const std::size_t s : group.members) {
+        const SegmentSummary& segment = segments[s];
+        double norm2 = 0.0;
+        for (const float v : segment.motion) norm2 += static_cast<double>(v) * v;
+        const double scale = norm2 > 0.0 ? 1.0 / std::sqrt(norm2) : 0.0;
+        for (std::size_t k = 0; k < d; ++k) {
+            pose[k] += segment.pose[k];
+            motion[k] += scale * segment.motion[k];
+        }
+    }
+    SegmentSummary mean;
+    const double count = static_cast<double>(group.members.size());
+    for (std::size_t k = 0; k < d; ++k) {
+        mean.pose.push_back(static_cast<float>(pose[k] / count));
+        mean.motion.push_back(static_cast<float>(motion[k] / count));
+    }
+    return mean;
+}
+
+// Step 1: one recording's segments. Up to limits.exact_segments, exact average linkage; beyond, the
+// recording is grouped as a batch of windows of consecutive segments would be: each window exactly,
+// then the windows' groups by average linkage on their mean summaries, never two groups of one window.
+std::vector<int> group_recording(const std::vector<SegmentSummary>& segments, const BehaviourOptions& options,
+                                 const detail::GroupingLimits& limits) {
+    const std::size_t n = segments.size(), window = std::max<std::size_t>(limits.exact_segments, 2);
+    if (n <= window) return group_window(segments.data(), n, options);
+    const std::size_t windows = (n + window - 1) / window, size = (n + windows - 1) / windows;
+    std::vector<Group> groups;
+    for (std::size_t w = 0; w < windows; ++w) {
+        const std::size_t first = w * size, count = std::min(size, n - first), offset = groups.size();
+        const std::vector<int> local = group_window(segments.data() + first, count, options);
+        for (std::size_t i = 0; i < count; ++i) {
+            const std::size_t g = offset + static_cast<std::size_t>(local[i]);
+            if (g == groups.size()) groups.push_back({{}, {w}});
+            groups[g].members.push_back(first + i);
+        }
+    }
+    groups = reduce_in_chunks(std::move(groups), limits.exact_groups, limits.chunk_groups, [&](const Group* chunk, std::size_t m) {
+        std::vector<SegmentSummary> means;
+        for (std::size_t g = 0; g < m; ++g) means.push_back(mean_summary(segments.data(), chunk[g]));
+        return agglomerate_groups(
+            chunk, m,
+            [&](std::vector<double>& sums) {
+                for (std::size_t a = 0; a < m; ++a)
+                    for (std::size_t b = a + 1; b < m; ++b)
+                        sums[pair_index(m, a, b)] = static_cast<double>(chunk[a].members.size() * chunk[b].members.size()) *
+                                                    within_dissimilarity(means[a], means[b], options);
+            },
+            [](double sum, double size_a, double size_b) { return sum / (size_a * size_b); });
+    }, [&](const Group& group) {
+        return largest_coordinate(group, [&](std::size_t s) -> const std::vector<float>& { return segments[s].motion; });
+    });
+    return cluster_numbers(groups, n);
 }
 
 void require_size(const std::vector<float>& values, std::size_t expected, const char* what, std::size_t recording,
@@ -273,88 +473,86 @@ double subspace_distance(const SegmentSummary& a, const SegmentSummary& b) {
     return std::clamp(1.0 - dot(a.subspace, b.subspace), 0.0, 1.0);
 }
 
-std::vector<std::vector<int>> group_summaries(const std::vector<std::vector<SegmentSummary>>& recordings,
-                                               const BehaviourOptions& options) {
+namespace detail {
+
+std::vector<std::vector<int>> group_summaries(const std::vector<const std::vector<SegmentSummary>*>& recordings,
+                                               const BehaviourOptions& options, const GroupingLimits& limits) {
     check_fields(options);
     const SegmentSummary* first = nullptr;
-    for (const auto& recording : recordings)
-        if (!recording.empty()) {
-            first = &recording.front();
+    for (const auto* recording : recordings)
+        if (!recording->empty()) {
+            first = &recording->front();
             break;
         }
     std::vector<std::vector<int>> ids(recordings.size());
     if (first == nullptr) return ids;
+    std::vector<const SegmentSummary*> segment;   // the batch's segments, recording by recording
     for (std::size_t r = 0; r < recordings.size(); ++r)
-        for (std::size_t i = 0; i < recordings[r].size(); ++i) {
-            require_size(recordings[r][i].pose, first->pose.size(), "pose", r, i);
-            require_size(recordings[r][i].motion, first->pose.size(), "motion profile", r, i);
-            require_size(recordings[r][i].subspace, first->subspace.size(), "subspace", r, i);
+        for (std::size_t i = 0; i < recordings[r]->size(); ++i) {
+            const SegmentSummary& s = (*recordings[r])[i];
+            require_size(s.pose, first->pose.size(), "pose", r, i);
+            require_size(s.motion, first->pose.size(), "motion profile", r, i);
+            require_size(s.subspace, first->subspace.size(), "subspace", r, i);
+            segment.push_back(&s);
         }
 
-    // Step 1, then the groups of step 2: per group its segment count and the sum of its segments'
-    // unit subspaces (the mean cross distance of two groups is 1 - <sum_A, sum_B> / (n_A n_B)).
-    std::vector<double> segments;
-    std::vector<std::size_t> recording_of;   // each group's recording, before any merge
-    std::vector<std::vector<std::size_t>> group_of(recordings.size());
-    for (std::size_t r = 0; r < recordings.size(); ++r) {
-        const std::vector<int> local = group_recording(recordings[r], options);
-        const std::size_t offset = segments.size();
-        for (const int g : local) {
-            const std::size_t group = offset + static_cast<std::size_t>(g);
-            if (group == segments.size()) {
-                segments.push_back(0.0);
-                recording_of.push_back(r);
-            }
-            segments[group] += 1.0;
-            group_of[r].push_back(group);
+    // Step 1: each recording's groups, a source each.
+    std::vector<Group> groups;
+    for (std::size_t r = 0, offset = 0; r < recordings.size(); offset += recordings[r]->size(), ++r) {
+        const std::vector<int> local = group_recording(*recordings[r], options, limits);
+        const std::size_t base = groups.size();
+        for (std::size_t i = 0; i < local.size(); ++i) {
+            const std::size_t g = base + static_cast<std::size_t>(local[i]);
+            if (g == groups.size()) groups.push_back({{}, {r}});
+            groups[g].members.push_back(offset + i);
         }
     }
-    const std::size_t n = segments.size();
+    // Step 2. With unit subspaces the mean subspace distance of two groups' segment pairs is
+    // 1 - <sum_A, sum_B> / (n_A n_B): a group is its sum, so a merge adds sums and products, and
+    // chunks of groups reduce as exactly as the whole batch would within each chunk.
     const auto k = static_cast<Eigen::Index>(first->subspace.size());
-    Eigen::MatrixXd sums = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), k);
-    for (std::size_t r = 0; r < recordings.size(); ++r)
-        for (std::size_t i = 0; i < recordings[r].size(); ++i)
-            sums.row(static_cast<Eigen::Index>(group_of[r][i])) +=
-                Eigen::Map<const Eigen::VectorXf>(recordings[r][i].subspace.data(), k).cast<double>().transpose();
-    // Every pair's product of subspace sums, and whether the pair shares a recording, kept up to date
-    // as groups merge (a merged group's products are the sums of its parts'): a score is then a
-    // look-up, not a dot product of d(d+1)/2 values. n groups take n(n-1)/2 x 9 bytes.
-    std::vector<double> products(n < 2 ? 0 : n * (n - 1) / 2);
-    std::vector<char> share(products.size());
-    constexpr Eigen::Index block_rows = 256;   // products a block of rows at a time: never n x n at once
-    for (Eigen::Index first_row = 0; first_row < sums.rows(); first_row += block_rows) {
-        const Eigen::Index rows = std::min(block_rows, sums.rows() - first_row);
-        const Eigen::MatrixXd block = sums.middleRows(first_row, rows) * sums.transpose();
-        for (Eigen::Index row = 0; row < rows; ++row) {
-            const auto a = static_cast<std::size_t>(first_row + row);
-            for (std::size_t b = a + 1; b < n; ++b) {
-                products[pair_index(n, a, b)] = block(row, static_cast<Eigen::Index>(b));
-                share[pair_index(n, a, b)] = recording_of[a] == recording_of[b];
-            }
-        }
-    }
-    sums.resize(0, 0);
-    const auto at = [n](std::size_t a, std::size_t b) { return a < b ? pair_index(n, a, b) : pair_index(n, b, a); };
     const double threshold = std::max(options.cross_threshold, std::numeric_limits<double>::min());
-    const std::vector<int> group_ids = numbered(agglomerate(
-        n,
-        [&](std::size_t a, std::size_t b) {
-            const std::size_t pair = pair_index(n, a, b);
-            if (share[pair]) return kInfinity;
-            return std::clamp(1.0 - products[pair] / (segments[a] * segments[b]), 0.0, 1.0) / threshold;
-        },
-        [&](std::size_t a, std::size_t b) {
-            for (std::size_t z = 0; z < n; ++z) {
-                if (z == a || z == b) continue;
-                products[at(a, z)] += products[at(b, z)];
-                share[at(a, z)] = share[at(a, z)] || share[at(b, z)];
-            }
-            segments[a] += segments[b];
-        }));
-    // Groups are in order of first appearance, so their numbering is the segments' one.
-    for (std::size_t r = 0; r < recordings.size(); ++r)
-        for (const std::size_t g : group_of[r]) ids[r].push_back(group_ids[g]);
+    groups = reduce_in_chunks(std::move(groups), limits.exact_groups, limits.chunk_groups, [&](const Group* chunk, std::size_t n) {
+        return agglomerate_groups(
+            chunk, n,
+            [&](std::vector<double>& products) {
+                Eigen::MatrixXd sums = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), k);
+                for (std::size_t g = 0; g < n; ++g)
+                    for (const std::size_t s : chunk[g].members)
+                        sums.row(static_cast<Eigen::Index>(g)) +=
+                            Eigen::Map<const Eigen::VectorXf>(segment[s]->subspace.data(), k).cast<double>().transpose();
+                // A block of rows at a time against the rows from its first on: the upper triangle only,
+                // never n x n at once.
+                constexpr Eigen::Index block_rows = 256;
+                for (Eigen::Index first_row = 0; first_row < sums.rows(); first_row += block_rows) {
+                    const Eigen::Index rows = std::min(block_rows, sums.rows() - first_row);
+                    const Eigen::MatrixXd block = sums.middleRows(first_row, rows) * sums.bottomRows(sums.rows() - first_row).transpose();
+                    for (Eigen::Index row = 0; row < rows; ++row) {
+                        const auto a = static_cast<std::size_t>(first_row + row);
+                        for (std::size_t b = a + 1; b < n; ++b)
+                            products[pair_index(n, a, b)] = block(row, static_cast<Eigen::Index>(b) - first_row);
+                    }
+                }
+            },
+            [&](double product, double size_a, double size_b) {
+                return std::clamp(1.0 - product / (size_a * size_b), 0.0, 1.0) / threshold;
+            });
+    }, [&](const Group& group) {
+        return largest_coordinate(group, [&](std::size_t s) -> const std::vector<float>& { return segment[s]->subspace; });
+    });
+    const std::vector<int> number = cluster_numbers(groups, segment.size());
+    for (std::size_t r = 0, s = 0; r < recordings.size(); ++r)
+        for (std::size_t i = 0; i < recordings[r]->size(); ++i) ids[r].push_back(number[s++]);
     return ids;
+}
+
+}  // namespace detail
+
+std::vector<std::vector<int>> group_summaries(const std::vector<std::vector<SegmentSummary>>& recordings,
+                                               const BehaviourOptions& options) {
+    std::vector<const std::vector<SegmentSummary>*> pointers;
+    for (const auto& recording : recordings) pointers.push_back(&recording);
+    return detail::group_summaries(pointers, options, {});
 }
 
 }  // namespace mocapseg
@@ -362,15 +560,15 @@ std::vector<std::vector<int>> group_summaries(const std::vector<std::vector<Segm
 namespace mocapseg {
 
 void group_behaviours(const std::vector<Segmentation*>& batch, const BehaviourOptions& options) {
-    std::vector<std::vector<SegmentSummary>> summaries;
+    std::vector<const std::vector<SegmentSummary>*> summaries;
     for (std::size_t r = 0; r < batch.size(); ++r) {
         if (batch[r]->summaries.size() != batch[r]->segments.size())
             throw Error("group_behaviours: expected one summary per segment, found " +
                         std::to_string(batch[r]->summaries.size()) + " summaries for " +
                         std::to_string(batch[r]->segments.size()) + " segments (recording " + std::to_string(r + 1) + ")");
-        summaries.push_back(batch[r]->summaries);
+        summaries.push_back(&batch[r]->summaries);   // not copied: an archive's summaries are large
     }
-    const std::vector<std::vector<int>> ids = group_summaries(summaries, options);
+    const std::vector<std::vector<int>> ids = detail::group_summaries(summaries, options, {});
     for (std::size_t r = 0; r < batch.size(); ++r)
         for (std::size_t i = 0; i < ids[r].size(); ++i) batch[r]->segments[i].behaviour = ids[r][i];
 }

@@ -34,6 +34,36 @@
 //      that mean is at most cross_threshold.
 // So a batch never changes how one recording's segments are grouped; it only names the groups alike.
 // Ids are 0-based and numbered by first appearance: recording by recording, segment by segment.
+//
+// Scale. Average linkage is exact on a table of every pair, which grows with the square of what it
+// groups; so it is exact up to a size and bounded beyond, where it is a reduction of exact pieces.
+//   - Step 2 needs no member pairs: the subspaces have unit norm and are projectors, whose products
+//     lie in [0, 1] (so no pair distance is clamped), hence the mean distance of two groups' segment
+//     pairs is 1 - <sum_A, sum_B> / (n_A n_B); a group is (sum of its subspaces, count, recordings)
+//     and a merge adds sums. Up to 2,048 groups after step 1 (a few hundred recordings of
+//     ordinary takes) they are agglomerated at once: exactly, as ever. Beyond, in rounds, each on the
+//     groups the one before left: chunks of at most 512 groups, each agglomerated exactly by the same
+//     rule, with the groups sorted by their mean subspace's largest entry (alike groups anywhere in
+//     the archive meet) or in order of first appearance, round by round, chunk boundaries moving by
+//     half a chunk every other pair of rounds; once at most 2,048 groups are left, one last round
+//     over all of them. Every merge follows the rule (mean <= cross_threshold, no recording shared),
+//     and so does the end whenever that last round is reached (it is unless 16 rounds pass, or four
+//     in a row merge nothing, with more than 2,048 groups apart: more distinct behaviours than that).
+//     What differs from merging all at once is the order: a chunk merges its closest pair though a
+//     closer partner of one of them sits in another chunk, which moves a segment or two where alike
+//     is not clear-cut (on the development recordings regrouped in chunks of 16 to 32 groups, 97 to
+//     100 % of segment pairs agree). Cost: a round is about groups x 512 x k / 2 multiply-adds
+//     (k = d(d+1)/2 + 1) and the largest table is 19 MB whatever the batch; 10,000 recordings take
+//     10 to 13 s of one core (mocapseg-bench --only-behaviours; README "Behaviours").
+//   - Step 1, for one recording, is exact up to 2,048 segments (the table takes 8 MB); recordings
+//     have tens to hundreds (only options that cut at every clip give more). Beyond, the recording is
+//     grouped as a batch of its windows of consecutive segments would be: each window of at most
+//     2,048 exactly, then the windows' groups by step 2's rounds on within_dissimilarity between the
+//     groups' mean summaries (mean pose, mean unit motion profile), never two groups of one window.
+//     That keeps every window's exact grouping and joins a behaviour that recurs across windows; a
+//     mean pose is nearer than the mean of the poses, so across windows it joins a little more
+//     readily. 13,334 segments: 13 s and a process peak of 114 MB (88 MB of it the summaries), where
+//     a table of every pair took 155 s and 534 MB (wall times on a loaded machine).
 #include "mocapseg/detail/option_field.hpp"
 #include "mocapseg/result.hpp"
 #include "mocapseg/stages/clip_pca.hpp"
