@@ -109,8 +109,6 @@ TEST_CASE("JSON output of an input whose name is not UTF-8 is valid JSON, not an
 TEST_CASE("a path of thousands of bytes is shown shortened in a message, its start and its file name kept") {
     // 3,000 bytes that are not UTF-8 are 12,000 characters as \xFF; two such paths in one message
     // made 24 kB of a one-line error.
-    std::string escaped_middle;
-    for (int i = 0; i < 3000; ++i) escaped_middle += "\\xFF";
     const std::string path = "/" + std::string(3000, '\xFF') + "/take.json";
     std::string expected = "/";                                          // the first 60 characters ...
     for (int i = 0; i < 59; ++i) expected += "\\xFF";
@@ -129,6 +127,7 @@ TEST_CASE("a path of thousands of bytes is shown shortened in a message, its sta
     // A path of 200 characters is still shown whole.
     const std::string short_enough(200, 'p');
     CHECK(std::string(mocapseg::Error(short_enough, "m").what()) == short_enough + ": m");
+}
 
 TEST_CASE("a Collada file that fails one of Assimp's internal checks is an error naming it, not an abort") {
     if (!mocapseg::scene_reader_available()) {
