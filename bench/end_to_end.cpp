@@ -4,9 +4,7 @@
 #include "mocapseg/pipeline/observer.hpp"
 #include "mocapseg/pipeline/segmenter.hpp"
 
-#include <algorithm>
 #include <array>
-#include <cmath>
 
 namespace bench {
 namespace {
@@ -28,13 +26,7 @@ public:
         for (const mocapseg::Stage stage : mocapseg::all_stages) {
             const std::vector<double>& ms = samples_[static_cast<std::size_t>(stage)];
             if (ms.empty()) continue;   // a stage of the other method
-            Stats s;
-            s.runs = static_cast<int>(ms.size());
-            s.median = median_of(ms);
-            s.min = *std::min_element(ms.begin(), ms.end());
-            s.max = *std::max_element(ms.begin(), ms.end());
-            s.cpu_median = std::nan("");   // the segmenter measures wall time only
-            stages.push_back({mocapseg::stage_key(stage), s});
+            stages.push_back({mocapseg::stage_key(stage), wall_stats(ms)});   // the segmenter measures wall time only
         }
         return stages;
     }

@@ -2,6 +2,7 @@
 #include "measure.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <ctime>
 #include <fstream>
@@ -38,12 +39,18 @@ void Stopwatch::stop() {
     cpu_.push_back(thread_cpu_ms() - cpu_start_);
 }
 
-Stats Stopwatch::stats() const {
+Stats wall_stats(const std::vector<double>& wall_ms) {
     Stats s;
-    s.runs = static_cast<int>(wall_.size());
-    s.min = *std::min_element(wall_.begin(), wall_.end());
-    s.max = *std::max_element(wall_.begin(), wall_.end());
-    s.median = median_of(wall_);
+    s.runs = static_cast<int>(wall_ms.size());
+    s.min = *std::min_element(wall_ms.begin(), wall_ms.end());
+    s.max = *std::max_element(wall_ms.begin(), wall_ms.end());
+    s.median = median_of(wall_ms);
+    s.cpu_median = std::nan("");
+    return s;
+}
+
+Stats Stopwatch::stats() const {
+    Stats s = wall_stats(wall_);
     s.cpu_median = median_of(cpu_);
     return s;
 }

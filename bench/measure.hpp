@@ -30,6 +30,9 @@ struct Stats {
     int runs = 0;
 };
 
+/// The wall-time statistics of `wall_ms` (not empty); cpu_median NaN (no CPU time measured).
+Stats wall_stats(const std::vector<double>& wall_ms);
+
 /// Times one call at a time: start() before it, stop() after it.
 class Stopwatch {
 public:

@@ -59,16 +59,16 @@ allowed() {
     esac
 }
 
-# Reports each mocapseg header that `shown` (of `layer`, in file `file`) includes against `rules`.
+# Reports each mocapseg header that `file` (of `layer`) includes against `rules`.
 check_includes() {
-    local file=$1 shown=$2 layer=$3 rules=$4 dep rule ok
+    local file=$1 layer=$2 rules=$3 dep rule ok
     for dep in $(includes_of "$file"); do
         ok=0
         for rule in $rules; do
             if [ "$dep" = "$rule" ] || [ "${dep%%/*}" = "$rule" ]; then ok=1; fi
         done
         if [ $ok = 0 ]; then
-            echo "check-layers: $shown ($layer) includes mocapseg/$dep, which its layer may not use" >&2
+            echo "check-layers: $file ($layer) includes mocapseg/$dep, which its layer may not use" >&2
             failed=1
         fi
     done
@@ -83,7 +83,7 @@ while IFS= read -r header; do
         continue
     fi
     [ "$rules" = "*" ] && continue
-    check_includes "$inc/$header" "$inc/$header" "$layer" "$rules"
+    check_includes "$inc/$header" "$layer" "$rules"
     if [ "$layer" = outputs ]; then
         for dep in $(reach_of "$header"); do
             if [ "${dep%%/*}" = io ]; then
@@ -106,7 +106,7 @@ while IFS= read -r source; do
         failed=1
         continue
     fi
-    check_includes "$source" "$source" "$layer" "$rules $layer"   # src/error.cpp includes error.hpp
+    check_includes "$source" "$layer" "$rules $layer"   # src/error.cpp includes error.hpp
     for dep in $(private_includes_of "$source"); do
         case ${dep%%/*} in
             detail | base | "$layer") ;;

@@ -70,6 +70,14 @@ struct Child {
     Clock::time_point start;
 };
 
+/// `program` and `args` as execv takes them (valid while they are), ending in a null pointer.
+inline std::vector<char*> argv_of(const std::string& program, const std::vector<std::string>& args) {
+    std::vector<char*> argv{const_cast<char*>(program.c_str())};
+    for (const std::string& arg : args) argv.push_back(const_cast<char*>(arg.c_str()));
+    argv.push_back(nullptr);
+    return argv;
+}
+
 /// Starts `program` with `args`, its stdout and stderr going to files in the scratch folder;
 /// `in_child` runs in the child just before exec (e.g. to set a resource limit).
 inline Child start_program(const std::string& program, const std::vector<std::string>& args,
@@ -79,9 +87,7 @@ inline Child start_program(const std::string& program, const std::vector<std::st
     child.out = scratch_root() / ("stdout-" + std::to_string(++runs));
     child.err = scratch_root() / ("stderr-" + std::to_string(runs));
     fs::create_directories(scratch_root());
-    std::vector<char*> argv{const_cast<char*>(program.c_str())};
-    for (const std::string& arg : args) argv.push_back(const_cast<char*>(arg.c_str()));
-    argv.push_back(nullptr);
+    std::vector<char*> argv = argv_of(program, args);
     child.start = Clock::now();
     child.pid = ::fork();
     REQUIRE(child.pid >= 0);
@@ -156,10 +162,9 @@ inline Run run_cli_on_terminal(const std::vector<std::string>& args) {
     if (child == 0) {
         const int file = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
         if (file < 0 || dup2(file, STDOUT_FILENO) < 0) _exit(127);
-        std::vector<char*> argv{const_cast<char*>(MOCAPSEG_CLI)};
-        for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-        argv.push_back(nullptr);
-        execv(MOCAPSEG_CLI, argv.data());
+        const std::string program = MOCAPSEG_CLI;   // outlives argv, which points into it
+        std::vector<char*> argv = argv_of(program, args);
+        execv(argv[0], argv.data());
         _exit(127);
     }
     Run r;

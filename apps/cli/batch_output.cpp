@@ -13,13 +13,16 @@ namespace cli {
 
 namespace {
 
-// `field` as one CSV field (RFC 4180): quoted, with its quotes doubled, when it holds a comma, a
-// quote or a line break; as it is otherwise.
-std::string csv_field(const std::string& field) {
-    if (field.find_first_of(",\"\r\n") == std::string::npos) return field;
+// `field` quoted as RFC 4180 quotes a CSV field: its quotes doubled.
+std::string csv_quoted(const std::string& field) {
     std::string quoted = "\"";
     for (const char c : field) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
     return quoted + "\"";
+}
+
+// `field` as one CSV field: quoted when it holds a comma, a quote or a line break; as it is otherwise.
+std::string csv_field(const std::string& field) {
+    return field.find_first_of(",\"\r\n") == std::string::npos ? field : csv_quoted(field);
 }
 
 // A batch's CSV: each file's rows after an input column, and an error column, empty but for the one
@@ -38,10 +41,9 @@ std::string with_input_column(const std::string& csv, const std::string& input, 
 std::string csv_error_row(const std::string& input, const std::string& error, bool header) {
     const std::string csv = mocapseg::to_csv(mocapseg::Segmentation{});
     const std::string columns = csv.substr(0, csv.find('\n'));   // the columns of a result's rows
-    std::string quoted = "\"";
-    for (const char c : error) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
     return (header ? "input," + columns + ",error\n" : "") + csv_field(input) + "," +
-           std::string(static_cast<std::size_t>(std::count(columns.begin(), columns.end(), ',') + 1), ',') + quoted + "\"\n";
+           std::string(static_cast<std::size_t>(std::count(columns.begin(), columns.end(), ',') + 1), ',') +
+           csv_quoted(error) + "\n";
 }
 
 // A batch's JSON entry for a file that failed, in its place: {"input": ..., "error": ...}.

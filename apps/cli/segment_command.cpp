@@ -164,7 +164,8 @@ int SegmentCommand::run() {
     }
 
     const bool several = files_.size() > 1;
-    BatchOutput out(format_, several, mocapseg::parameters(options_), timing_, media_);
+    const std::vector<mocapseg::Parameter> parameters = mocapseg::parameters(options_);
+    BatchOutput out(format_, several, parameters, timing_, media_);
     // Writes that can be refused (--split targets, --report) are all checked before any output is
     // written, so then the outputs wait for the end; otherwise each file's output goes to stdout as
     // soon as it and every file before it are done, and its memory is released. Shared behaviours are
@@ -252,7 +253,7 @@ int SegmentCommand::run() {
         if (!split_folder_.empty())
             stage_splits(files_, segments, plan.stamps, split_folder_, force_, input_.asf, plan.read, plan.targets, outputs);
         std::string svg;
-        if (!report_.empty()) svg = mocapseg::to_svg(*first, report_trace, mocapseg::parameters(options_), files_.front(), report_options_);
+        if (!report_.empty()) svg = mocapseg::to_svg(*first, report_trace, parameters, files_.front(), report_options_);
         if (!report_.empty() && report_ != "-") outputs.add(report_, std::move(svg));
         if (!output_.empty()) outputs.add(output_, pending);
         outputs.commit();

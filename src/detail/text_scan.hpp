@@ -210,22 +210,11 @@ constexpr std::size_t max_path_shown = 200;
 /// one (paths reach 4,096 bytes) as its first 60 and last 140 characters around "…", since the
 /// folder it starts with and the file name it ends with are what a reader needs to find it.
 inline std::string shown_path(std::string_view path) {
-    std::vector<std::string> characters;
-    for (std::size_t i = 0; i < path.size();) {
-        const std::size_t length = std::max<std::size_t>(1, printable_length(path.substr(i)));
-        characters.push_back(shown(path.substr(i, length), 1));
-        i += length;
-    }
-    if (characters.size() <= max_path_shown) {
-        std::string whole;
-        for (const std::string& c : characters) whole += c;
-        return whole;
-    }
-    std::string out;
-    for (std::size_t c = 0; c < 60; ++c) out += characters[c];
-    out += "\u2026";
-    for (std::size_t c = characters.size() - (max_path_shown - 60); c < characters.size(); ++c) out += characters[c];
-    return out;
+    std::vector<std::size_t> starts;   // where each character begins, as shown() counts them
+    for (std::size_t i = 0; i < path.size(); i += std::max<std::size_t>(1, printable_length(path.substr(i)))) starts.push_back(i);
+    if (starts.size() <= max_path_shown) return shown(path, path.size());
+    // shown() of the first 60 ends in "…"; the tail is shown whole.
+    return shown(path, 60) + shown(path.substr(starts[starts.size() - (max_path_shown - 60)]), path.size());
 }
 
 /// `text` as an error message shows what it found: shown() in quotes, or "nothing" when empty.
