@@ -8,10 +8,11 @@ Writes the archive with mocapseg-synth (each file its own seed and sequence, in 
 its skeleton, as a CMU subject folder would be), then times, on the same files:
   - ``mocapseg-cli -j N`` on every file (one process, N threads; the JSON goes to /dev/null);
   - ``mocapseg.dask.segments(glob).compute()`` on a LocalCluster of N single-threaded worker
-    processes, started (and warmed) before the clock starts, with one file a partition and then
-    ``--batch`` files a partition, and on one worker process of N threads;
-and prints each one's wall time, files/s and frames/s, the ratio Dask / CLI (the target is at most
-1.3), and checks that both found the same number of segments. With ``--grouping 1000,2000`` it also
+    processes, started (and warmed) before the clock starts, with the default partitions (about
+    32 MiB of files each) and then one file a partition, and on one worker process of N threads;
+in alternating rounds (``--rounds``, so that a slow spell of a shared machine slows every kind alike),
+and prints each one's median wall time, files/s and frames/s, the ratio Dask / CLI (the target is at
+most 1.3), and checks that every run found the same number of segments. With ``--grouping 1000,2000`` it also
 times what ``shared_behaviours=True`` adds at those archive sizes: the archive's own segment summaries,
 repeated to that many recordings, gathered (their bytes) and grouped once (``group_summaries``, the
 code behind ``--shared-behaviours``), for extrapolating to larger archives. Not run by ``make test``
@@ -21,6 +22,7 @@ import argparse
 import json
 import os
 import pathlib
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -44,8 +46,8 @@ def write_archive(folder: pathlib.Path, synth: pathlib.Path, files: int, frames:
     return paths
 
 
-def report(name: str, seconds: float, files: int, frames: int) -> None:
-    print(f"{name:<34} {seconds:8.2f} s  {files / seconds:8.1f} files/s  {frames / seconds:12,.0f} frames/s")
+def report(name: str, seconds: float, files: int, frames: int, spread: str = "") -> None:
+    print(f"{name:<34} {seconds:8.2f} s  {files / seconds:8.1f} files/s  {frames / seconds:12,.0f} frames/s{spread}")
 
 
 def main() -> int:
@@ -54,7 +56,7 @@ def main() -> int:
     parser.add_argument("--files", type=int, default=200)
     parser.add_argument("--frames", type=int, default=6000, help="frames per file (120 fps)")
     parser.add_argument("--workers", type=int, default=2, help="Dask workers and CLI -j")
-    parser.add_argument("--batch", type=int, default=10, help="files a partition in the second Dask run")
+    parser.add_argument("--rounds", type=int, default=3, help="rounds of every run; medians are reported")
     parser.add_argument("--keep", help="write (or reuse) the archive here instead of a temporary folder")
     parser.add_argument("--grouping", default="", help="archive sizes (comma-separated) to time shared behaviours at")
     args = parser.parse_args()
@@ -75,57 +77,66 @@ def main() -> int:
         print(f"archive: {args.files} files x {args.frames:,} frames = {total_frames:,} frames, {size / 1e6:,.0f} MB "
               f"(written in {time.perf_counter() - start:.1f} s); load {os.getloadavg()[0]:.1f}")
 
-        start = time.perf_counter()
-        with open(os.devnull, "w") as devnull:
-            run = subprocess.run([str(cli), "-j", str(args.workers), "--no-progress", *paths], stdout=subprocess.PIPE,
-                                 stderr=devnull, text=True)
-        cli_seconds = time.perf_counter() - start
-        if run.returncode != 0:
-            print(f"mocapseg-cli failed with exit code {run.returncode}", file=sys.stderr)
-            return 1
-        cli_segments = sum(len(r["segments"]) for r in json.loads(run.stdout))
-        report(f"mocapseg-cli -j {args.workers}", cli_seconds, args.files, total_frames)
+        glob = folder.as_posix() + "/*/*.amc"
+        os.environ["PYTHONPATH"] = str(build / "python") + os.pathsep + os.environ.get("PYTHONPATH", "")
 
-        env_path = str(build / "python")
-        os.environ["PYTHONPATH"] = env_path + os.pathsep + os.environ.get("PYTHONPATH", "")
-        started = time.perf_counter()
+        def run_cli() -> int:
+            with open(os.devnull, "w") as devnull:
+                run = subprocess.run([str(cli), "-j", str(args.workers), "--no-progress", *paths], stdout=subprocess.PIPE,
+                                     stderr=devnull, text=True)
+            if run.returncode != 0:
+                raise SystemExit(f"mocapseg-cli failed with exit code {run.returncode}")
+            return sum(len(r["segments"]) for r in json.loads(run.stdout))
+
+        def run_dask(files=glob, **partitioning) -> int:
+            table = mocapseg.dask.segments(files, **partitioning).compute()
+            errors = table["error"].dropna()
+            if len(errors):
+                raise SystemExit(f"mocapseg.dask: {len(errors)} files failed, the first: {errors.iloc[0]}")
+            return len(table)
+
+        seconds = {}
+        counts = {}
+
+        def timed(name: str, run, *a, **k) -> None:
+            start = time.perf_counter()
+            counts.setdefault(name, set()).add(run(*a, **k))
+            seconds.setdefault(name, []).append(time.perf_counter() - start)
+
+        processes = f"mocapseg.dask, {args.workers} worker processes"
+        single = "  the same, 1 file a partition"
+        threads = f"mocapseg.dask, 1 process, {args.workers} threads"
         with distributed.LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True,
                                       dashboard_address=None) as cluster, distributed.Client(cluster):
-            mocapseg.dask.segments(paths[0]).compute()   # every worker imports mocapseg before the clock starts
-            mocapseg.dask.segments(paths[:args.workers]).compute()
+            started = time.perf_counter()
+            run_dask(paths[:args.workers], files_per_partition=1)   # every worker imports mocapseg first
             up = time.perf_counter() - started
-            start = time.perf_counter()
-            table = mocapseg.dask.segments(folder.as_posix() + "/*/*.amc").compute()
-            dask_seconds = time.perf_counter() - start
-            start = time.perf_counter()
-            batched = mocapseg.dask.segments(folder.as_posix() + "/*/*.amc", files_per_partition=args.batch).compute()
-            batched_seconds = time.perf_counter() - start
+            for _ in range(args.rounds):
+                timed(f"mocapseg-cli -j {args.workers}", run_cli)
+                timed(processes, run_dask)
+                timed(single, run_dask, files_per_partition=1)
         # The same on threads of one worker process: the C++ work releases the GIL.
         with distributed.LocalCluster(n_workers=1, threads_per_worker=args.workers, processes=False,
                                       dashboard_address=":0") as cluster, distributed.Client(cluster):
-            mocapseg.dask.segments(paths[:args.workers]).compute()
-            start = time.perf_counter()
-            threaded = mocapseg.dask.segments(folder.as_posix() + "/*/*.amc").compute()
-            threaded_seconds = time.perf_counter() - start
-        errors = table["error"].dropna()
-        if len(errors):
-            print(f"mocapseg.dask: {len(errors)} files failed, the first: {errors.iloc[0]}", file=sys.stderr)
+            run_dask(paths[:args.workers], files_per_partition=1)
+            for _ in range(args.rounds):
+                timed(f"mocapseg-cli -j {args.workers}", run_cli)
+                timed(threads, run_dask)
+        median = {name: statistics.median(times) for name, times in seconds.items()}
+        cli_name = f"mocapseg-cli -j {args.workers}"
+        print(f"median of {args.rounds} rounds (CLI: {2 * args.rounds}), in alternation; load {os.getloadavg()[0]:.1f}")
+        for name in (cli_name, processes, single, threads):
+            report(name, median[name], args.files, total_frames, f"  ({min(seconds[name]):.2f}-{max(seconds[name]):.2f} s)")
+        print(f"(the first call, which imports mocapseg on every worker, took {up:.1f} s; not counted)")
+        for name, label in ((processes, "processes, default partitions"), (single, "processes, 1 file a partition"),
+                            (threads, "threads, default partitions")):
+            ratio = median[name] / median[cli_name]
+            print(f"Dask ({label}) / CLI wall time: {ratio:.2f} (target at most 1.3): {'met' if ratio <= 1.3 else 'NOT met'}")
+        found = set().union(*counts.values())
+        if len(found) != 1:
+            print(f"segment counts differ between runs: {sorted(found)}", file=sys.stderr)
             return 1
-        report(f"mocapseg.dask, {args.workers} worker processes", dask_seconds, args.files, total_frames)
-        report(f"  the same, {args.batch} files a partition", batched_seconds, args.files, total_frames)
-        report(f"mocapseg.dask, 1 process, {args.workers} threads", threaded_seconds, args.files, total_frames)
-        print(f"(the cluster took {up:.1f} s to start and warm, not counted)")
-        for name, seconds in (("processes, 1 file a partition", dask_seconds),
-                              (f"processes, {args.batch} files a partition", batched_seconds),
-                              ("threads, 1 file a partition", threaded_seconds)):
-            ratio = seconds / cli_seconds
-            print(f"Dask ({name}) / CLI wall time: {ratio:.2f} (target at most 1.3): "
-                  f"{'met' if ratio <= 1.3 else 'NOT met'}")
-        if not len(table) == len(batched) == len(threaded) == cli_segments:
-            print(f"segment counts differ: Dask {len(table)}, {len(batched)}, {len(threaded)}, CLI {cli_segments}",
-                  file=sys.stderr)
-            return 1
-        print(f"segments: {cli_segments} from both")
+        print(f"segments: {found.pop()} from every run")
         if args.grouping:
             time_grouping(paths, [int(n) for n in args.grouping.split(",")])
     return 0

@@ -17,8 +17,10 @@
 - An AMC's skeleton is found beside it by the rule of ``mocapseg-cli`` (``SS.asf`` beside
   ``SS_TT.amc``, else the only .asf in that folder), through the same file system, or given as
   ``asf=URL`` for every AMC.
-- One partition per file (``files_per_partition=`` for more). A file that cannot be read or segmented gives one row whose ``error`` is
-  its one-line error (as the CLI prints it, naming the URL) and never stops the job.
+- Files are grouped into partitions (Dask tasks) of about 32 MiB of motion each, at least four per
+  worker thread when there are that many files; ``blocksize=`` sets the size, ``files_per_partition=``
+  a count instead (as :func:`dask.bag.read_text`). A file that cannot be read or segmented gives one
+  row whose ``error`` is its one-line error (as the CLI prints it, naming the URL) and never stops the job.
 - ``shared_behaviours=True`` names the behaviours of the whole archive in one space, exactly as
   ``mocapseg-cli --shared-behaviours`` does for the files of one call: the workers segment and
   summarise, the summaries (6.6 kB per segment) are gathered in a tree of tasks, one task groups
@@ -101,10 +103,43 @@ def _empty(schema: Dict[str, str]) -> "pd.DataFrame":
     return pd.DataFrame({name: pd.Series([], dtype=dtype) for name, dtype in schema.items()})
 
 
-def _table(columns: Dict[str, Any], rows: int) -> "pd.DataFrame":
-    """A frame of SCHEMA's columns; those not given are null."""
-    return pd.DataFrame({name: pd.array(columns[name], dtype=dtype) if name in columns else pd.array([None] * rows, dtype=dtype)
-                         for name, dtype in SCHEMA.items()})
+# SCHEMA's nullable numeric types as the masked arrays that hold them.
+_MASKED = {"Int64": (pd.arrays.IntegerArray, np.int64), "Int32": (pd.arrays.IntegerArray, np.int32),
+           "Float64": (pd.arrays.FloatingArray, np.float64)}
+
+
+class _Rows:
+    """A partition's rows, gathered file by file as columns and made into one frame at the end: a
+    pandas frame per file would cost more than a short file's segmentation."""
+
+    def __init__(self) -> None:
+        self.text: Dict[str, List[Optional[str]]] = {n: [] for n, d in SCHEMA.items() if d == "string"}
+        self.values: Dict[str, List[np.ndarray]] = {n: [] for n, d in SCHEMA.items() if d != "string"}
+        self.nulls: Dict[str, List[np.ndarray]] = {n: [] for n in self.values}
+        self.counts: List[int] = []
+
+    def add(self, count: int, text: Dict[str, List[Optional[str]]], values: Dict[str, Tuple[Any, Any]]) -> None:
+        """One file's `count` rows: text columns as lists, numeric ones as (values, nulls); those not
+        given are null."""
+        for name, column in self.text.items():
+            column.extend(text.get(name, [None] * count))
+        for name in self.values:
+            value, null = values.get(name, (np.zeros(count), np.ones(count, dtype=bool)))
+            self.values[name].append(np.broadcast_to(np.asarray(value), (count,)))
+            self.nulls[name].append(np.broadcast_to(np.asarray(null, dtype=bool), (count,)))
+        self.counts.append(count)
+
+    def frame(self) -> "pd.DataFrame":
+        columns: Dict[str, Any] = {}
+        for name, dtype in SCHEMA.items():
+            if name in self.text:
+                columns[name] = pd.array(self.text[name], dtype=dtype)
+            else:
+                array, element = _MASKED[dtype]
+                values = np.concatenate(self.values[name]) if self.counts else np.zeros(0)
+                nulls = np.concatenate(self.nulls[name]) if self.counts else np.zeros(0, dtype=bool)
+                columns[name] = array(np.where(nulls, 0, values).astype(element), nulls.copy())
+        return pd.DataFrame(columns)
 
 
 # What the workers are handed for one file: its URL (what rows and errors name), its path on the file
@@ -112,48 +147,42 @@ def _table(columns: Dict[str, Any], rows: int) -> "pd.DataFrame":
 _Item = Tuple[str, str, Optional[str], Optional[str], Optional[str]]
 
 
-def _error_rows(url: str, method: str, error: str) -> "pd.DataFrame":
-    return _table({"input": [url], "method": [method], "error": [error]}, 1)
-
-
-def _segment_file(item: _Item, fs: Any, options: Dict[str, Any], input_options: Dict[str, Any]):
-    """(rows, summaries) of one file; summaries None for a file in error."""
+def _segment_file(item: _Item, fs: Any, options: Dict[str, Any], input_options: Dict[str, Any], rows: _Rows):
+    """Adds one file's rows to `rows`; returns its summaries, None for a file in error."""
     url, path, asf_path, asf_url, problem = item
     method = options.get("method", "kernel")
+    if problem is None:
+        try:
+            asf = fs.cat_file(asf_path) if asf_path is not None else None
+            with fs.open(path, "rb") as file:
+                fit = _core.fit_bytes(file, url, None, options, asf, asf_url, input_options.get("joint_map"),
+                                      input_options.get("joints"), input_options.get("fps"))
+            segmentation = fit.segment()
+        except Error as e:
+            problem = str(e)
+        except OSError as e:   # the storage's own failure: missing, denied, unreachable
+            problem = f"{url}: cannot read: {e}"
     if problem is not None:
-        return _error_rows(url, method, problem), None
-    try:
-        asf = fs.cat_file(asf_path) if asf_path is not None else None
-        with fs.open(path, "rb") as file:
-            fit = _core.fit_bytes(file, url, None, options, asf, asf_url, input_options.get("joint_map"),
-                                  input_options.get("joints"), input_options.get("fps"))
-        segmentation = fit.segment()
-    except Error as e:
-        return _error_rows(url, method, str(e)), None
-    except OSError as e:   # the storage's own failure: missing, denied, unreachable
-        return _error_rows(url, method, f"{url}: cannot read: {e}"), None
+        rows.add(1, {"input": [url], "method": [method], "error": [problem]}, {})
+        return None
     bounds, times, _, behaviours, names = segmentation.segment_table
     n = len(behaviours)
     scores = np.concatenate([[np.nan], _core.cut_scores(segmentation)])
-    grouped = behaviours >= 0
-    rows = _table({
-        "input": [url] * n,
-        "start_frame": bounds[:, 0], "end_frame": bounds[:, 1],
-        "start_s": times[:, 0], "end_s": times[:, 1],
-        "behaviour": [int(b) if g else None for b, g in zip(behaviours, grouped)],
-        "behaviour_name": [name if g else None for name, g in zip(names, grouped)],
-        "score": [None if np.isnan(s) else float(s) for s in scores],
-        "frames": [segmentation.frames] * n, "fps": [segmentation.fps] * n,
-        "method": [method] * n, "error": [None] * n,
-    }, n)
-    return rows, _core.segment_summaries(segmentation)
+    ungrouped = behaviours < 0
+    rows.add(n, {"input": [url] * n, "behaviour_name": [None if u else name for name, u in zip(names, ungrouped)],
+                 "method": [method] * n, "error": [None] * n},
+             {"start_frame": (bounds[:, 0], False), "end_frame": (bounds[:, 1], False),
+              "start_s": (times[:, 0], False), "end_s": (times[:, 1], False),
+              "behaviour": (behaviours, ungrouped), "score": (scores, np.isnan(scores)),
+              "frames": (segmentation.frames, False), "fps": (segmentation.fps, False)})
+    return _core.segment_summaries(segmentation)
 
 
 def _segment_batch(batch: List[_Item], fs: Any, options: Dict[str, Any], input_options: Dict[str, Any]):
     """One partition: (rows of its files, their summaries, their row counts)."""
-    results = [_segment_file(item, fs, options, input_options) for item in batch]
-    rows = pd.concat([r for r, _ in results], ignore_index=True) if results else _empty(SCHEMA)
-    return rows, [s for _, s in results], [len(r) for r, _ in results]
+    rows = _Rows()
+    summaries = [_segment_file(item, fs, options, input_options, rows) for item in batch]
+    return rows.frame(), summaries, rows.counts
 
 
 def _segment_partition(batch: List[_Item], fs: Any, options: Dict[str, Any], input_options: Dict[str, Any]) -> "pd.DataFrame":
@@ -229,29 +258,85 @@ def _items(urlpath: Union[str, Sequence[str]], storage_options: Optional[Dict[st
         return as_given.get(path) or (path if plain_paths else fs.unstrip_protocol(path))
 
     asf_path = None if asf is None else fs._strip_protocol(asf)
-    listings: Dict[str, List[str]] = {}
+    listings: Dict[str, Dict[str, int]] = {}   # folder -> its files' sizes
+
+    def listing(folder: str) -> Dict[str, int]:
+        if folder not in listings:
+            try:
+                listings[folder] = {posixpath.basename(e["name"]): int(e.get("size") or 0)
+                                    for e in fs.ls(folder, detail=True) if e.get("type") == "file"}
+            except OSError:
+                listings[folder] = {}
+        return listings[folder]
+
     items: List[_Item] = []
+    sizes: List[int] = []
     for path in paths:
         url = url_of(path)
+        folder = posixpath.dirname(path)
         skeleton = skeleton_url = problem = None
         if _core.motion_format(path) == "amc":
             if asf_path is not None:
                 skeleton, skeleton_url = asf_path, url_of(asf_path)
             else:
-                folder = posixpath.dirname(path)
-                if folder not in listings:
-                    try:
-                        listings[folder] = [posixpath.basename(e["name"]) for e in fs.ls(folder, detail=True) if e.get("type") == "file"]
-                    except OSError:
-                        listings[folder] = []
                 try:
-                    chosen = posixpath.basename(_core.choose_skeleton(url, listings[folder]))
+                    chosen = posixpath.basename(_core.choose_skeleton(url, list(listing(folder))))
                     skeleton = posixpath.join(folder, chosen)
                     skeleton_url = url_of(skeleton)
                 except Error as e:
                     problem = str(e)
         items.append((url, path, skeleton, skeleton_url, problem))
-    return fs, items
+        sizes.append(listing(folder).get(posixpath.basename(path), 0))
+    return fs, items, sizes
+
+
+# Without files_per_partition or blocksize: partitions of about this much motion (a 50-s take at
+# 120 fps is 4 MB, about 30 ms of work, so a partition is about a quarter of a second: long beside
+# Dask's own cost per task, short beside a job), and at least this many per worker thread, so that
+# small archives still use every thread and the last tasks even out.
+_DEFAULT_BLOCKSIZE = 32 * 2**20
+_PARTITIONS_PER_THREAD = 4
+
+
+def _threads() -> int:
+    """Worker threads of the current Dask client, or this machine's cores without one."""
+    try:
+        from distributed import default_client
+        return max(1, sum(default_client().nthreads().values()))
+    except (ImportError, ValueError):
+        return os.cpu_count() or 1
+
+
+def _batches(items: List[_Item], sizes: List[int], files_per_partition: Optional[int],
+             blocksize: Union[int, str, None]) -> List[List[_Item]]:
+    """The files cut into partitions in their order: `files_per_partition` at a time, or by size."""
+    if files_per_partition is not None:
+        if blocksize is not None:
+            raise ValueError("files_per_partition and blocksize: expected one of them, found both")
+        if not (isinstance(files_per_partition, int) and not isinstance(files_per_partition, bool) and files_per_partition >= 1):
+            raise ValueError(f"files_per_partition: expected a whole number of at least 1, found {files_per_partition!r}")
+        return [items[i:i + files_per_partition] for i in range(0, len(items), files_per_partition)]
+    total = sum(sizes)
+    if blocksize is None:
+        count = max(-(-total // _DEFAULT_BLOCKSIZE), min(len(items), _PARTITIONS_PER_THREAD * _threads()))
+    else:
+        try:
+            target = dask.utils.parse_bytes(blocksize) if isinstance(blocksize, str) else blocksize
+        except ValueError:
+            target = None
+        if not (isinstance(target, int) and not isinstance(target, bool) and target >= 1):
+            raise ValueError(f"blocksize: expected a size in bytes of at least 1 (e.g. 32000000 or \"32MiB\"), found {blocksize!r}")
+        count = -(-total // target)
+    # A new partition starts once the files so far reach the next share of the total.
+    share = total / max(1, count)
+    batches: List[List[_Item]] = [[]]
+    filled = 0
+    for item, size in zip(items, sizes):
+        if batches[-1] and filled >= share * len(batches):
+            batches.append([])
+        batches[-1].append(item)
+        filled += size
+    return batches if batches[0] else []
 
 
 def _split(options: Dict[str, Any]) -> Tuple[Dict[str, Any], Dict[str, Any]]:
@@ -264,22 +349,25 @@ def _split(options: Dict[str, Any]) -> Tuple[Dict[str, Any], Dict[str, Any]]:
 
 
 def segments(urlpath_or_list: Union[str, "os.PathLike[str]", Sequence[str]], *, storage_options: Optional[Dict[str, Any]] = None,
-             shared_behaviours: bool = False, files_per_partition: int = 1, **options: Any) -> "dd.DataFrame":
+             shared_behaviours: bool = False, files_per_partition: Optional[int] = None,
+             blocksize: Union[int, str, None] = None, **options: Any) -> "dd.DataFrame":
     """One row per segment of every file, as a lazy ``dask.dataframe.DataFrame`` of :data:`SCHEMA`.
 
     urlpath_or_list: an fsspec URL or path, a glob (``"s3://lab/**/*.amc"``), or a list of them;
     storage_options: for fsspec (credentials, ``anon=True`` ...); shared_behaviours: one behaviour
-    space for the whole archive, as ``mocapseg-cli --shared-behaviours``; files_per_partition: files
-    per partition, i.e. per Dask task (default 1; raise it for archives of many short takes, where a
-    task's own cost, a few milliseconds on a quiet machine, is not small beside the work); options: as
-    :func:`mocapseg.segment`. Raises TypeError or :class:`mocapseg.Error` for an option that cannot
-    work and FileNotFoundError when nothing matches, before anything runs; bad files give error rows.
+    space for the whole archive, as ``mocapseg-cli --shared-behaviours``; blocksize: bytes of motion
+    files per partition, i.e. per Dask task (an int or a string such as ``"64MiB"``; by default
+    32 MiB, but at least four partitions per worker thread of the current client, or per core without
+    one, when there are that many files: a task costs Dask milliseconds, a 50-s take about 30 ms of
+    work); files_per_partition: a count of files per partition instead (1: every file its own task);
+    options: as :func:`mocapseg.segment`. Files keep their order across partitions. Raises
+    TypeError or :class:`mocapseg.Error` for an option that cannot work, ValueError for both
+    blocksize and files_per_partition or a value of either that cannot work, and FileNotFoundError
+    when nothing matches, before anything runs; bad files give error rows.
     """
     input_options, pipeline = _split(options)
-    fs, items = _items(urlpath_or_list, storage_options, input_options.pop("asf", None))
-    if not (isinstance(files_per_partition, int) and files_per_partition >= 1):
-        raise ValueError(f"files_per_partition: expected a whole number of at least 1, found {files_per_partition!r}")
-    batches = [items[i:i + files_per_partition] for i in range(0, len(items), files_per_partition)]
+    fs, items, sizes = _items(urlpath_or_list, storage_options, input_options.pop("asf", None))
+    batches = _batches(items, sizes, files_per_partition, blocksize)
     meta = _empty(SCHEMA)
     if not shared_behaviours:
         return dd.from_map(_segment_partition, batches, args=(fs, pipeline, input_options), meta=meta,
@@ -297,10 +385,10 @@ def segments(urlpath_or_list: Union[str, "os.PathLike[str]", Sequence[str]], *, 
 
 
 def cuts(urlpath_or_list: Union[str, "os.PathLike[str]", Sequence[str]], *,
-         storage_options: Optional[Dict[str, Any]] = None, shared_behaviours: bool = False, files_per_partition: int = 1,
-         **options: Any) -> "dd.DataFrame":
+         storage_options: Optional[Dict[str, Any]] = None, shared_behaviours: bool = False,
+         files_per_partition: Optional[int] = None, blocksize: Union[int, str, None] = None, **options: Any) -> "dd.DataFrame":
     """One row per cut of every file, as a lazy ``dask.dataframe.DataFrame`` of :data:`CUTS_SCHEMA`;
     arguments as :func:`segments`."""
     table = segments(urlpath_or_list, storage_options=storage_options, shared_behaviours=shared_behaviours,
-                     files_per_partition=files_per_partition, **options)
+                     files_per_partition=files_per_partition, blocksize=blocksize, **options)
     return table.map_partitions(_cuts_of, meta=_empty(CUTS_SCHEMA))

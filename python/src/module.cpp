@@ -141,16 +141,28 @@ Motion read_motion(mocapseg::MotionSource& source, const mocapseg::InputOptions&
 
 // A Python file object (anything with read(n) returning bytes: open(..., "rb"), fsspec files) as a
 // stream buffer, so that the readers stream it in chunks as they do a file. The GIL is taken only
-// around each read(), so other threads run meanwhile.
+// around each read(), so other threads run meanwhile. Files with readinto() (every io and fsspec
+// file) fill the readers' buffer directly: a bytes object of a chunk per read costs a fresh mapping
+// of 1 MiB where malloc's trim threshold is fixed, as Dask's workers set it (a third more system
+// time per file there).
 class PythonFileBuffer : public std::streambuf {
 public:
-    PythonFileBuffer(nb::object file, std::string name) : file_(file), read_(file.attr("read")), name_(std::move(name)) {}
+    PythonFileBuffer(nb::object file, std::string name)
+        : file_(file), read_(file.attr("read")), readinto_(nb::getattr(file, "readinto", nb::none())), name_(std::move(name)) {}
 
 protected:
     std::streamsize xsgetn(char* into, std::streamsize size) override {
         nb::gil_scoped_acquire gil;
         std::string failure;
         try {
+            if (!readinto_.is_none()) {
+                try {
+                    return read_into(into, size);
+                } catch (nb::python_error& e) {
+                    if (!e.matches(PyExc_NotImplementedError)) throw;
+                    readinto_ = nb::none();   // a file of read() alone, whose base class only declares readinto()
+                }
+            }
             const nb::object chunk = read_(size);
             if (!nb::isinstance<nb::bytes>(chunk))
                 throw mocapseg::Error(name_, "expected bytes from read(), found " + nb::cast<std::string>(nb::str(chunk.type().attr("__name__"))));
@@ -184,8 +196,31 @@ protected:
     }
 
 private:
+    // readinto() of a memoryview over the readers' buffer, released after the call so that the file
+    // cannot keep it past this read.
+    std::streamsize read_into(char* into, std::streamsize size) {
+        const nb::object view = nb::steal(PyMemoryView_FromMemory(into, static_cast<Py_ssize_t>(size), PyBUF_WRITE));
+        if (!view.is_valid())
+            throw nb::python_error();
+        nb::object count;
+        try {
+            count = readinto_(view);
+        } catch (...) {
+            view.attr("release")();
+            throw;
+        }
+        view.attr("release")();
+        if (!nb::isinstance<nb::int_>(count))   // None: a non-blocking file with nothing yet
+            throw mocapseg::Error(name_, "expected a count of bytes from readinto(), found " + nb::cast<std::string>(nb::str(count.type().attr("__name__"))));
+        const long long got = nb::cast<long long>(count);
+        if (got < 0 || got > static_cast<long long>(size))
+            throw mocapseg::Error(name_, "cannot read: readinto() returned " + std::to_string(got) + " for a buffer of " + std::to_string(size) + " bytes");
+        return static_cast<std::streamsize>(got);
+    }
+
     nb::object file_;
     nb::object read_;
+    nb::object readinto_;
     std::string name_;
 };
 

@@ -17,6 +17,7 @@ distributed = pytest.importorskip("distributed")
 fsspec = pytest.importorskip("fsspec")
 pytest.importorskip("pyarrow")
 
+import dask  # noqa: E402
 import pandas as pd  # noqa: E402  (after the skips: pandas comes with dask[dataframe])
 
 import mocapseg  # noqa: E402
@@ -129,8 +130,44 @@ def test_shared_behaviours_equal_the_clis(archive, process_cluster):
     # Several files to a partition: the same table.
     batched = mocapseg.dask.segments(archive, shared_behaviours=True, files_per_partition=4).compute()
     pd.testing.assert_frame_equal(batched.reset_index(drop=True), table.reset_index(drop=True))
-    with pytest.raises(ValueError, match="files_per_partition"):
-        mocapseg.dask.segments(archive, files_per_partition=0)
+
+
+def partition_inputs(table):
+    """The inputs of each partition, in order."""
+    return [list(dict.fromkeys(part["input"])) for part in dask.compute(*table.to_delayed())]
+
+
+def test_files_are_grouped_into_partitions_by_size_or_count_keeping_their_order(archive, process_cluster):
+    one_each = mocapseg.dask.segments(archive, files_per_partition=1)
+    assert partition_inputs(one_each) == [[p] for p in archive]
+    expected = one_each.compute().reset_index(drop=True)
+    for partitioning, parts in (({"files_per_partition": 4}, [archive[:4], archive[4:]]),
+                                ({"blocksize": "1GiB"}, [archive]),   # all of them in one
+                                ({"blocksize": 1}, [[p] for p in archive]),   # every file over the size alone
+                                ({}, [[p] for p in archive])):   # 30 MB in all, but 4 partitions a thread (2 here)
+        table = mocapseg.dask.segments(archive, **partitioning)
+        assert partition_inputs(table) == parts, partitioning
+        pd.testing.assert_frame_equal(table.compute().reset_index(drop=True), expected)
+
+
+def test_by_default_an_archive_of_equal_files_fills_four_partitions_a_thread():
+    memory = fsspec.filesystem("memory")
+    takes = [f"memory:///equal/sample_{i:02d}.amc" for i in range(1, 25)]   # as fsspec names them
+    memory.pipe({"/equal/sample.asf": SAMPLE_ASF.read_bytes(), **{t[len("memory://"):]: SAMPLE.read_bytes() for t in takes}})
+    with distributed.Client(processes=False, n_workers=1, threads_per_worker=2, dashboard_address=":0"):
+        table = mocapseg.dask.segments("memory://equal/*.amc")   # 2 threads: 8 partitions of 3 files
+        assert partition_inputs(table) == [takes[i:i + 3] for i in range(0, 24, 3)]
+        assert table["error"].isna().all().compute()
+
+
+def test_partitioning_that_cannot_work_is_refused_before_anything_runs(archive):
+    for partitioning, message in (({"files_per_partition": 0}, "files_per_partition: expected a whole number"),
+                                  ({"files_per_partition": True}, "files_per_partition: expected a whole number"),
+                                  ({"blocksize": 0}, "blocksize: expected a size in bytes"),
+                                  ({"blocksize": "lots"}, "blocksize: expected a size in bytes"),
+                                  ({"blocksize": "32MiB", "files_per_partition": 2}, "expected one of them, found both")):
+        with pytest.raises(ValueError, match=message):
+            mocapseg.dask.segments(archive, **partitioning)
 
 
 def test_a_glob_over_a_folder_finds_the_skeleton_through_the_same_file_system(archive, process_cluster):

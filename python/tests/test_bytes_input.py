@@ -70,3 +70,39 @@ def test_mistakes_in_the_call_are_refused():
         mocapseg.read(data, format="fbx", asf=SAMPLE_ASF)
     with pytest.raises(mocapseg.Error, match="unknown motion file type '.txt'"):
         mocapseg.read(data, name="notes.txt", asf=SAMPLE_ASF)
+
+
+def test_file_objects_are_read_into_the_readers_buffer_or_by_read():
+    class Counted(io.BytesIO):
+        reads_into = 0
+
+        def readinto(self, buffer):
+            Counted.reads_into += 1
+            return super().readinto(buffer)
+
+    class ReadOnly(io.RawIOBase):   # read() alone; readinto() of its base class raises NotImplementedError
+        def __init__(self, data):
+            self.data = io.BytesIO(data)
+
+        def read(self, size=-1):
+            return self.data.read(size)
+
+    expected = mocapseg.read(BVH).features
+    np.testing.assert_array_equal(mocapseg.read(Counted(BVH.read_bytes()), format="bvh").features, expected)
+    assert Counted.reads_into >= 1
+    np.testing.assert_array_equal(mocapseg.read(ReadOnly(BVH.read_bytes()), format="bvh").features, expected)
+
+
+def test_a_file_object_whose_readinto_misbehaves_is_a_one_line_error():
+    class NonBlocking(io.BytesIO):
+        def readinto(self, buffer):
+            return None
+
+    class Overfull(io.BytesIO):
+        def readinto(self, buffer):
+            return len(buffer) + 1
+
+    with pytest.raises(mocapseg.Error, match=r"^s3://lab/t.bvh: expected a count of bytes from readinto\(\), found NoneType$"):
+        mocapseg.read(NonBlocking(BVH.read_bytes()), name="s3://lab/t.bvh")
+    with pytest.raises(mocapseg.Error, match=r"^s3://lab/t.bvh: cannot read: readinto\(\) returned \d+ for a buffer of \d+ bytes$"):
+        mocapseg.read(Overfull(BVH.read_bytes()), name="s3://lab/t.bvh")
