@@ -302,9 +302,11 @@ def _threads() -> int:
     """Worker threads of the current Dask client, or this machine's cores without one."""
     try:
         from distributed import default_client
-        return max(1, sum(default_client().nthreads().values()))
+        client = default_client()
     except (ImportError, ValueError):
         return os.cpu_count() or 1
+    # The scheduler's totals alone; an asynchronous client answers from its cache without waiting.
+    return max(1, int(client.scheduler_info(n_workers=0).get("total_threads") or 1))
 
 
 def _batches(items: List[_Item], sizes: List[int], files_per_partition: Optional[int],
