@@ -106,7 +106,10 @@ while IFS= read -r source; do
         failed=1
         continue
     fi
-    check_includes "$source" "$layer" "$rules $layer"   # src/error.cpp includes error.hpp
+    extra=$layer   # src/error.cpp includes error.hpp
+    # split reads its input again through the readers, which say where each frame starts.
+    [ "$layer" = outputs ] && extra="$extra io/amc.hpp io/asf.hpp io/bvh.hpp"
+    check_includes "$source" "$layer" "$rules $extra"
     for dep in $(private_includes_of "$source"); do
         case ${dep%%/*} in
             detail | base | "$layer") ;;

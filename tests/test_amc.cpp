@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -147,6 +148,20 @@ TEST_CASE("AmcReader delivers tiny.amc one frame at a time") {
     CHECK(frame.bone(skeleton.find("tibia"))[0] == -1.39149e-15);
     CHECK_FALSE(moved.next(frame));
     CHECK_FALSE(moved.next(frame));
+}
+
+TEST_CASE("AmcReader says where each frame starts in the input, a byte order mark and CRLF counted") {
+    const std::string header = "\xEF\xBB\xBF# made by hand\r\n:FULLY-SPECIFIED\r\n:DEGREES\r\n\r\n";
+    const std::string frame1 = "1\r\nroot 0 0 0 0 0 0\r\nfemur 1 2 3\r\n# a comment\r\n\r\n";
+    const std::string frame2 = "  2  \nroot 1 1 1 1 1 1\nfemur 4 5 6\n";
+    const std::string frame3 = "3\nroot 2 2 2 2 2 2\nfemur 7 8 9";   // no final newline
+    std::istringstream in(header + frame1 + frame2 + frame3);
+    AmcReader reader(in, "made.amc", tiny_skeleton());
+    AmcFrame frame;
+    std::vector<std::uintmax_t> offsets;
+    while (reader.next(frame)) offsets.push_back(reader.frame_offset());
+    CHECK(offsets == std::vector<std::uintmax_t>{header.size(), header.size() + frame1.size(),
+                                                 header.size() + frame1.size() + frame2.size()});
 }
 
 TEST_CASE("bones the file leaves out read as zeros, whatever the frame held before") {

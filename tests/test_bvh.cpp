@@ -5,10 +5,13 @@
 #include "mocapseg/io/bvh.hpp"
 #include "mocapseg/error.hpp"
 
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 using mocapseg::BvhChannel;
@@ -127,6 +130,22 @@ TEST_CASE("tiny BVH: hierarchy, channel layout, frame time and values") {
 
 TEST_CASE("tiny BVH with CRLF line endings reads the same") {
     check_tiny_motion(test_data("tiny_crlf.bvh"));
+}
+
+TEST_CASE("BvhReader says where each frame and the Frames count lie in the input") {
+    const std::string header = "\xEF\xBB\xBFHIERARCHY\nROOT Hips\n{\n\tOFFSET 0 0 0\n\tCHANNELS 3 Xposition Yposition Zposition\n"
+                               "\tEnd Site\n\t{\n\t\tOFFSET 0 1 0\n\t}\n}\nMOTION\nFrames:   2\r\nFrame Time: 0.5\n\n";
+    const std::string frame1 = "1 2 3\n\n  \n";   // blank lines after a frame are its own
+    const std::string frame2 = "4 5 6";              // no final newline
+    std::istringstream in(header + frame1 + frame2);
+    mocapseg::BvhReader reader(in, "made.bvh");
+    const std::size_t count_at = header.find("Frames:   ") + 10;
+    CHECK(reader.frame_count_span() == std::pair<std::uintmax_t, std::size_t>{count_at, 1});
+    CHECK(header.substr(count_at, 1) == "2");
+    std::vector<double> values;
+    std::vector<std::uintmax_t> offsets;
+    while (reader.next(values)) offsets.push_back(reader.frame_offset());
+    CHECK(offsets == std::vector<std::uintmax_t>{header.size(), header.size() + frame1.size()});
 }
 
 TEST_CASE("BvhReader streams the same frames read_bvh loads") {

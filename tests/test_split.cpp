@@ -306,7 +306,7 @@ TEST_CASE("split of segments that do not fit the file writes nothing") {
     SECTION("segments end before the file does") {
         const auto dir = cli_run::scratch("split-short");
         CHECK_THROWS_WITH(mocapseg::split_motion_file(input, split_of({segment(1, 1, 0)}), dir.string()),
-                          Catch::Contains("tiny.amc:9: cannot split: the file has more frames than the segments cover (1)"));
+                          Catch::Contains("tiny.amc: cannot split: the file has more frames than the segments cover (1)"));
         CHECK(folder_listing(dir).empty());   // the finished first piece was a temporary file, and is gone
     }
     SECTION("segments go past the end of the file") {
@@ -333,7 +333,7 @@ TEST_CASE("split of segments that do not fit the file writes nothing") {
     SECTION("a BVH file without MOTION") {
         const auto dir = cli_run::scratch("split-no-motion");
         CHECK_THROWS_WITH(mocapseg::split_motion_file(test_support::test_data("bad_no_motion.bvh"), split_of({segment(1, 1, 0)}), dir.string()),
-                          Catch::Contains("bad_no_motion.bvh:") && Catch::Contains("cannot split: no motion lines"));
+                          Catch::Contains("bad_no_motion.bvh:10: expected MOTION after the hierarchy"));
         CHECK(folder_listing(dir).empty());
     }
 }
@@ -465,6 +465,8 @@ TEST_CASE("split refuses an input that changed after it was segmented, writing n
     fs::copy_file(test_support::test_data("tiny.amc"), input);
     const std::vector<mocapseg::Segment> segments = {segment(1, 1, 0), segment(2, 3, 1)};
     mocapseg::SplitOptions as_read;
+    as_read.skeleton = test_support::test_data("tiny.asf");   // read with, not copied
+    as_read.copy_skeleton = false;
     as_read.expected = mocapseg::stamp_of(input.string());
     // The same length, one value changed to one the segmentation never saw: only the stamp tells.
     std::string text = read_text(input);
@@ -480,6 +482,16 @@ TEST_CASE("split refuses an input that changed after it was segmented, writing n
     // Unchanged since its stamp, it splits.
     as_read.expected = mocapseg::stamp_of(input.string());
     CHECK(mocapseg::split_motion_file(input.string(), split_of(segments), pieces.string(), as_read).size() == 2);
+}
+
+TEST_CASE("an AMC whose skeleton cannot be found is refused, writing nothing: its frames are read with it") {
+    const auto dir = cli_run::scratch("split-no-skeleton");
+    const fs::path input = dir / "tiny.amc";
+    fs::copy_file(test_support::test_data("tiny.amc"), input);
+    const fs::path pieces = dir / "pieces";
+    CHECK_THROWS_WITH(mocapseg::split_motion_file(input.string(), split_of({segment(1, 3, 0)}), pieces.string()),
+                      Catch::StartsWith(input.string() + ": no skeleton found"));
+    CHECK_FALSE(fs::exists(pieces));
 }
 
 TEST_CASE("a trial name too long for its pieces' names is refused before anything is written") {

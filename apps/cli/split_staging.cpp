@@ -36,16 +36,18 @@ void stage_splits(const std::vector<std::string>& files, const Segments& segment
             split.push_back(files[i]);
             skeletons.push_back(!amc ? "" : asf.empty() ? mocapseg::find_skeleton(files[i]) : asf);
         }
-    skeletons = mocapseg::split_skeletons(split, skeletons, folder);
+    const std::vector<std::string> copies = mocapseg::split_skeletons(split, skeletons, folder);
     std::error_code ec;
     std::filesystem::create_directories(folder, ec);   // checked to be creatable before the work
     if (ec) throw mocapseg::Error(folder, "cannot create output directory: " + ec.message());
     mocapseg::check_outputs(read, targets);
-    for (std::size_t i = 0, piece = 0; i < files.size(); ++i)
-        if (segments[i])
-            for (mocapseg::AtomicFile& file :
-                 mocapseg::stage_split(files[i], *segments[i], folder, {force, skeletons[piece++], stamps[i]}))
-                outputs.add(std::move(file));
+    for (std::size_t i = 0, k = 0; i < files.size(); ++i) {   // k: the index of files[i] in `split`
+        if (!segments[i]) continue;
+        const mocapseg::SplitOptions options{force, skeletons[k], !copies[k].empty(), stamps[i]};
+        ++k;
+        for (mocapseg::AtomicFile& file : mocapseg::stage_split(files[i], *segments[i], folder, options))
+            outputs.add(std::move(file));
+    }
 }
 
 }  // namespace cli

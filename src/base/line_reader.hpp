@@ -54,6 +54,13 @@ public:
     long line_number() const { return line_; }
     /// Bytes taken from the input so far (ahead of the lines delivered by at most a chunk).
     std::uintmax_t bytes_read() const { return bytes_read_; }
+    /// Where the next line to be delivered starts in the input, in bytes from its first (a byte order
+    /// mark counted): so that callers can say where in the file the things they read lie.
+    std::uintmax_t offset() const {
+        // bytes_read_ counts a skipped byte order mark and not the '\n' added to a last line.
+        const std::uintmax_t at = bytes_read_ - end_ + begin_ + (added_newline_ ? 1 : 0);
+        return at < bytes_read_ ? at : bytes_read_;
+    }
     const std::string& name() const { return name_; }
 
 private:

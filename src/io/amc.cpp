@@ -59,11 +59,11 @@ struct AmcReader::Impl {
     // Header lines (`#` comments, `:` keywords) up to the first frame number.
     void read_header() {
         std::string_view line;
-        while (lines.next(line)) {
+        for (std::uintmax_t at = lines.offset(); lines.next(line); at = lines.offset()) {
             line = text::trim(line);
             if (line.empty() || line.front() == '#') continue;
             if (line.front() != ':') {
-                take_frame_number(line);
+                take_frame_number(line, at);
                 return;
             }
             const std::string_view keyword = text::next_token(line);
@@ -78,13 +78,15 @@ struct AmcReader::Impl {
         fail("end of file before the first frame; expected a frame number");
     }
 
-    void take_frame_number(std::string_view line) {
+    // `line`, which starts at byte `at` of the input, as the number of the next frame.
+    void take_frame_number(std::string_view line, std::uintmax_t at) {
         const std::string_view token = text::next_token(line);
         const std::optional<long> number = text::to_long(token);
         if (!number || *number < 0) fail("expected a frame number, found " + in_quotes(token));
         const std::string_view extra = text::trim(line);
         if (!extra.empty()) fail("expected the frame number alone on its line, found " + in_quotes(extra));
         pending_number = *number;
+        pending_offset = at;
         pending_line = lines.line_number();
         has_pending = true;
     }
@@ -207,6 +209,7 @@ struct AmcReader::Impl {
             throw Error(path, frame_line, "expected frame number " + std::to_string(expected_number) +
                                               ", found " + std::to_string(number));
         has_pending = false;
+        frame_offset = pending_offset;
         const bool first = frames_read == 0;
         ++frames_read;  // also this frame's mark in seen_in_frame
 
@@ -215,13 +218,13 @@ struct AmcReader::Impl {
         frame.values.assign(static_cast<std::size_t>(offsets.back()), 0.0);
         std::size_t bone_lines = first ? 0 : take_expected_bone_lines(frame.values.data());
         std::string_view line;
-        while (lines.next(line)) {
+        for (std::uintmax_t at = lines.offset(); lines.next(line); at = lines.offset()) {
             std::size_t start = 0;
             while (start < line.size() && is_space(line[start])) ++start;
             if (start == line.size() || line[start] == '#') continue;
             line.remove_prefix(start);
             if (is_digit(line.front())) {
-                take_frame_number(line);
+                take_frame_number(line, at);
                 break;
             }
             std::size_t name_end = 0;
@@ -274,6 +277,8 @@ struct AmcReader::Impl {
     bool has_pending = false;      // a frame-number line was read and its frame not yet
     long pending_number = 0;
     long pending_line = 0;
+    std::uintmax_t pending_offset = 0;
+    std::uintmax_t frame_offset = 0;   // of the frame next() delivered last
     long frames_read = 0;
     long previous_number = 0;
 };
@@ -306,6 +311,7 @@ bool AmcReader::degrees() const { return impl_->degrees; }
 const std::vector<int>& AmcReader::bones_present() const { return impl_->present; }
 const std::string& AmcReader::path() const { return impl_->path; }
 std::uintmax_t AmcReader::bytes_read() const { return impl_->lines.bytes_read(); }
+std::uintmax_t AmcReader::frame_offset() const { return impl_->frame_offset; }
 
 std::size_t AmcReader::max_frames() const {
     const Impl& m = *impl_;

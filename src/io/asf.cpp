@@ -12,9 +12,11 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <optional>
 #include <unordered_map>
+#include <vector>
 
 namespace mocapseg {
 namespace {
@@ -377,6 +379,43 @@ Skeleton read_asf(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw Error(path, std::string("cannot open ASF file: ") + std::strerror(errno));
     return parse_asf(in, path);
+}
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// CMU names trials SS_TT.amc after the subject's SS.asf, in the same folder.
+fs::path subject_skeleton(const fs::path& amc) {
+    const std::string stem = amc.stem().string();
+    return (amc.has_parent_path() ? amc.parent_path() : fs::path(".")) / (stem.substr(0, stem.find('_')) + ".asf");
+}
+
+}  // namespace
+
+std::string choose_skeleton(const std::string& amc_path, const std::vector<std::string>& folder_files) {
+    const fs::path subject = subject_skeleton(amc_path);
+    std::vector<std::string> candidates;
+    for (const std::string& file : folder_files) {
+        const std::string name = fs::path(file).filename().string();
+        if (name == subject.filename().string()) return subject.string();
+        if (detail::lowercase_extension(name) == ".asf") candidates.push_back(name);
+    }
+    if (candidates.size() == 1) return (subject.parent_path() / candidates.front()).string();
+    throw Error(amc_path, candidates.empty() ? "no skeleton found: expected " + subject.string() +
+                                                   " or one .asf file in that folder; name one with option 'asf'"
+                                             : "several .asf files beside it and none named " + subject.filename().string() +
+                                                   "; name one with option 'asf'");
+}
+
+std::string find_skeleton(const std::string& amc_path) {
+    const fs::path subject = subject_skeleton(amc_path);
+    std::error_code ec;
+    if (fs::is_regular_file(subject, ec)) return subject.string();   // the usual case, without listing the folder
+    std::vector<std::string> files;
+    for (fs::directory_iterator it(subject.parent_path(), ec), end; !ec && it != end; it.increment(ec))
+        if (it->is_regular_file(ec)) files.push_back(it->path().filename().string());
+    return choose_skeleton(amc_path, files);
 }
 
 }  // namespace mocapseg

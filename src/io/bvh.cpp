@@ -54,6 +54,7 @@ public:
     bool next(std::string_view& token) {
         while (index_ == tokens_.size()) {
             std::string_view line;
+            line_offset_ = lines_.offset();
             if (!lines_.next(line)) return false;
             // The reader's buffer moves on, so keep the line the tokens point into.
             line_.assign(line.data(), line.size());
@@ -79,9 +80,14 @@ public:
     }
 
     long line() const { return lines_.line_number(); }
+    /// Where a token of the current line lies in the input, in bytes.
+    std::uintmax_t offset_of(std::string_view token) const {
+        return line_offset_ + static_cast<std::uintmax_t>(token.data() - line_.data());
+    }
 
 private:
     base::LineReader& lines_;
+    std::uintmax_t line_offset_ = 0;
     std::string line_;
     std::vector<std::string_view> tokens_;
     std::size_t index_ = 0;
@@ -92,6 +98,8 @@ struct BvhHeader {
     long frame_count = 0;
     double frame_time = 0.0;
     long frames_line = 0;
+    std::uintmax_t count_offset = 0;   // where the `Frames:` count lies in the input
+    std::size_t count_length = 0;
 };
 
 // Parses HIERARCHY ... MOTION / Frames: / Frame Time:, leaving the line reader at the first motion line.
@@ -241,6 +249,8 @@ private:
         if (!count || *count <= 0) fail("expected a frame count > 0 after 'Frames:', found " + text::in_quotes(count_token));
         header_.frame_count = *count;
         header_.frames_line = tokens_.line();
+        header_.count_offset = tokens_.offset_of(count_token);
+        header_.count_length = count_token.size();
         expect_line_end("the frame count");
 
         const std::string frame = next_or_fail("'Frame Time: T' after 'Frames:'");
@@ -276,6 +286,7 @@ struct BvhReader::Impl {
     base::LineReader lines;
     BvhHeader header;
     long frames_read = 0;
+    std::uintmax_t frame_offset = 0;   // of the motion line next() delivered last
 
     [[noreturn]] void fail(const std::string& message) const { throw Error(path, lines.line_number(), message); }
 
@@ -315,6 +326,7 @@ struct BvhReader::Impl {
             return false;
         }
         do {
+            frame_offset = lines.offset();
             if (!lines.next(line))
                 fail("truncated: the file ends after " + std::to_string(frames_read) + " of the " +
                      std::to_string(header.frame_count) + " motion lines declared by 'Frames:' on line " +
@@ -339,6 +351,10 @@ long BvhReader::frame_count() const { return impl_->header.frame_count; }
 double BvhReader::frame_time() const { return impl_->header.frame_time; }
 const std::string& BvhReader::path() const { return impl_->path; }
 std::uintmax_t BvhReader::bytes_read() const { return impl_->lines.bytes_read(); }
+std::uintmax_t BvhReader::frame_offset() const { return impl_->frame_offset; }
+std::pair<std::uintmax_t, std::size_t> BvhReader::frame_count_span() const {
+    return {impl_->header.count_offset, impl_->header.count_length};
+}
 bool BvhReader::next(std::vector<double>& values) { return impl_->next(values); }
 
 BvhMotion read_bvh(const std::string& path) {

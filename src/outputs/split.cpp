@@ -3,19 +3,24 @@
 
 #include "mocapseg/error.hpp"
 #include "mocapseg/eval/truth.hpp"
+#include "mocapseg/io/amc.hpp"
+#include "mocapseg/io/asf.hpp"
+#include "mocapseg/io/bvh.hpp"
 #include "mocapseg/io/motion_format.hpp"
 #include "mocapseg/base/atomic_file.hpp"
 #include "detail/paths.hpp"
 #include "detail/text_scan.hpp"
-#include "base/line_reader.hpp"
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string_view>
 
@@ -33,10 +38,6 @@ MotionFormat format_of(const std::string& input) {
                            text::in_quotes(detail::lowercase_extension(input)));
 }
 
-// Lines with their line endings (next_raw), so that copies are byte for byte: CRLF stays CRLF, a
-// missing final newline stays missing. BVH motion lines may be long.
-base::LineReader raw_lines(const std::string& path) { return base::LineReader(path, "motion file", base::max_bvh_line); }
-
 // A line with its first token replaced by `number`; whatever surrounds the token is kept.
 std::string with_number(std::string_view line, long number) {
     std::size_t first = 0;
@@ -46,20 +47,59 @@ std::string with_number(std::string_view line, long number) {
     return std::string(line.substr(0, first)) + std::to_string(number) + std::string(line.substr(last));
 }
 
-// A line without its '\n' (text::is_space does not count it as space).
-std::string_view content_of(std::string_view line) { return line.substr(0, line.find('\n')); }
+// The input's bytes, read a second time beside its reader, which says where each frame starts:
+// copies are byte for byte (CRLF stays CRLF, a missing final newline stays missing).
+class Bytes {
+public:
+    explicit Bytes(const std::string& path) : path_(path), file_(std::fopen(path.c_str(), "rb"), &std::fclose) {
+        if (!file_) throw Error(path, std::string("cannot split: cannot open it again: ") + std::strerror(errno));
+    }
 
-std::string_view first_token(std::string_view line) {
-    std::string_view rest = content_of(line);
-    return text::next_token(rest);
-}
+    /// The bytes from where the last call stopped up to offset `to`, handed to `sink` in chunks.
+    template <class Sink>
+    void copy_to(std::uintmax_t to, const Sink& sink) {
+        char chunk[1 << 16];
+        while (at_ < to) {
+            const std::size_t want = static_cast<std::size_t>(std::min<std::uintmax_t>(sizeof chunk, to - at_));
+            const std::size_t got = std::fread(chunk, 1, want, file_.get());
+            if (got == 0) throw Error(path_, "cannot split: the file ended early when read again; run again");
+            sink(std::string_view(chunk, got));
+            at_ += got;
+        }
+    }
 
-bool is_amc_frame_number(std::string_view line) {
-    const std::optional<long> number = text::to_long(text::trim(content_of(line)));
-    return number && *number >= 0;
-}
+    /// The bytes up to offset `to`, whole (a header, a frame's first line).
+    std::string read_to(std::uintmax_t to) {
+        std::string text;
+        copy_to(to, [&text](std::string_view part) { text += part; });
+        return text;
+    }
 
-bool is_blank(std::string_view line) { return text::trim(content_of(line)).empty(); }
+    /// The rest of the current line, its '\n' included.
+    std::string line() {
+        std::string text;
+        for (int c; (c = std::fgetc(file_.get())) != EOF;) {
+            text += static_cast<char>(c);
+            ++at_;
+            if (c == '\n') break;
+        }
+        return text;
+    }
+
+    /// Bytes to the end of the file, handed to `sink`.
+    template <class Sink>
+    void copy_rest(const Sink& sink) {
+        char chunk[1 << 16];
+        for (std::size_t got; (got = std::fread(chunk, 1, sizeof chunk, file_.get())) > 0; at_ += got) sink(std::string_view(chunk, got));
+    }
+
+    std::uintmax_t at() const { return at_; }
+
+private:
+    const std::string& path_;
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> file_;
+    std::uintmax_t at_ = 0;
+};
 
 void check_segments(const std::string& input, const std::vector<Segment>& segments) {
     if (segments.empty()) throw Error(input, "cannot split: there are no segments");
@@ -85,10 +125,10 @@ public:
     // Starts frame `ordinal` (1-based) and returns its number within its piece. At the first frame
     // of a segment it opens that segment's piece and writes `header(frames of the segment)` to it.
     template <class Header>
-    long start_frame(long ordinal, long line, const Header& header) {
+    long start_frame(long ordinal, const Header& header) {
         if (ordinal > segments_.back().end_frame)
-            throw Error(input_, line, "cannot split: the file has more frames than the segments cover (" +
-                                          std::to_string(segments_.back().end_frame) + ")");
+            throw Error(input_, "cannot split: the file has more frames than the segments cover (" +
+                                    std::to_string(segments_.back().end_frame) + ")");
         if (!current_ || ordinal > segments_[index_].end_frame) {
             if (current_) {
                 current_->close();
@@ -126,79 +166,53 @@ private:
     std::vector<AtomicFile> finished_;
 };
 
-// AMC: the header is every line before the first frame number; a frame block is its number line
-// and every line up to the next one.
-void split_amc(const std::string& input, Pieces& pieces) {
-    base::LineReader lines = raw_lines(input);
+// AMC: the header is every byte before the first frame; a frame runs from its number line to the
+// next frame's, renumbered within its piece. The reader says where frames start (and checks them).
+void split_amc(const std::string& input, const std::string& skeleton_path, Pieces& pieces) {
+    const Skeleton skeleton = read_asf(skeleton_path);
+    AmcReader reader(input, skeleton);
+    reader.convert_only({});   // only where the frames lie is wanted; every line is checked all the same
+    Bytes bytes(input);
     std::string header;
-    std::string_view line;
+    AmcFrame frame;
     long frames = 0;
     const auto amc_header = [&header](long) -> const std::string& { return header; };
-    while (lines.next_raw(line)) {
-        if (is_amc_frame_number(line)) {
-            const long number = pieces.start_frame(++frames, lines.line_number(), amc_header);
-            pieces.write(with_number(line, number));
-        } else if (pieces.started()) {
-            pieces.write(line);
-        } else {
-            header += line;
-        }
+    const auto write = [&pieces](std::string_view part) { pieces.write(part); };
+    while (reader.next(frame)) {
+        if (frames == 0)
+            header = bytes.read_to(reader.frame_offset());
+        else
+            bytes.copy_to(reader.frame_offset(), write);
+        const long number = pieces.start_frame(++frames, amc_header);
+        pieces.write(with_number(bytes.line(), number));
     }
-    if (frames == 0) throw Error(input, lines.line_number(), "cannot split: no frame number found; expected AMC frames");
+    if (frames == 0) throw Error(input, "cannot split: no frames found; expected AMC frames");
+    bytes.copy_rest(write);
     pieces.finish(frames);
 }
 
-// BVH: the header runs from HIERARCHY to the `Frame Time:` line, `Frames:` rewritten per piece;
-// every non-blank line after it is one frame (blank lines stay with the frame before them).
+// BVH: the header is every byte before the first motion line, its `Frames:` count rewritten per
+// piece; a frame is its motion line and the blank lines after it.
 void split_bvh(const std::string& input, Pieces& pieces) {
-    base::LineReader lines = raw_lines(input);
-    std::string before_count;  // up to and including "Frames:" and the space after it
-    std::string after_count;   // the rest of the Frames line and every header line after it
-    enum class Part { hierarchy, frames_line, frame_time, motion } part = Part::hierarchy;
-    std::string_view line;
+    BvhReader reader(input);
+    Bytes bytes(input);
+    const auto [count_at, count_length] = reader.frame_count_span();
+    std::string before_count, after_count;
+    std::vector<double> values;
     long frames = 0;
     const auto bvh_header = [&](long count) { return before_count + std::to_string(count) + after_count; };
-    while (lines.next_raw(line)) {
-        const std::string_view token = first_token(line);
-        switch (part) {
-            case Part::hierarchy:
-                before_count += line;
-                if (token == "MOTION") part = Part::frames_line;
-                break;
-            case Part::frames_line:
-                if (token.empty()) {
-                    before_count += line;
-                } else if (token == "Frames:") {
-                    std::string_view rest = content_of(line);
-                    text::next_token(rest);
-                    const std::string_view count = text::next_token(rest);
-                    const std::size_t count_at = static_cast<std::size_t>(count.data() - line.data());
-                    before_count += line.substr(0, count_at);
-                    after_count += line.substr(count_at + count.size());
-                    part = Part::frame_time;
-                } else {
-                    throw Error(input, lines.line_number(), "cannot split: expected 'Frames: N' after MOTION, found " +
-                                                           text::in_quotes(token));
-                }
-                break;
-            case Part::frame_time:
-                after_count += line;
-                if (token == "Frame") part = Part::motion;
-                break;
-            case Part::motion:
-                if (is_blank(line) && pieces.started()) {
-                    pieces.write(line);
-                } else if (is_blank(line)) {
-                    after_count += line;
-                } else {
-                    pieces.start_frame(++frames, lines.line_number(), bvh_header);
-                    pieces.write(line);
-                }
-                break;
+    const auto write = [&pieces](std::string_view part) { pieces.write(part); };
+    while (reader.next(values)) {
+        if (frames == 0) {
+            before_count = bytes.read_to(count_at);
+            bytes.read_to(count_at + count_length);
+            after_count = bytes.read_to(reader.frame_offset());
+        } else {
+            bytes.copy_to(reader.frame_offset(), write);
         }
+        pieces.start_frame(++frames, bvh_header);
     }
-    if (part != Part::motion || frames == 0)
-        throw Error(input, lines.line_number(), "cannot split: no motion lines found; expected MOTION, Frames:, Frame Time: and frames");
+    bytes.copy_rest(write);
     pieces.finish(frames);
 }
 
@@ -341,9 +355,11 @@ std::vector<AtomicFile> stage_split(const std::string& input, const Segmentation
     };
     require_unchanged(before);
     check_segments(input, segments);
+    const std::string read_with =
+        format != MotionFormat::amc ? "" : options.skeleton.empty() ? find_skeleton(input) : options.skeleton;
     const std::vector<std::string> paths = split_paths(input, segmentation, directory);
     if (!options.overwrite) require_absent(paths);
-    const bool copy_skeleton = format == MotionFormat::amc && !options.skeleton.empty();
+    const bool copy_skeleton = format == MotionFormat::amc && !options.skeleton.empty() && options.copy_skeleton;
     const std::string skeleton_copy = copy_skeleton ? split_skeleton_path(input, directory) : "";
     std::string skeleton;
     bool same_there = false;   // the same skeleton already there (the input's own folder) is left as it is
@@ -362,7 +378,7 @@ std::vector<AtomicFile> stage_split(const std::string& input, const Segmentation
     if (ec) throw Error(directory, "cannot create output directory: " + ec.message());
     Pieces pieces(input, segments, paths);
     if (format == MotionFormat::amc)
-        split_amc(input, pieces);
+        split_amc(input, read_with, pieces);
     else
         split_bvh(input, pieces);
     require_unchanged(stamp_of(input));
@@ -382,7 +398,7 @@ std::vector<std::string> split_motion_file(const std::string& input, const Segme
     for (AtomicFile& file : stage_split(input, segmentation, directory, options)) outputs.add(std::move(file));
     outputs.commit();
     std::vector<std::string> paths = split_paths(input, segmentation, directory);
-    if (format_of(input) == MotionFormat::amc && !options.skeleton.empty())
+    if (format_of(input) == MotionFormat::amc && !options.skeleton.empty() && options.copy_skeleton)
         paths.push_back(split_skeleton_path(input, directory));
     return paths;
 }

@@ -15,6 +15,7 @@
 //   input.skeleton = mocapseg::parse_asf(asf_text, "s3://lab/86/86.asf");   // or input.asf = a path
 //   mocapseg::MotionSource source(amc_text, "s3://lab/86/86_01.amc", mocapseg::MotionFormat::amc, input);
 #include "mocapseg/features/extractor.hpp"
+#include "mocapseg/io/asf.hpp"   // find_skeleton, choose_skeleton
 #include "mocapseg/io/motion_format.hpp"
 
 #include <istream>
@@ -47,15 +48,6 @@ void validate(const InputOptions& input);
 /// Throws mocapseg::OptionError naming `input_name` if `input` sets what a motion file of `format` cannot
 /// use: option 'asf' (a skeleton) for BVH, option 'joint_map' for AMC. Nothing for an unknown format.
 void check_applies(const InputOptions& input, std::optional<MotionFormat> format, const std::string& input_name);
-
-/// The skeleton for `amc_path`: `SS.asf` beside `SS_TT.amc`, else the only .asf in that folder.
-/// Throws mocapseg::Error saying how to name one (option 'asf') when neither exists.
-std::string find_skeleton(const std::string& amc_path);
-
-/// The rule of find_skeleton() on a listing of the AMC's folder, for storage that is not the local
-/// file system: `folder_files` are the names (or paths) of the files in `amc_path`'s folder; returns
-/// the skeleton's path, `amc_path`'s folder joined with its name. Throws as find_skeleton() does.
-std::string choose_skeleton(const std::string& amc_path, const std::vector<std::string>& folder_files);
 
 class MotionSource {
 public:

@@ -68,6 +68,11 @@ public:
     const std::string& path() const;
     /// Bytes of the input read so far, for progress.
     std::uintmax_t bytes_read() const;
+    /// Where the frame next() delivered last starts in the input: the byte offset of its frame-number
+    /// line. A frame runs to the next frame's offset (the last, to the end of the input), comments and
+    /// blank lines after it included; the header is every byte before the first frame. For tools that
+    /// copy frames as they are (split_motion_file).
+    std::uintmax_t frame_offset() const;
 
 private:
     struct Impl;

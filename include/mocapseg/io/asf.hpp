@@ -12,6 +12,7 @@
 #include <istream>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace mocapseg {
 
@@ -23,5 +24,14 @@ Skeleton parse_asf(std::istream& in, const std::string& source_name);
 
 /// Reads ASF text held in memory (read in place, not copied); `source_name` as above.
 Skeleton parse_asf(std::string_view text, const std::string& source_name);
+
+/// The skeleton for `amc_path`: `SS.asf` beside `SS_TT.amc`, else the only .asf in that folder.
+/// Throws mocapseg::Error saying how to name one (option 'asf') when neither exists.
+std::string find_skeleton(const std::string& amc_path);
+
+/// The rule of find_skeleton() on a listing of the AMC's folder, for storage that is not the local
+/// file system: `folder_files` are the names (or paths) of the files in `amc_path`'s folder; returns
+/// the skeleton's path, `amc_path`'s folder joined with its name. Throws as find_skeleton() does.
+std::string choose_skeleton(const std::string& amc_path, const std::vector<std::string>& folder_files);
 
 }  // namespace mocapseg

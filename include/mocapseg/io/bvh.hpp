@@ -20,6 +20,7 @@
 #include <istream>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace mocapseg {
@@ -40,6 +41,13 @@ public:
     const std::string& path() const;
     /// Bytes of the input read so far, for progress.
     std::uintmax_t bytes_read() const;
+    /// Where the frame next() delivered last starts in the input: the byte offset of its motion line.
+    /// A frame runs to the next frame's offset (the last, to the end of the input), blank lines after
+    /// it included; the header is every byte before the first frame. For tools that copy frames as
+    /// they are (split_motion_file).
+    std::uintmax_t frame_offset() const;
+    /// Where the header's `Frames:` count lies in the input: its byte offset and length.
+    std::pair<std::uintmax_t, std::size_t> frame_count_span() const;
 
     /// Reads the next motion line into `values` (resized to channel_count); false after the last.
     bool next(std::vector<double>& values);

@@ -12,8 +12,10 @@
 // segment's frame blocks, renumbered from 1; a BVH piece is the input's HIERARCHY and MOTION header
 // with `Frames:` set to the segment's length, followed by its motion lines. Everything but the frame
 // number (AMC) and the `Frames:` count (BVH) is copied byte for byte, line endings included, so the
-// pieces put back together are the input's frames exactly. The input is streamed: memory stays
-// bounded whatever the length of the recording or of a segment.
+// pieces put back together are the input's frames exactly. Where each frame starts is what the
+// readers say (AmcReader::frame_offset, BvhReader::frame_offset), reading the input again beside
+// the copy, so a piece holds exactly the frames the segmentation read. The input is streamed: memory
+// stays bounded whatever the length of the recording or of a segment.
 #include "mocapseg/base/atomic_file.hpp"
 #include "mocapseg/outputs/output_plan.hpp"
 #include "mocapseg/result.hpp"
@@ -59,10 +61,14 @@ void require_absent(const std::vector<std::string>& paths);
 
 struct SplitOptions {
     bool overwrite = false;  // replace existing files instead of refusing
-    /// For an AMC input: its ASF skeleton, copied into the directory as <subject>.asf (the trial
-    /// name up to its first '_', "86" for 86_01), where the readers look for the skeleton of
-    /// 86_01_seg01_....amc, so every piece reads as it is. Empty: no skeleton is copied.
+    /// For an AMC input: its ASF skeleton, with which its frames are read again (the reader says
+    /// where each frame starts), and which is copied into the directory as <subject>.asf (the
+    /// trial name up to its first '_', "86" for 86_01), where the readers look for the skeleton of
+    /// 86_01_seg01_....amc, so every piece reads as it is. Empty: the frames are read with
+    /// find_skeleton(input) and no skeleton is copied.
     std::string skeleton;
+    /// false: `skeleton` is read with but not copied (another input's split copies it).
+    bool copy_skeleton = true;
     /// The input as it was when the segments were found (stamp_of before reading it): if it is not
     /// the same file, unchanged, before and after it is read again for the pieces, the split is
     /// refused, so that no piece holds data the segmentation did not validate.
