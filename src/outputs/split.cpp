@@ -68,7 +68,7 @@ public:
         }
     }
 
-    /// The bytes up to offset `to`, whole (a header, a frame's first line).
+    /// The bytes up to offset `to`, whole (a header).
     std::string read_to(std::uintmax_t to) {
         std::string text;
         copy_to(to, [&text](std::string_view part) { text += part; });
@@ -92,8 +92,6 @@ public:
         char chunk[1 << 16];
         for (std::size_t got; (got = std::fread(chunk, 1, sizeof chunk, file_.get())) > 0; at_ += got) sink(std::string_view(chunk, got));
     }
-
-    std::uintmax_t at() const { return at_; }
 
 private:
     const std::string& path_;
