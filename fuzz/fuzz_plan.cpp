@@ -108,10 +108,14 @@ void check_options(const std::uint8_t* data, std::size_t size) {
     const std::uint8_t shape = used + 1 < size ? data[used + 1] : 0;
     constexpr double rates[] = {120.0, 30.0, 1.0, 1e-3, 1e-6, 1e6, 240.0, 7.5};
     const double fps = rates[shape & 7];
-    // Up to 4,080 frames and 8 recordings: the behaviours stage is still quadratic in the segments of
-    // a recording (2,040 at 0.001 fps), and each recording's are grouped again when they are shared.
-    const int frames = (used < size ? data[used] * 4 : 0) * ((shape & 8) != 0 ? 4 : 1);
-    const std::size_t recordings = 1 + ((shape >> 4) & 7);
+    // A long recording (up to 1,020 frames) alone, or up to 4 of up to 510 frames: the behaviours
+    // stage is exact, so quadratic, in up to 2,048 segments of a recording and groups of a batch
+    // (half the frames at 0.001 fps), and the fuzzer's instrumentation makes it some 50 times slower
+    // than a release build: 5 recordings of 1,637 segments took 26 s (0.63 s in release), one of 820
+    // took 4.7 s (0.08 s), against libFuzzer's 10 s timeout.
+    const bool long_recording = (shape & 8) != 0;
+    const int frames = used < size ? data[used] * (long_recording ? 4 : 2) : 0;
+    const std::size_t recordings = long_recording ? 1 : 1 + ((shape >> 4) & 3);
     if (used + 2 < size) check_joints(data + used + 2, size - used - 2);
     fuzz::expect_only_mocapseg_errors([&] {
         constexpr int dimension = 4;
