@@ -138,7 +138,7 @@ class _Rows:
                 array, element = _MASKED[dtype]
                 values = np.concatenate(self.values[name]) if self.counts else np.zeros(0)
                 nulls = np.concatenate(self.nulls[name]) if self.counts else np.zeros(0, dtype=bool)
-                columns[name] = array(np.where(nulls, 0, values).astype(element), nulls.copy())
+                columns[name] = array(np.where(nulls, 0, values).astype(element), nulls)
         return pd.DataFrame(columns)
 
 

@@ -19,6 +19,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -58,14 +59,7 @@ public:
     /// The bytes from where the last call stopped up to offset `to`, handed to `sink` in chunks.
     template <class Sink>
     void copy_to(std::uintmax_t to, const Sink& sink) {
-        char chunk[1 << 16];
-        while (at_ < to) {
-            const std::size_t want = static_cast<std::size_t>(std::min<std::uintmax_t>(sizeof chunk, to - at_));
-            const std::size_t got = std::fread(chunk, 1, want, file_.get());
-            if (got == 0) throw Error(path_, "cannot split: the file ended early when read again; run again");
-            sink(std::string_view(chunk, got));
-            at_ += got;
-        }
+        if (!copy_until(to, sink)) throw Error(path_, "cannot split: the file ended early when read again; run again");
     }
 
     /// The bytes up to offset `to`, whole (a header).
@@ -89,11 +83,24 @@ public:
     /// Bytes to the end of the file, handed to `sink`.
     template <class Sink>
     void copy_rest(const Sink& sink) {
-        char chunk[1 << 16];
-        for (std::size_t got; (got = std::fread(chunk, 1, sizeof chunk, file_.get())) > 0; at_ += got) sink(std::string_view(chunk, got));
+        copy_until(std::numeric_limits<std::uintmax_t>::max(), sink);
     }
 
 private:
+    // Copies up to offset `to` or the end of the file, whichever comes first; false at an early end.
+    template <class Sink>
+    bool copy_until(std::uintmax_t to, const Sink& sink) {
+        char chunk[1 << 16];
+        while (at_ < to) {
+            const std::size_t want = static_cast<std::size_t>(std::min<std::uintmax_t>(sizeof chunk, to - at_));
+            const std::size_t got = std::fread(chunk, 1, want, file_.get());
+            if (got == 0) return false;
+            sink(std::string_view(chunk, got));
+            at_ += got;
+        }
+        return true;
+    }
+
     const std::string& path_;
     std::unique_ptr<std::FILE, int (*)(std::FILE*)> file_;
     std::uintmax_t at_ = 0;
@@ -140,7 +147,6 @@ public:
         return ordinal - segments_[index_].start_frame + 1;
     }
 
-    bool started() const { return current_.has_value(); }
     void write(std::string_view text) { current_->write(text); }
 
     // Closes the last piece once the input is read to the end (`frames` frames).
@@ -184,7 +190,6 @@ void split_amc(const std::string& input, const std::string& skeleton_path, Piece
         const long number = pieces.start_frame(++frames, amc_header);
         pieces.write(with_number(bytes.line(), number));
     }
-    if (frames == 0) throw Error(input, "cannot split: no frames found; expected AMC frames");
     bytes.copy_rest(write);
     pieces.finish(frames);
 }
@@ -203,7 +208,7 @@ void split_bvh(const std::string& input, Pieces& pieces) {
     while (reader.next(values)) {
         if (frames == 0) {
             before_count = bytes.read_to(count_at);
-            bytes.read_to(count_at + count_length);
+            bytes.read_to(count_at + count_length);   // the count itself: each piece writes its own
             after_count = bytes.read_to(reader.frame_offset());
         } else {
             bytes.copy_to(reader.frame_offset(), write);
@@ -268,6 +273,11 @@ std::string file_name_part(std::string_view name, std::size_t budget) {
         i += length;
     }
     return part;
+}
+
+// Whether split copies the skeleton of an input of `format` beside its pieces.
+bool copies_skeleton(MotionFormat format, const SplitOptions& options) {
+    return format == MotionFormat::amc && !options.skeleton.empty() && options.copy_skeleton;
 }
 
 }  // namespace
@@ -357,7 +367,7 @@ std::vector<AtomicFile> stage_split(const std::string& input, const Segmentation
         format != MotionFormat::amc ? "" : options.skeleton.empty() ? find_skeleton(input) : options.skeleton;
     const std::vector<std::string> paths = split_paths(input, segmentation, directory);
     if (!options.overwrite) require_absent(paths);
-    const bool copy_skeleton = format == MotionFormat::amc && !options.skeleton.empty() && options.copy_skeleton;
+    const bool copy_skeleton = copies_skeleton(format, options);
     const std::string skeleton_copy = copy_skeleton ? split_skeleton_path(input, directory) : "";
     std::string skeleton;
     bool same_there = false;   // the same skeleton already there (the input's own folder) is left as it is
@@ -396,7 +406,7 @@ std::vector<std::string> split_motion_file(const std::string& input, const Segme
     for (AtomicFile& file : stage_split(input, segmentation, directory, options)) outputs.add(std::move(file));
     outputs.commit();
     std::vector<std::string> paths = split_paths(input, segmentation, directory);
-    if (format_of(input) == MotionFormat::amc && !options.skeleton.empty() && options.copy_skeleton)
+    if (copies_skeleton(format_of(input), options))
         paths.push_back(split_skeleton_path(input, directory));
     return paths;
 }
