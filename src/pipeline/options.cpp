@@ -42,6 +42,11 @@ KernelClips kernel_clips(const Options& options, double fps) {
     c.placement.window = clips_of(options.placement.window, c.clip_seconds);
     c.placement.guard = clips_of(options.placement.guard, c.clip_seconds);
     c.placement.separation = options.placement.separation;
+    // A piece the take's ends lose is a segment: never shorter than the shortest segment.
+    c.edges.shortest = std::max<Eigen::Index>(c.change_points.min_clips,
+                                              static_cast<Eigen::Index>(std::ceil(options.edges.shortest / c.clip_seconds - 1e-9)));
+    c.edges.longest = clips_of(options.edges.longest, c.clip_seconds);
+    c.edges.contrast = options.edges.contrast;
     c.score.window = std::max(1, clips_of(options.score.window, c.clip_seconds));
     c.score.floor = options.score.floor;
     const Eigen::Index width = std::max<Eigen::Index>(c.change_points.max_clips - 1, 2 * c.score.window - 1);

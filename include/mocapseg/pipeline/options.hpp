@@ -32,6 +32,7 @@
 #include "mocapseg/stages/filters.hpp"
 #include "mocapseg/stages/graph.hpp"
 #include "mocapseg/stages/kmeans.hpp"
+#include "mocapseg/stages/take_edges.hpp"
 #include "mocapseg/stages/transition_merge.hpp"
 
 #include <functional>
@@ -43,7 +44,7 @@ namespace mocapseg {
 /// Which method cuts the recording.
 enum class Method {
     kernel,   // the default: kernel change points (clip_kernel, change_points, cycle_merge, transition_merge,
-              // cut_placement, cut_score)
+              // cut_placement, take_edges, cut_score)
     paper     // Hu et al. exactly as published: graph, embedding, k-means, filters
 };
 
@@ -64,6 +65,7 @@ struct Options {
     CycleOptions cycles;              // the halves of a periodic behaviour: longest half, recurrence
     TransitionOptions transitions;    // the longest piece that is a transition
     PlacementOptions placement;       // how far a cut may move, guard
+    TakeEdgeOptions edges;            // a behaviour cut short by the take's start or end: its length, contrast
     CutScoreOptions score;            // score window, floor
     // Both methods: how alike segments must be to share a behaviour.
     BehaviourOptions behaviours;      // motion and pose scales, cross-recording threshold, trim
@@ -103,6 +105,7 @@ struct Options {
         CycleOptions::fields(self.cycles, visit);
         TransitionOptions::fields(self.transitions, visit);
         PlacementOptions::fields(self.placement, visit);
+        TakeEdgeOptions::fields(self.edges, visit);
         CutScoreOptions::fields(self.score, visit);
     }
 };
@@ -116,6 +119,7 @@ struct KernelClips {
     CycleClips cycles;
     TransitionClips transitions;
     PlacementClips placement;
+    TakeEdgeClips edges;
     CutScoreClips score;
     int band_width = 159;            // clips: the longest segment's pairs and two score windows fit
 };

@@ -1,0 +1,87 @@
+// SPDX-License-Identifier: MIT
+// A behaviour cut short by the take's start or end: its first or last piece, unlike every stretch of
+// the same length in the rest of its segment, is cut off.
+#include "test_support.hpp"
+
+#include <mocapseg/stages/take_edges.hpp>
+
+namespace {
+
+using Cuts = std::vector<Eigen::Index>;
+
+// Pieces of the given lengths, labelled in turn by `names`; kernel 1 inside a label, `between(a, b)`
+// across labels a and b.
+template <class Between>
+mocapseg::KernelBand pieces(const std::vector<Eigen::Index>& lengths, const std::vector<int>& names, Between between, int width = 0) {
+    std::vector<int> label;
+    for (std::size_t p = 0; p < lengths.size(); ++p) label.insert(label.end(), static_cast<std::size_t>(lengths[p]), names[p]);
+    const auto clips = static_cast<Eigen::Index>(label.size());
+    return test_support::make_kernel(clips, width > 0 ? width : static_cast<int>(clips - 1), [&](Eigen::Index i, int d) {
+        const int a = label[static_cast<std::size_t>(i)], b = label[static_cast<std::size_t>(i + d)];
+        return a == b ? 1.0 : between(a, b);
+    });
+}
+mocapseg::KernelBand pieces(const std::vector<Eigen::Index>& lengths, const std::vector<int>& names, double between, int width = 0) {
+    return pieces(lengths, names, [between](int, int) { return between; }, width);
+}
+
+const mocapseg::TakeEdgeClips settings{8, 20, 0.45};
+
+}  // namespace
+
+TEST_CASE("a short behaviour at the start or the end of a take is cut off where it ends") {
+    // 12 clips of A, then 60 of B (kernel 0.3 between): the piece of 12 differs from every B stretch by
+    // 2 - 2 x 0.3 = 1.4; one clip more or less mixes the labels and scores less (13: 1.19; 11: 1.16
+    // against the stretch that starts with A's last clip), so the cut is at 12.
+    CHECK(mocapseg::split_take_edges(pieces({12, 60}, {0, 1}, 0.3), {}, settings) == Cuts{12});
+    CHECK(mocapseg::split_take_edges(pieces({60, 12}, {1, 0}, 0.3), {}, settings) == Cuts{60});
+    // Both ends of one take, A 12 | B 60 | C 14, with A and C unrelated (0) and B 0.3 from both: the start
+    // first (least discrepancy 1.29 for the piece of 12, against the stretch of 9 B and 3 C; 1.16 for 11
+    // against the stretch that starts with A's last clip; 1.19 for 13), then the end of the last segment.
+    const auto three = [](int a, int b) { return a + b == 2 ? 0.0 : 0.3; };   // labels 0 and 2: A and C
+    CHECK(mocapseg::split_take_edges(pieces({12, 60, 14}, {0, 1, 2}, three), {}, settings) == Cuts{12, 72});
+}
+
+TEST_CASE("the start of a periodic behaviour recurs later in its segment and is not cut") {
+    // A and B alternate every 6 clips: every piece of L clips finds a stretch of the same phase later.
+    std::vector<Eigen::Index> lengths(12, 6);
+    std::vector<int> names;
+    for (int p = 0; p < 12; ++p) names.push_back(p % 2);
+    CHECK(mocapseg::split_take_edges(pieces(lengths, names, 0.3), {}, settings).empty());
+}
+
+TEST_CASE("a first piece that differs from the rest by less than the contrast stays") {
+    // Kernel 0.8 between A and B: the piece differs by 2 - 1.6 = 0.4.
+    const mocapseg::KernelBand k = pieces({12, 60}, {0, 1}, 0.8);
+    CHECK(mocapseg::split_take_edges(k, {}, settings).empty());
+    CHECK(mocapseg::split_take_edges(k, {}, {8, 20, 0.35}) == Cuts{12});
+}
+
+TEST_CASE("only the take's two ends are tested, and neither a piece nor its rest is shorter than the shortest") {
+    // A short behaviour after a cut inside the take (A 40 | B 12, C 40) is left to the search.
+    CHECK(mocapseg::split_take_edges(pieces({40, 12, 40}, {0, 1, 2}, 0.3), {40}, settings) == Cuts{40});
+    // A take of 18 clips with shortest 10: no piece of 10 leaves a rest of 10.
+    CHECK(mocapseg::split_take_edges(pieces({9, 9}, {0, 1}, 0.3), {}, {10, 20, 0.45}).empty());
+    // With a rest of exactly the shortest, the one piece that leaves it is tested against all of it
+    // (a band of 20 holds the pair: clips 0 to 19).
+    CHECK(mocapseg::split_take_edges(pieces({10, 10}, {0, 1}, 0.3, 20), {}, {10, 20, 0.45}) == Cuts{10});
+    // Pieces no longer than the first cut's segment: a first segment of 12 clips cannot lose 8 of them.
+    CHECK(mocapseg::split_take_edges(pieces({4, 8, 40}, {0, 1, 2}, 0.3), {12}, settings) == Cuts{12});
+}
+
+TEST_CASE("a longest piece of 0 turns the stage off") {
+    const mocapseg::KernelBand k = pieces({12, 60, 12}, {0, 1, 2}, 0.3);
+    CHECK(mocapseg::split_take_edges(k, {}, {8, 0, 0.45}).empty());
+    CHECK(mocapseg::split_take_edges(k, {30}, {8, 0, 0.45}) == Cuts{30});
+}
+
+TEST_CASE("a piece is compared only with the stretches the kernel band holds with it") {
+    // Band width 15: the shortest piece, clips 0-7, and the first stretch after it, 8-15, span 16
+    // clips; no pair fits, so nothing is known against which the piece could stand out.
+    CHECK(mocapseg::split_take_edges(pieces({12, 60}, {0, 1}, 0.3, 15), {}, settings).empty());
+    // Width 24 holds the piece of 12 with the stretch 12-23 (1.4), but no piece of 13 with any stretch,
+    // and the pieces of 11 meet A's last clip (1.16): the cut is at 12. Width 23 leaves the pieces of
+    // 12 no stretch either, and the cut comes a clip early, at 11.
+    CHECK(mocapseg::split_take_edges(pieces({12, 60}, {0, 1}, 0.3, 24), {}, settings) == Cuts{12});
+    CHECK(mocapseg::split_take_edges(pieces({12, 60}, {0, 1}, 0.3, 23), {}, settings) == Cuts{11});
+}
