@@ -233,22 +233,29 @@ TEST_CASE("kernel method on trimmed takes and shortened behaviours keeps its mea
     MOCAPSEG_REQUIRE_DEVELOPMENT_DATA();
     const std::vector<derived::Take> four =
         derived::load_development(test_support::cmu_data(""), test_support::exercise_data(""));
-    std::vector<derived::Take> trimmed, shortened, controls;
+    std::vector<derived::Take> trimmed_1, trimmed_15, shortened, controls;
     for (const derived::Take& t : four) {
-        trimmed.push_back(derived::trimmed(t, 1.5));
+        trimmed_1.push_back(derived::trimmed(t, 1.0));
+        trimmed_15.push_back(derived::trimmed(t, 1.5));
         for (std::size_t s = 1; s + 1 < t.truth.segments.size(); ++s) shortened.push_back(derived::shortened(t, s, 2.0));
         controls.push_back(derived::spliced(t, derived::control_splices(t), t.name + " splice controls"));
     }
-    // Measured with the defaults, which were chosen without these sets (make validate prints them all).
-    const derived::Summary a = derived_summary("trimmed 1.5 s", trimmed);
+    // Measured with the defaults; only the take-edge stage's contrast and shortest piece were chosen with
+    // the trimmed and shortened sets (leave-one-recording-out: README, "Choosing the defaults").
+    const derived::Summary a = derived_summary("trimmed 1.5 s", trimmed_15);
     INFO("trimmed 1.5 s: A " << a.mean_accuracy << ", F1 " << a.mean_f1 << ", first/last found " << a.all_edge_found);
-    CHECK(a.mean_accuracy >= 0.792 - 0.01);
-    CHECK(a.mean_f1 >= 0.852 - 0.01);
-    CHECK(a.all_edge_found >= 4);
+    CHECK(a.mean_accuracy >= 0.954 - 0.01);
+    CHECK(a.mean_f1 >= 0.972 - 0.01);
+    CHECK(a.all_edge_found == 8);
+    const derived::Summary a1 = derived_summary("trimmed 1 s", trimmed_1);
+    INFO("trimmed 1 s: A " << a1.mean_accuracy << ", F1 " << a1.mean_f1 << ", first/last found " << a1.all_edge_found);
+    CHECK(a1.mean_accuracy >= 0.938 - 0.01);
+    CHECK(a1.mean_f1 >= 0.917 - 0.01);
+    CHECK(a1.all_edge_found >= 7);
     const derived::Summary b = derived_summary("shortened to 2 s", shortened);
     INFO("shortened to 2 s: A " << b.mean_accuracy << ", F1 " << b.mean_f1);
-    CHECK(b.mean_accuracy >= 0.910 - 0.01);
-    CHECK(b.mean_f1 >= 0.880 - 0.01);
+    CHECK(b.mean_accuracy >= 0.913 - 0.01);
+    CHECK(b.mean_f1 >= 0.883 - 0.01);
     const derived::Summary c = derived_summary("splice controls", controls);
     CHECK(c.false_near_marks == 0);
 }

@@ -9,10 +9,12 @@
 // 2. Sensitivity: each default of the kernel method x0.75 and x1.25 on its own; mean F1 at 0.5 s may
 //    fall by at most 0.05.
 // 3. Derived sets (tests/derived_sets.hpp): trimmed takes, shortened behaviours, splice controls,
-//    subtle changes and their 30 fps versions, scored with the defaults (chosen without them), and
-//    in the sensitivity table too. Reported, not yet targets.
+//    subtle changes and their 30 fps versions, scored with the defaults, and in the sensitivity table
+//    too; and two more leave-one-out tables in which the held-out recording's derived takes are held
+//    out with it: (d) the penalty, (e) the take-edge stage's shortest piece and contrast (the only
+//    defaults chosen with these sets). Reported, not yet targets.
 // Prints the in-sample, the three leave-one-out, the derived and the sensitivity tables; exits 1 if a target of
-// issue 11 is missed (leave-one-out mean A >= 0.95 and F1 >= 0.90, sensitivity drop <= 0.05), 0
+// issue 11 is missed (leave-one-out mean A >= 0.95 and F1 >= 0.90 in (a) to (e), sensitivity drop <= 0.05), 0
 // otherwise, 77 (skipped) without data.
 #include "derived_sets.hpp"
 
@@ -77,6 +79,13 @@ void print_row(const char* name, const Scores& s) {
 void print_header(const char* first) {
     std::printf("| %-34s | 86_01 A / F1 | 86_09 A / F1 | 13_29 A / F1 | 14_14 A / F1 | 86 mean | exercise mean | mean |\n", first);
     std::printf("|---|---|---|---|---|---|---|---|\n");
+}
+
+// "1.25", "0.45": a value as a person writes it.
+std::string as_written(double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", v);
+    return text;
 }
 
 struct Candidate {
@@ -196,25 +205,28 @@ int main() {
     const std::vector<derived::CaseSet> cases = derived::prepare(sets);
     const std::vector<derived::SetScore> derived_defaults = derived::score(cases, defaults);
     std::printf("\nDerived sets, kernel method with its defaults (A / F1 at 0.5 s). The defaults were chosen on the four "
-                "recordings as they are, without these sets.\n");
+                "recordings as they are, without these sets, but for the take-edge stage's shortest piece and contrast "
+                "(chosen with them: (e) below).\n");
     derived::print_tables(cases, derived_defaults);
 
     // (d) Leave one recording out together with every take derived from it: the penalty chosen on the
     // other three recordings as they are and on all their derived takes, by the same robust rule, and
     // scored on the fourth and on the takes made from it, set by set.
+    // A setting of the kernel method and the key its scores are remembered by.
+    struct Setting {
+        std::string key;
+        mocapseg::Options options;
+    };
     const auto with_penalty = [&](double penalty) {
-        mocapseg::Options o = defaults;
-        o.change_points.penalty = penalty;
-        return o;
+        Setting s{"kernel penalty " + std::to_string(penalty), defaults};
+        s.options.change_points.penalty = penalty;
+        return s;
     };
-    std::map<double, std::vector<derived::SetScore>> derived_memo;
-    const auto derived_at = [&](double penalty) -> const std::vector<derived::SetScore>& {
-        auto found = derived_memo.find(penalty);
-        if (found == derived_memo.end()) found = derived_memo.emplace(penalty, derived::score(cases, with_penalty(penalty))).first;
+    std::map<std::string, std::vector<derived::SetScore>> derived_memo;
+    const auto derived_of = [&](const Setting& s) -> const std::vector<derived::SetScore>& {
+        auto found = derived_memo.find(s.key);
+        if (found == derived_memo.end()) found = derived_memo.emplace(s.key, derived::score(cases, s.options)).first;
         return found->second;
-    };
-    const auto dev_at = [&](double penalty) -> const Scores& {
-        return scores_of("kernel penalty " + std::to_string(penalty), with_penalty(penalty));
     };
     // Mean A and F1 of the cases of `set` made from `recording`; false when it has none.
     const auto cases_score = [&](std::size_t set, const derived::SetScore& score, const std::string& recording, Score& out) {
@@ -227,13 +239,13 @@ int main() {
         return true;
     };
     // A + F1 over the recordings `on` as they are and over each set's takes made from them, averaged.
-    const auto derived_value = [&](double penalty, const std::vector<std::string>& on) {
-        double total = value(dev_at(penalty), on);
+    const auto derived_value = [&](const Setting& setting, const std::vector<std::string>& on) {
+        double total = value(scores_of(setting.key, setting.options), on);
         int parts = 1;
         for (std::size_t i = 0; i < cases.size(); ++i) {
             Scores per;
             for (const std::string& r : on)
-                if (Score x; cases_score(i, derived_at(penalty)[i], r, x)) per[r] = x;
+                if (Score x; cases_score(i, derived_of(setting)[i], r, x)) per[r] = x;
             if (per.empty()) continue;
             std::vector<std::string> have;
             for (const auto& entry : per) have.push_back(entry.first);
@@ -242,17 +254,36 @@ int main() {
         }
         return total / parts;
     };
+    // The candidate whose worst derived_value on `on` at 0.75x, 1x and 1.25x of its tuned value
+    // (setting(candidate, factor)) is highest, then the highest sum; ties to the middle.
+    const auto choose_on_derived = [&](std::size_t count, const std::function<Setting(std::size_t, double)>& setting,
+                                       const std::vector<std::string>& on) {
+        std::pair<double, double> best{-1e9, -1e9};
+        std::vector<std::size_t> tied;
+        for (std::size_t c = 0; c < count; ++c) {
+            double worst = 1e9, sum = 0;
+            for (const double f : {0.75, 1.0, 1.25}) {
+                const double v = std::round(derived_value(setting(c, f), on) * 1e9) / 1e9;
+                worst = std::min(worst, v);
+                sum += v;
+            }
+            const std::pair<double, double> r{worst, sum};
+            if (r > best) tied.clear(), best = r;
+            if (r == best) tied.push_back(c);
+        }
+        return tied[tied.size() / 2];
+    };
     const std::vector<double> low_penalties{0.5,    0.5625, 0.625, 0.6875, 0.75,  0.8125,
                                             0.84375, 0.875, 0.9375, 1.0,   1.125, 1.25, 1.5};
     // A default must keep the README's promise that 30, 60 and 120 fps give the same cuts within 0.25 s:
     // a candidate that breaks it on one of the four recordings is not chosen.
-    const auto same_at_every_rate = [&](double penalty) {
+    const auto same_at_every_rate = [&](const mocapseg::Options& options) {
         for (const Recording& r : recordings) {
-            const mocapseg::Segmentation full = mocapseg::segment(r.features, 120.0, with_penalty(penalty));
+            const mocapseg::Segmentation full = mocapseg::segment(r.features, 120.0, options);
             for (const Eigen::Index step : {2, 4}) {
                 Eigen::MatrixXd low((r.features.rows() + step - 1) / step, r.features.cols());
                 for (Eigen::Index f = 0; f < low.rows(); ++f) low.row(f) = r.features.row(f * step);
-                const mocapseg::Segmentation s = mocapseg::segment(low, 120.0 / static_cast<double>(step), with_penalty(penalty));
+                const mocapseg::Segmentation s = mocapseg::segment(low, 120.0 / static_cast<double>(step), options);
                 if (s.cuts.size() != full.cuts.size()) return false;
                 for (std::size_t c = 0; c < s.cuts.size(); ++c)
                     if (std::abs(s.cuts[c].time_s - full.cuts[c].time_s) > 0.25) return false;
@@ -262,7 +293,7 @@ int main() {
     };
     std::vector<double> consistent;
     for (const double penalty : low_penalties)
-        if (same_at_every_rate(penalty)) consistent.push_back(penalty);
+        if (same_at_every_rate(with_penalty(penalty).options)) consistent.push_back(penalty);
     std::printf("\nPenalties whose cuts on the four recordings are the same at 120, 60 and 30 fps (within 0.25 s):");
     for (const double penalty : consistent) std::printf(" %g", penalty);
     std::printf("%s\n", consistent.empty() ? " none" : "");
@@ -271,36 +302,6 @@ int main() {
         std::printf("\nTargets (d): no penalty keeps the cuts of the four recordings at 120, 60 and 30 fps\nNOT MET\n");
         return 1;
     }
-    const auto choose_penalty = [&](const std::vector<std::string>& on) {
-        std::pair<double, double> best{-1e9, -1e9};
-        std::vector<double> tied;
-        for (const double penalty : consistent) {
-            double worst = 1e9, sum = 0;
-            for (const double f : {0.75, 1.0, 1.25}) {
-                const double v = std::round(derived_value(penalty * f, on) * 1e9) / 1e9;
-                worst = std::min(worst, v);
-                sum += v;
-            }
-            const std::pair<double, double> r{worst, sum};
-            if (r > best) tied.clear(), best = r;
-            if (r == best) tied.push_back(penalty);
-        }
-        return tied[tied.size() / 2];
-    };
-    std::printf("\nLeave-one-recording-out with the derived takes, (d) the penalty chosen on the other three recordings and "
-                "every take derived from them (%zu candidates: the penalties above), scored on the held-out recording and its takes "
-                "(A / F1 at 0.5 s)\n\n",
-                consistent.size());
-    std::map<std::string, double> chosen;
-    for (const std::string& held : trials) {
-        std::vector<std::string> others;
-        for (const std::string& t : trials)
-            if (t != held) others.push_back(t);
-        chosen[held] = choose_penalty(others);
-    }
-    std::printf("| set |");
-    for (const std::string& t : trials) std::printf(" %s (penalty %g) |", t.c_str(), chosen[t]);
-    std::printf(" 86 mean | exercise mean | mean |\n|---|---|---|---|---|---|---|---|\n");
     const auto print_held_out = [&](const char* name, const Scores& held_out) {
         std::printf("| %s |", name);
         std::vector<std::string> have, have86, have_exercise;
@@ -319,16 +320,62 @@ int main() {
             else std::printf(" %.3f / %.3f |", mean(held_out, *group, &Score::accuracy), mean(held_out, *group, &Score::f1));
         std::printf("\n");
     };
-    Scores d;
-    for (const std::string& t : trials) d[t] = dev_at(chosen[t]).at(t);
-    print_held_out("the four as recorded", d);
-    for (std::size_t i = 0; i < cases.size(); ++i) {
-        Scores held_out;
-        for (const std::string& t : trials)
-            if (Score x; cases_score(i, derived_at(chosen[t])[i], t, x)) held_out[t] = x;
-        print_held_out(cases[i].name.c_str(), held_out);
-    }
-    std::printf("(the same rule on all four and all their takes chooses penalty %g)\n", choose_penalty(trials));
+    // Leave one recording out together with every take derived from it: `setting` chosen on the other
+    // three recordings as they are and on all their derived takes, scored on the fourth and on the takes
+    // made from it, set by set. Returns the held-out scores of the four as recorded.
+    const auto leave_one_out_derived = [&](std::size_t count, const std::function<Setting(std::size_t, double)>& setting,
+                                           const std::function<std::string(std::size_t)>& name) {
+        std::map<std::string, std::size_t> chosen;
+        for (const std::string& held : trials) {
+            std::vector<std::string> others;
+            for (const std::string& t : trials)
+                if (t != held) others.push_back(t);
+            chosen[held] = choose_on_derived(count, setting, others);
+        }
+        std::printf("| set |");
+        for (const std::string& t : trials) std::printf(" %s (%s) |", t.c_str(), name(chosen[t]).c_str());
+        std::printf(" 86 mean | exercise mean | mean |\n|---|---|---|---|---|---|---|---|\n");
+        Scores four;
+        for (const std::string& t : trials) four[t] = scores_of(setting(chosen[t], 1.0).key, setting(chosen[t], 1.0).options).at(t);
+        print_held_out("the four as recorded", four);
+        for (std::size_t i = 0; i < cases.size(); ++i) {
+            Scores held_out;
+            for (const std::string& t : trials)
+                if (Score x; cases_score(i, derived_of(setting(chosen[t], 1.0))[i], t, x)) held_out[t] = x;
+            print_held_out(cases[i].name.c_str(), held_out);
+        }
+        std::printf("(the same rule on all four and all their takes chooses %s)\n", name(choose_on_derived(count, setting, trials)).c_str());
+        return four;
+    };
+    std::printf("\nLeave-one-recording-out with the derived takes, (d) the penalty chosen on the other three recordings and "
+                "every take derived from them (%zu candidates: the penalties above), scored on the held-out recording and its takes "
+                "(A / F1 at 0.5 s)\n\n",
+                consistent.size());
+    const Scores d = leave_one_out_derived(
+        consistent.size(), [&](std::size_t c, double f) { return with_penalty(consistent[c] * f); },
+        [&](std::size_t c) { return "penalty " + as_written(consistent[c]); });
+
+    // (e) The same for the take-edge stage: its shortest piece and contrast chosen together (the
+    // contrast scaled for the robust rule), the penalty at its default.
+    struct Edge {
+        double shortest, contrast;
+    };
+    std::vector<Edge> edges;
+    for (const double shortest : {1.25, 1.5, 1.75})
+        for (const double contrast : {0.4, 0.45, 0.5, 0.6}) edges.push_back({shortest, contrast});
+    const auto edge_setting = [&](std::size_t c, double f) {
+        Setting s{"take edges " + std::to_string(edges[c].shortest) + " " + std::to_string(edges[c].contrast * f), defaults};
+        s.options.edges.shortest = edges[c].shortest;
+        s.options.edges.contrast = edges[c].contrast * f;
+        return s;
+    };
+    std::printf("\nLeave-one-recording-out with the derived takes, (e) the take-edge stage's shortest piece and contrast chosen "
+                "the same way (%zu candidates: shortest 1.25, 1.5, 1.75 s x contrast 0.4, 0.45, 0.5, 0.6), penalty %g s "
+                "(A / F1 at 0.5 s)\n\n",
+                edges.size(), defaults.change_points.penalty);
+    const Scores e = leave_one_out_derived(edges.size(), edge_setting, [&](std::size_t c) {
+        return "shortest " + as_written(edges[c].shortest) + " s, contrast " + as_written(edges[c].contrast);
+    });
 
     std::printf("\nSensitivity: each kernel-method default x0.75 and x1.25 alone (mean A / mean F1 at 0.5 s)\n\n");
     std::printf("| option | default | x0.75 | x1.25 | largest F1 drop |\n|---|---|---|---|---|\n");
@@ -364,7 +411,8 @@ int main() {
     std::printf("\nSensitivity on the derived sets: mean F1 at 0.5 s with each default x0.75 and x1.25 alone\n\n");
     derived::print_sensitivity(cases, derived_defaults, derived_variants);
     bool ok = worst_drop <= 0.05 + 1e-9;
-    for (const auto& [name, held_out] : {std::make_pair("(a)", a), std::make_pair("(b)", b), std::make_pair("(c)", c), std::make_pair("(d)", d)}) {
+    for (const auto& [name, held_out] : {std::make_pair("(a)", a), std::make_pair("(b)", b), std::make_pair("(c)", c), std::make_pair("(d)", d),
+                                         std::make_pair("(e)", e)}) {
         const double loo_a = mean(held_out, trials, &Score::accuracy), loo_f1 = mean(held_out, trials, &Score::f1);
         std::printf("\nTargets %s: leave-one-out mean A %.3f (>= 0.95), F1 %.3f (>= 0.90)", name, loo_a, loo_f1);
         ok = ok && loo_a >= 0.95 && loo_f1 >= 0.90;
