@@ -16,7 +16,7 @@
 // change inside a behaviour is compared at the same scale; and only the two ends of a take are
 // tested, where nothing follows or precedes the piece to pay for a cut with. Inside a take the same
 // test fails: the sub-movements of an exercise (one knee before both, one side of a toe touch) differ
-// from the rest of their segment by 0.5 to 0.94, as much as behaviours do (README, "Choosing the
+// from the rest of their segment by 0.70 to 0.94, as much as behaviours do (README, "Choosing the
 // defaults", issue 18's fourth round).
 //
 // The numbers, from the development recordings and their trimmed and shortened takes: different
