@@ -18,6 +18,8 @@ const char* method_name(Method method) { return method == Method::paper ? "paper
 namespace {
 
 int clips_of(double seconds, double clip_seconds) { return static_cast<int>(std::lround(seconds / clip_seconds)); }
+// Rounded up, for a least length: "at least 1 s" must not allow 0.9 s.
+long clips_at_least(double seconds, double clip_seconds) { return static_cast<long>(std::ceil(seconds / clip_seconds - 1e-9)); }
 
 }  // namespace
 
@@ -32,8 +34,7 @@ KernelClips kernel_clips(const Options& options, double fps) {
     c.clip_seconds = c.clip_length / fps;
     c.pose_window = std::max(1, clips_of(k.pose_window, c.clip_seconds));
     const ChangePointOptions& p = options.change_points;
-    // The shortest segment is rounded up: "at least 1 s" must not allow 0.9 s.
-    c.change_points.min_clips = std::max(1L, static_cast<long>(std::ceil(p.min_segment / c.clip_seconds - 1e-9)));
+    c.change_points.min_clips = std::max(1L, clips_at_least(p.min_segment, c.clip_seconds));
     c.change_points.max_clips = std::max<Eigen::Index>(2 * c.change_points.min_clips, clips_of(p.max_segment, c.clip_seconds));
     c.change_points.penalty = p.penalty / c.clip_seconds;
     c.cycles.longest = clips_of(options.cycles.longest, c.clip_seconds);
@@ -43,8 +44,7 @@ KernelClips kernel_clips(const Options& options, double fps) {
     c.placement.guard = clips_of(options.placement.guard, c.clip_seconds);
     c.placement.separation = options.placement.separation;
     // A piece the take's ends lose is a segment: never shorter than the shortest segment.
-    c.edges.shortest = std::max<Eigen::Index>(c.change_points.min_clips,
-                                              static_cast<Eigen::Index>(std::ceil(options.edges.shortest / c.clip_seconds - 1e-9)));
+    c.edges.shortest = std::max<Eigen::Index>(c.change_points.min_clips, clips_at_least(options.edges.shortest, c.clip_seconds));
     c.edges.longest = clips_of(options.edges.longest, c.clip_seconds);
     c.edges.contrast = options.edges.contrast;
     c.score.window = std::max(1, clips_of(options.score.window, c.clip_seconds));
