@@ -88,6 +88,26 @@ std::string as_written(double v) {
     return text;
 }
 
+// The rule that set the defaults: the candidate (0 .. count - 1) whose worst value_at(candidate, factor)
+// over the factors 0.75, 1 and 1.25 of its tuned value is highest, then the highest sum; ties to the
+// middle of the list.
+std::size_t robust_choice(std::size_t count, const std::function<double(std::size_t, double)>& value_at) {
+    std::pair<double, double> best{-1e9, -1e9};
+    std::vector<std::size_t> tied;
+    for (std::size_t c = 0; c < count; ++c) {
+        double worst = 1e9, sum = 0;
+        for (const double f : {0.75, 1.0, 1.25}) {
+            const double v = value_at(c, f);
+            worst = std::min(worst, v);
+            sum += v;
+        }
+        const std::pair<double, double> r{std::round(worst * 1e9) / 1e9, std::round(sum * 1e9) / 1e9};
+        if (r > best) tied.clear(), best = r;
+        if (r == best) tied.push_back(c);
+    }
+    return tied[tied.size() / 2];
+}
+
 struct Candidate {
     std::string name;
     mocapseg::Options options;
@@ -123,27 +143,12 @@ int main() {
     };
     // Leave-one-out over `candidates`; returns the held-out scores.
     const auto leave_one_out = [&](const std::vector<Candidate>& candidates, const char* title) {
-        // The worst of the three scores at 0.75x, 1x, 1.25x, and their mean to break ties.
-        const auto robust = [&](const Candidate& c, const std::vector<std::string>& on) {
-            double worst = 1e9, sum = 0;
-            for (const double f : {0.75, 1.0, 1.25}) {
-                mocapseg::Options o = c.options;
-                c.scale(o, f);
-                const double v = value(scores_of(c.name + " x" + std::to_string(f), o), on);
-                worst = std::min(worst, v);
-                sum += v;
-            }
-            return std::make_pair(std::round(worst * 1e9) / 1e9, std::round(sum * 1e9) / 1e9);
-        };
         const auto choose = [&](const std::vector<std::string>& on) {
-            std::pair<double, double> best{-1e9, -1e9};
-            std::vector<std::size_t> tied;
-            for (std::size_t c = 0; c < candidates.size(); ++c) {
-                const auto r = robust(candidates[c], on);
-                if (r > best) tied.clear(), best = r;
-                if (r == best) tied.push_back(c);
-            }
-            return tied[tied.size() / 2];
+            return robust_choice(candidates.size(), [&](std::size_t c, double f) {
+                mocapseg::Options o = candidates[c].options;
+                candidates[c].scale(o, f);
+                return value(scores_of(candidates[c].name + " x" + std::to_string(f), o), on);
+            });
         };
         std::printf("\nLeave-one-recording-out, %s (%zu candidates)\n\n", title, candidates.size());
         std::printf("| held out | chosen on the other three | A | F1 at 0.5 s |\n|---|---|---|---|\n");
@@ -254,24 +259,10 @@ int main() {
         }
         return total / parts;
     };
-    // The candidate whose worst derived_value on `on` at 0.75x, 1x and 1.25x of its tuned value
-    // (setting(candidate, factor)) is highest, then the highest sum; ties to the middle.
+    // The setting robust_choice picks on the recordings `on` and their derived takes.
     const auto choose_on_derived = [&](std::size_t count, const std::function<Setting(std::size_t, double)>& setting,
                                        const std::vector<std::string>& on) {
-        std::pair<double, double> best{-1e9, -1e9};
-        std::vector<std::size_t> tied;
-        for (std::size_t c = 0; c < count; ++c) {
-            double worst = 1e9, sum = 0;
-            for (const double f : {0.75, 1.0, 1.25}) {
-                const double v = std::round(derived_value(setting(c, f), on) * 1e9) / 1e9;
-                worst = std::min(worst, v);
-                sum += v;
-            }
-            const std::pair<double, double> r{worst, sum};
-            if (r > best) tied.clear(), best = r;
-            if (r == best) tied.push_back(c);
-        }
-        return tied[tied.size() / 2];
+        return robust_choice(count, [&](std::size_t c, double f) { return derived_value(setting(c, f), on); });
     };
     const std::vector<double> low_penalties{0.5,    0.5625, 0.625, 0.6875, 0.75,  0.8125,
                                             0.84375, 0.875, 0.9375, 1.0,   1.125, 1.25, 1.5};
@@ -335,13 +326,15 @@ int main() {
         std::printf("| set |");
         for (const std::string& t : trials) std::printf(" %s (%s) |", t.c_str(), name(chosen[t]).c_str());
         std::printf(" 86 mean | exercise mean | mean |\n|---|---|---|---|---|---|---|---|\n");
+        std::map<std::string, Setting> held;   // recording -> the setting chosen without it
+        for (const std::string& t : trials) held.emplace(t, setting(chosen[t], 1.0));
         Scores four;
-        for (const std::string& t : trials) four[t] = scores_of(setting(chosen[t], 1.0).key, setting(chosen[t], 1.0).options).at(t);
+        for (const std::string& t : trials) four[t] = scores_of(held.at(t).key, held.at(t).options).at(t);
         print_held_out("the four as recorded", four);
         for (std::size_t i = 0; i < cases.size(); ++i) {
             Scores held_out;
             for (const std::string& t : trials)
-                if (Score x; cases_score(i, derived_of(setting(chosen[t], 1.0))[i], t, x)) held_out[t] = x;
+                if (Score x; cases_score(i, derived_of(held.at(t))[i], t, x)) held_out[t] = x;
             print_held_out(cases[i].name.c_str(), held_out);
         }
         std::printf("(the same rule on all four and all their takes chooses %s)\n", name(choose_on_derived(count, setting, trials)).c_str());
