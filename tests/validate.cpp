@@ -9,10 +9,12 @@
 // 2. Sensitivity: each default of the kernel method x0.75 and x1.25 on its own; mean F1 at 0.5 s may
 //    fall by at most 0.05.
 // 3. Derived sets (tests/derived_sets.hpp): trimmed takes, shortened behaviours, splice controls,
-//    subtle changes and their 30 fps versions, scored with the defaults, and in the sensitivity table
+//    subtle changes and their 30 fps versions, the recordings and their takes trimmed to 1.5 s played
+//    at 0.8 and 1.25 times their speed, scored with the defaults, and in the sensitivity table
 //    too; and two more leave-one-out tables in which the held-out recording's derived takes are held
 //    out with it: (d) the penalty, (e) the take-edge stage's shortest piece and contrast (the only
-//    defaults chosen with these sets). Reported, not yet targets.
+//    defaults chosen with these sets), each among the candidates whose cuts on the four recordings
+//    are the same at 120, 60 and 30 fps. Reported, not yet targets.
 // Prints the in-sample, the three leave-one-out, the derived and the sensitivity tables; exits 1 if a target of
 // issue 11 is missed (leave-one-out mean A >= 0.95 and F1 >= 0.90 in (a) to (e), sensitivity drop <= 0.05), 0
 // otherwise, 77 (skipped) without data.
@@ -353,19 +355,29 @@ int main() {
     struct Edge {
         double shortest, contrast;
     };
-    std::vector<Edge> edges;
-    for (const double shortest : {1.25, 1.5, 1.75})
-        for (const double contrast : {0.4, 0.45, 0.5, 0.6}) edges.push_back({shortest, contrast});
-    const auto edge_setting = [&](std::size_t c, double f) {
-        Setting s{"take edges " + std::to_string(edges[c].shortest) + " " + std::to_string(edges[c].contrast * f), defaults};
-        s.options.edges.shortest = edges[c].shortest;
-        s.options.edges.contrast = edges[c].contrast * f;
+    const auto with_edges = [&](Edge edge) {
+        Setting s{"take edges " + std::to_string(edge.shortest) + " " + std::to_string(edge.contrast), defaults};
+        s.options.edges.shortest = edge.shortest;
+        s.options.edges.contrast = edge.contrast;
         return s;
     };
+    // As for (d): a candidate whose cuts differ at 120, 60 and 30 fps on one of the four is not chosen.
+    std::vector<Edge> edges;
+    std::string candidates;
+    for (const double shortest : {1.25, 1.5, 1.75})
+        for (const double contrast : {0.4, 0.45, 0.5, 0.6}) {
+            if (same_at_every_rate(with_edges({shortest, contrast}).options))
+                edges.push_back({shortest, contrast}), candidates += " " + as_written(shortest) + " s / " + as_written(contrast);
+        }
+    if (edges.empty()) {
+        std::printf("\nTargets (e): no take-edge setting keeps the cuts of the four recordings at 120, 60 and 30 fps\nNOT MET\n");
+        return 1;
+    }
+    const auto edge_setting = [&](std::size_t c, double f) { return with_edges({edges[c].shortest, edges[c].contrast * f}); };
     std::printf("\nLeave-one-recording-out with the derived takes, (e) the take-edge stage's shortest piece and contrast chosen "
-                "the same way (%zu candidates: shortest 1.25, 1.5, 1.75 s x contrast 0.4, 0.45, 0.5, 0.6), penalty %g s "
-                "(A / F1 at 0.5 s)\n\n",
-                edges.size(), defaults.change_points.penalty);
+                "the same way (of shortest 1.25, 1.5, 1.75 s x contrast 0.4, 0.45, 0.5, 0.6, the %zu whose cuts on the four "
+                "recordings are the same at 120, 60 and 30 fps:%s), penalty %g s (A / F1 at 0.5 s)\n\n",
+                edges.size(), candidates.c_str(), defaults.change_points.penalty);
     const Scores e = leave_one_out_derived(edges.size(), edge_setting, [&](std::size_t c) {
         return "shortest " + as_written(edges[c].shortest) + " s, contrast " + as_written(edges[c].contrast);
     });
