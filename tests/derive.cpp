@@ -4,7 +4,8 @@
 //
 //   mocapseg-derive build/derived
 //   cd build/derived/trimmed_1.5_s && mocapseg-cli eval --truth cuts.tsv --truth labels.tsv *.amc
-//   (the "..._at_30_fps" folders hold 30 fps motion: add --fps 30)
+//   (the "..._at_30_fps" folders hold 30 fps motion: add --fps 30; "..._at_tempo_0.8" --fps 96 and
+//   "..._at_tempo_1.25" --fps 150)
 //
 // OUTDIR must be new or empty; the files belong in the build tree or a temporary folder, never in
 // the sources. Prints how each set was made and each splice's and graft's checks. Exit 0, 1 on an

@@ -23,11 +23,13 @@ const std::vector<std::string> development_recordings{"86_01", "86_09", "13_29",
 
 long frames_of(double seconds, double fps) { return std::lround(seconds * fps); }
 
-std::string seconds_text(double seconds) {
+std::string number_text(double x) {
     char text[32];
-    std::snprintf(text, sizeof text, "%g s", seconds);
+    std::snprintf(text, sizeof text, "%g", x);
     return text;
 }
+
+std::string seconds_text(double seconds) { return number_text(seconds) + " s"; }
 
 /// Quaternions (w, x, y, z) of every bone with a rotational dof, the root's included, each made
 /// continuous in sign along the take so that frame differences are rotation differences.
@@ -556,6 +558,14 @@ Take decimated(const Take& take, int step) {
     return result;
 }
 
+Take retimed(const Take& take, double tempo) {
+    if (!(tempo > 0)) throw std::invalid_argument(take.name + ": a tempo must be positive");
+    Take result = take;
+    result.name += " at tempo " + number_text(tempo);
+    result.fps = take.fps * tempo;
+    return result;
+}
+
 std::string describe(const Splice& s) {
     const auto ratio = [](double x, double of) { return of > 0 ? x / of : 0.0; };
     char text[256];
@@ -687,6 +697,20 @@ std::vector<DerivedSet> make_sets(const std::vector<Take>& development) {
         DerivedSet low{sets[i].name + " at 30 fps", "every 4th frame of \"" + sets[i].name + "\"", {}, sets[i].edge_cuts, {}};
         for (const Take& t : sets[i].takes) low.takes.push_back(decimated(t, 4));
         sets.push_back(std::move(low));
+    }
+    // A slower or faster performer: the take-edge stage's shortest piece, the penalty and every window
+    // are durations, and a behaviour's end (rising from the last squat) lasts 1 / tempo times as long.
+    const DerivedSet& trimmed_1_5 =
+        *std::find_if(sets.begin(), sets.end(), [](const DerivedSet& s) { return s.name == "trimmed 1.5 s"; });
+    for (const double tempo : {0.8, 1.25}) {
+        const std::string at = " at tempo " + number_text(tempo),
+                          read = " read at " + number_text(120 * tempo) + " fps instead of 120: the motion " + number_text(tempo) + " times as fast";
+        DerivedSet four{"the four as recorded" + at, "the frames of the four recordings" + read, {}, false, {}};
+        for (const Take& t : development) four.takes.push_back(retimed(t, tempo));
+        DerivedSet trimmed{trimmed_1_5.name + at, "the frames of \"" + trimmed_1_5.name + "\"" + read, {}, true, {}};
+        for (const Take& t : trimmed_1_5.takes) trimmed.takes.push_back(retimed(t, tempo));
+        sets.push_back(std::move(four));
+        sets.push_back(std::move(trimmed));
     }
     return sets;
 }

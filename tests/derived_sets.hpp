@@ -24,6 +24,8 @@
 //   - grafted(...): the arms (clavicle to fingers) of another behaviour over a stretch of a walk,
 //     cross-faded by slerp; kept only if plausible (check_plausibility: forward kinematics and limits).
 //   - decimated(take, 4): every 4th frame, 120 -> 30 fps.
+//   - retimed(take, 0.8): the same frames at 0.8 x the frame rate (96 fps), as a performer 0.8 x as fast
+//     would be recorded: every duration x 1.25, every frame and truth number unchanged.
 // Truth is moved by one rule for all of them (map_truth): a truth number b (the last frame of the
 // segment a cut ends) becomes the count of the take's frames that come from frames <= b. Frames cut
 // away therefore collapse onto the join; a cut whose most likely frame leaves the take (at or before
@@ -162,6 +164,9 @@ std::vector<double> beyond_limits(const Take& take, long row);
 /// Every `step`-th frame from the first, at fps / step, truth mapped.
 Take decimated(const Take& take, int step);
 
+/// The same frames, truth and marks at fps x `tempo` (> 0): the motion `tempo` times as fast.
+Take retimed(const Take& take, double tempo);
+
 /// A set of derived takes and how it was made.
 struct DerivedSet {
     std::string name;           // "trimmed 1.5 s"
@@ -172,7 +177,8 @@ struct DerivedSet {
 };
 
 /// Every set: trimmed (1, 1.5, 2, 3 s), shortened (1.5, 2, 3 s), splice controls and their unspliced
-/// twins, subtle changes, then the 30 fps version of each.
+/// twins, subtle changes, then the 30 fps version of each, then the recordings as they are and
+/// trimmed 1.5 s at tempo 0.8 and 1.25.
 std::vector<DerivedSet> make_sets(const std::vector<Take>& development);
 
 /// What scoring a take needs, computed once.

@@ -259,3 +259,30 @@ TEST_CASE("kernel method on trimmed takes and shortened behaviours keeps its mea
     const derived::Summary c = derived_summary("splice controls", controls);
     CHECK(c.false_near_marks == 0);
 }
+
+TEST_CASE("kernel method on the four and their trimmed takes played at 0.8 and 1.25 times their speed keeps its measured accuracy") {
+    MOCAPSEG_REQUIRE_DEVELOPMENT_DATA();
+    const std::vector<derived::Take> four =
+        derived::load_development(test_support::cmu_data(""), test_support::exercise_data(""));
+    std::vector<derived::Take> slow, fast, trimmed_fast;
+    for (const derived::Take& t : four) {
+        slow.push_back(derived::retimed(t, 0.8));
+        fast.push_back(derived::retimed(t, 1.25));
+        trimmed_fast.push_back(derived::retimed(derived::trimmed(t, 1.5), 1.25));
+    }
+    // Measured with the defaults (make validate). At 0.8 the take-edge stage cuts off 13_29's last
+    // 1.5 s, where the subject rises from the last squat and stops (README, "Choosing the defaults").
+    const derived::Summary s = derived_summary("tempo 0.8", slow);
+    INFO("tempo 0.8: A " << s.mean_accuracy << ", F1 " << s.mean_f1);
+    CHECK(s.mean_accuracy >= 0.939 - 0.01);
+    CHECK(s.mean_f1 >= 0.904 - 0.01);
+    const derived::Summary f = derived_summary("tempo 1.25", fast);
+    INFO("tempo 1.25: A " << f.mean_accuracy << ", F1 " << f.mean_f1);
+    CHECK(f.mean_accuracy >= 0.972 - 0.01);
+    CHECK(f.mean_f1 >= 0.972 - 0.01);
+    const derived::Summary t = derived_summary("trimmed 1.5 s at tempo 1.25", trimmed_fast);
+    INFO("trimmed 1.5 s at tempo 1.25: A " << t.mean_accuracy << ", F1 " << t.mean_f1 << ", first/last found " << t.all_edge_found);
+    CHECK(t.mean_accuracy >= 0.941 - 0.01);
+    CHECK(t.mean_f1 >= 0.875 - 0.01);
+    CHECK(t.all_edge_found >= 7);
+}

@@ -237,3 +237,18 @@ TEST_CASE("a derived set written to disk reads back as the same motion and truth
     CHECK(back.segments == set.takes[0].truth.segments);
     CHECK_THROWS_WITH(derived::write_set(set, folder), Catch::Contains("not empty"));   // never into a folder that holds files
 }
+
+TEST_CASE("a take at tempo 0.8 is the same frames and truth at 96 fps, every duration 1.25 times as long") {
+    MOCAPSEG_REQUIRE_DEVELOPMENT_DATA();
+    const derived::Take& full = recording("13_29");
+    const derived::Take slow = derived::retimed(full, 0.8);
+    CHECK(slow.fps == Approx(96));
+    CHECK(slow.name == "13_29 at tempo 0.8");
+    CHECK(slow.motion.values == full.motion.values);
+    REQUIRE(slow.truth.cuts.size() == full.truth.cuts.size());
+    for (std::size_t c = 0; c < full.truth.cuts.size(); ++c) CHECK(slow.truth.cuts[c] == full.truth.cuts[c]);
+    // The knee raise starts at 22.5 s at 120 fps (2700 frames before it): 28.125 s at 96 fps.
+    REQUIRE(full.truth.cuts[3].most_likely == 2701);
+    CHECK((slow.truth.cuts[3].most_likely - 1) / slow.fps == Approx(28.125));
+    CHECK_THROWS_AS(derived::retimed(full, 0), std::invalid_argument);
+}
