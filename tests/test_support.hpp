@@ -82,6 +82,30 @@ mocapseg::KernelBand make_kernel(Eigen::Index clips, int width, Similarity simil
     return mocapseg::clip_kernel(make_band(clips, width, similarity), means, 1, options);
 }
 
+/// A kernel of pieces of the given lengths, labelled in turn by `names`: 1 inside a label,
+/// `between(a, b)` across labels a and b; the band `width` wide (0: the whole recording).
+template <class Between>
+mocapseg::KernelBand pieces(const std::vector<Eigen::Index>& lengths, const std::vector<int>& names, Between between, int width = 0) {
+    std::vector<int> label;
+    for (std::size_t p = 0; p < lengths.size(); ++p) label.insert(label.end(), static_cast<std::size_t>(lengths[p]), names[p]);
+    const auto clips = static_cast<Eigen::Index>(label.size());
+    return make_kernel(clips, width > 0 ? width : static_cast<int>(clips - 1), [&](Eigen::Index i, int d) {
+        const int a = label[static_cast<std::size_t>(i)], b = label[static_cast<std::size_t>(i + d)];
+        return a == b ? 1.0 : between(a, b);
+    });
+}
+/// The same with one kernel value across every two labels.
+inline mocapseg::KernelBand pieces(const std::vector<Eigen::Index>& lengths, const std::vector<int>& names, double between, int width = 0) {
+    return pieces(lengths, names, [between](int, int) { return between; }, width);
+}
+
+/// `count` pieces of `length` clips alternating between two labels (a periodic behaviour).
+inline mocapseg::KernelBand alternating(int count, Eigen::Index length, double between) {
+    std::vector<int> names;
+    for (int p = 0; p < count; ++p) names.push_back(p % 2);
+    return pieces(std::vector<Eigen::Index>(static_cast<std::size_t>(count), length), names, between);
+}
+
 inline bool cmu_available() { return std::filesystem::exists(cmu_data("86.asf")); }
 inline bool exercise_available() { return std::filesystem::exists(exercise_data("13.asf")); }
 

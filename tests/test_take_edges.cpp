@@ -9,21 +9,7 @@ namespace {
 
 using Cuts = std::vector<Eigen::Index>;
 
-// Pieces of the given lengths, labelled in turn by `names`; kernel 1 inside a label, `between(a, b)`
-// across labels a and b.
-template <class Between>
-mocapseg::KernelBand pieces(const std::vector<Eigen::Index>& lengths, const std::vector<int>& names, Between between, int width = 0) {
-    std::vector<int> label;
-    for (std::size_t p = 0; p < lengths.size(); ++p) label.insert(label.end(), static_cast<std::size_t>(lengths[p]), names[p]);
-    const auto clips = static_cast<Eigen::Index>(label.size());
-    return test_support::make_kernel(clips, width > 0 ? width : static_cast<int>(clips - 1), [&](Eigen::Index i, int d) {
-        const int a = label[static_cast<std::size_t>(i)], b = label[static_cast<std::size_t>(i + d)];
-        return a == b ? 1.0 : between(a, b);
-    });
-}
-mocapseg::KernelBand pieces(const std::vector<Eigen::Index>& lengths, const std::vector<int>& names, double between, int width = 0) {
-    return pieces(lengths, names, [between](int, int) { return between; }, width);
-}
+using test_support::pieces;
 
 const mocapseg::TakeEdgeClips settings{8, 20, 0.45};
 
@@ -44,10 +30,7 @@ TEST_CASE("a short behaviour at the start or the end of a take is cut off where 
 
 TEST_CASE("the start of a periodic behaviour recurs later in its segment and is not cut") {
     // A and B alternate every 6 clips: every piece of L clips finds a stretch of the same phase later.
-    std::vector<Eigen::Index> lengths(12, 6);
-    std::vector<int> names;
-    for (int p = 0; p < 12; ++p) names.push_back(p % 2);
-    CHECK(mocapseg::split_take_edges(pieces(lengths, names, 0.3), {}, settings).empty());
+    CHECK(mocapseg::split_take_edges(test_support::alternating(12, 6, 0.3), {}, settings).empty());
 }
 
 TEST_CASE("a first piece that differs from the rest by less than the contrast stays") {
