@@ -233,15 +233,19 @@ TEST_CASE("kernel method on trimmed takes and shortened behaviours keeps its mea
     MOCAPSEG_REQUIRE_DEVELOPMENT_DATA();
     const std::vector<derived::Take> four =
         derived::load_development(test_support::cmu_data(""), test_support::exercise_data(""));
-    std::vector<derived::Take> trimmed_1, trimmed_15, shortened, controls;
+    std::vector<derived::Take> trimmed_1, trimmed_15, shortened_15, shortened, controls;
     for (const derived::Take& t : four) {
         trimmed_1.push_back(derived::trimmed(t, 1.0));
         trimmed_15.push_back(derived::trimmed(t, 1.5));
-        for (std::size_t s = 1; s + 1 < t.truth.segments.size(); ++s) shortened.push_back(derived::shortened(t, s, 2.0));
+        for (std::size_t s = 1; s + 1 < t.truth.segments.size(); ++s) {
+            shortened_15.push_back(derived::shortened(t, s, 1.5));
+            shortened.push_back(derived::shortened(t, s, 2.0));
+        }
         controls.push_back(derived::spliced(t, derived::control_splices(t), t.name + " splice controls"));
     }
-    // Measured with the defaults; only the take-edge stage's contrast and shortest piece were chosen with
-    // the trimmed and shortened sets (leave-one-recording-out: README, "Choosing the defaults").
+    // Measured with the defaults; only the take-edge stage's contrast and shortest piece and the
+    // interruption stage's flank were chosen with the derived sets (leave-one-recording-out: README,
+    // "Choosing the defaults").
     const derived::Summary a = derived_summary("trimmed 1.5 s", trimmed_15);
     INFO("trimmed 1.5 s: A " << a.mean_accuracy << ", F1 " << a.mean_f1 << ", first/last found " << a.all_edge_found);
     CHECK(a.mean_accuracy >= 0.954 - 0.01);
@@ -252,10 +256,15 @@ TEST_CASE("kernel method on trimmed takes and shortened behaviours keeps its mea
     CHECK(a1.mean_accuracy >= 0.938 - 0.01);
     CHECK(a1.mean_f1 >= 0.917 - 0.01);
     CHECK(a1.all_edge_found >= 7);
+    // With the interruption stage, 86_01's jump and punch between two walks are found at 1.5 and 2 s.
+    const derived::Summary b15 = derived_summary("shortened to 1.5 s", shortened_15);
+    INFO("shortened to 1.5 s: A " << b15.mean_accuracy << ", F1 " << b15.mean_f1);
+    CHECK(b15.mean_accuracy >= 0.954 - 0.01);
+    CHECK(b15.mean_f1 >= 0.906 - 0.01);
     const derived::Summary b = derived_summary("shortened to 2 s", shortened);
     INFO("shortened to 2 s: A " << b.mean_accuracy << ", F1 " << b.mean_f1);
-    CHECK(b.mean_accuracy >= 0.913 - 0.01);
-    CHECK(b.mean_f1 >= 0.883 - 0.01);
+    CHECK(b.mean_accuracy >= 0.951 - 0.01);
+    CHECK(b.mean_f1 >= 0.907 - 0.01);
     const derived::Summary c = derived_summary("splice controls", controls);
     CHECK(c.false_near_marks == 0);
 }

@@ -12,11 +12,11 @@
 //    subtle changes and their 30 fps versions, the recordings and their takes trimmed to 1.5 s played
 //    at 0.8 and 1.25 times their speed, scored with the defaults, and in the sensitivity table
 //    too; and two more leave-one-out tables in which the held-out recording's derived takes are held
-//    out with it: (d) the penalty, (e) the take-edge stage's shortest piece and contrast (the only
-//    defaults chosen with these sets), each among the candidates whose cuts on the four recordings
-//    are the same at 120, 60 and 30 fps. Reported, not yet targets.
+//    out with it: (d) the penalty, (e) the take-edge stage's shortest piece and contrast and (f) the
+//    interruption stage's flank (the only defaults chosen with these sets), each among the candidates
+//    whose cuts on the four recordings are the same at 120, 60 and 30 fps. Reported, not yet targets.
 // Prints the in-sample, the three leave-one-out, the derived and the sensitivity tables; exits 1 if a target of
-// issue 11 is missed (leave-one-out mean A >= 0.95 and F1 >= 0.90 in (a) to (e), sensitivity drop <= 0.05), 0
+// issue 11 is missed (leave-one-out mean A >= 0.95 and F1 >= 0.90 in (a) to (f), sensitivity drop <= 0.05), 0
 // otherwise, 77 (skipped) without data.
 #include "derived_sets.hpp"
 
@@ -382,6 +382,29 @@ int main() {
         return "shortest " + as_written(edges[c].shortest) + " s, contrast " + as_written(edges[c].contrast);
     });
 
+    // (f) The same for the interruption stage's flank (scaled for the robust rule: how long the
+    // interrupted behaviour must go on is what decides), its contrast at the default.
+    const auto with_flank = [&](double flank) {
+        Setting s{"interruption flank " + std::to_string(flank), defaults};
+        s.options.interruptions.flank = flank;
+        return s;
+    };
+    std::vector<double> flanks;
+    std::string flank_candidates;
+    for (const double flank : {3.0, 3.5, 4.0, 4.5, 5.0})
+        if (same_at_every_rate(with_flank(flank).options)) flanks.push_back(flank), flank_candidates += " " + as_written(flank) + " s";
+    if (flanks.empty()) {
+        std::printf("\nTargets (f): no interruption flank keeps the cuts of the four recordings at 120, 60 and 30 fps\nNOT MET\n");
+        return 1;
+    }
+    std::printf("\nLeave-one-recording-out with the derived takes, (f) the interruption stage's flank chosen the same way (of "
+                "3, 3.5, 4, 4.5 and 5 s, the %zu whose cuts on the four recordings are the same at 120, 60 and 30 fps:%s), "
+                "contrast %g (A / F1 at 0.5 s)\n\n",
+                flanks.size(), flank_candidates.c_str(), defaults.interruptions.contrast);
+    const Scores flank_scores = leave_one_out_derived(
+        flanks.size(), [&](std::size_t c, double factor) { return with_flank(flanks[c] * factor); },
+        [&](std::size_t c) { return "flank " + as_written(flanks[c]) + " s"; });
+
     std::printf("\nSensitivity: each kernel-method default x0.75 and x1.25 alone (mean A / mean F1 at 0.5 s)\n\n");
     std::printf("| option | default | x0.75 | x1.25 | largest F1 drop |\n|---|---|---|---|---|\n");
     const double base_f1 = mean(scores_of("kernel default", defaults), trials, &Score::f1);
@@ -417,7 +440,7 @@ int main() {
     derived::print_sensitivity(cases, derived_defaults, derived_variants);
     bool ok = worst_drop <= 0.05 + 1e-9;
     for (const auto& [name, held_out] : {std::make_pair("(a)", a), std::make_pair("(b)", b), std::make_pair("(c)", c), std::make_pair("(d)", d),
-                                         std::make_pair("(e)", e)}) {
+                                         std::make_pair("(e)", e), std::make_pair("(f)", flank_scores)}) {
         const double loo_a = mean(held_out, trials, &Score::accuracy), loo_f1 = mean(held_out, trials, &Score::f1);
         std::printf("\nTargets %s: leave-one-out mean A %.3f (>= 0.95), F1 %.3f (>= 0.90)", name, loo_a, loo_f1);
         ok = ok && loo_a >= 0.95 && loo_f1 >= 0.90;

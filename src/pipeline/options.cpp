@@ -47,6 +47,15 @@ KernelClips kernel_clips(const Options& options, double fps) {
     c.edges.shortest = std::max<Eigen::Index>(c.change_points.min_clips, clips_at_least(options.edges.shortest, c.clip_seconds));
     c.edges.longest = clips_of(options.edges.longest, c.clip_seconds);
     c.edges.contrast = options.edges.contrast;
+    // An interruption is a segment too; its flanks are measured in shortest segments, and "steady" is
+    // "recurs" as the cycle merge judges it.
+    const InterruptionOptions& i = options.interruptions;
+    c.interruptions.shortest = std::max<Eigen::Index>(c.change_points.min_clips, clips_at_least(i.shortest, c.clip_seconds));
+    c.interruptions.longest = clips_of(i.longest, c.clip_seconds);
+    c.interruptions.flank = std::max<Eigen::Index>(c.change_points.min_clips, clips_at_least(i.flank, c.clip_seconds));
+    c.interruptions.block = c.change_points.min_clips;
+    c.interruptions.steady = options.cycles.similarity;
+    c.interruptions.contrast = i.contrast;
     c.score.window = std::max(1, clips_of(options.score.window, c.clip_seconds));
     c.score.floor = options.score.floor;
     const Eigen::Index width = std::max<Eigen::Index>(c.change_points.max_clips - 1, 2 * c.score.window - 1);

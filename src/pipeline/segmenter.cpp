@@ -15,6 +15,7 @@
 #include "mocapseg/stages/cut_placement.hpp"
 #include "mocapseg/stages/cut_score.hpp"
 #include "mocapseg/stages/cycle_merge.hpp"
+#include "mocapseg/stages/interruptions.hpp"
 #include "mocapseg/stages/take_edges.hpp"
 #include "mocapseg/stages/transition_merge.hpp"
 
@@ -198,8 +199,9 @@ void Segmenter::fit_kernel(Observer& observer, Fit& fit) {
         }
         {
             StageTimer timer(times_, Stage::cut_scores);
-            // A behaviour cut short by the take's start or end is tested like a score, on its own terms.
-            placed = split_take_edges(kernel, std::move(placed), kernel_.edges);
+            // A behaviour cut short by the take's start or end, or interrupting a steady one, is tested
+            // like a score, on its own terms.
+            placed = split_interruptions(kernel, split_take_edges(kernel, std::move(placed), kernel_.edges), kernel_.interruptions);
             // The shortest segment holds in frames, after placement and with a short last clip.
             const long min_frames = static_cast<long>(std::ceil(options_.change_points.min_segment * fps_ - 1e-9));
             cuts = score_cuts(kernel, drop_short_segments(kernel, placed, kernel_.score.window, min_frames, clip_length_, frames_),

@@ -31,6 +31,7 @@
 #include "mocapseg/stages/cycle_merge.hpp"
 #include "mocapseg/stages/filters.hpp"
 #include "mocapseg/stages/graph.hpp"
+#include "mocapseg/stages/interruptions.hpp"
 #include "mocapseg/stages/kmeans.hpp"
 #include "mocapseg/stages/take_edges.hpp"
 #include "mocapseg/stages/transition_merge.hpp"
@@ -44,7 +45,7 @@ namespace mocapseg {
 /// Which method cuts the recording.
 enum class Method {
     kernel,   // the default: kernel change points (clip_kernel, change_points, cycle_merge, transition_merge,
-              // cut_placement, take_edges, cut_score)
+              // cut_placement, take_edges, interruptions, cut_score)
     paper     // Hu et al. exactly as published: graph, embedding, k-means, filters
 };
 
@@ -66,6 +67,7 @@ struct Options {
     TransitionOptions transitions;    // the longest piece that is a transition
     PlacementOptions placement;       // how far a cut may move, guard
     TakeEdgeOptions edges;            // a behaviour cut short by the take's start or end: its length, contrast
+    InterruptionOptions interruptions;  // a short behaviour inside a steady one: its length, the flanks, contrast
     CutScoreOptions score;            // score window, floor
     // Both methods: how alike segments must be to share a behaviour.
     BehaviourOptions behaviours;      // motion and pose scales, cross-recording threshold, trim
@@ -106,6 +108,7 @@ struct Options {
         TransitionOptions::fields(self.transitions, visit);
         PlacementOptions::fields(self.placement, visit);
         TakeEdgeOptions::fields(self.edges, visit);
+        InterruptionOptions::fields(self.interruptions, visit);
         CutScoreOptions::fields(self.score, visit);
     }
 };
@@ -120,6 +123,7 @@ struct KernelClips {
     TransitionClips transitions;
     PlacementClips placement;
     TakeEdgeClips edges;
+    InterruptionClips interruptions;
     CutScoreClips score;
     int band_width = 159;            // clips: the longest segment's pairs and two score windows fit
 };

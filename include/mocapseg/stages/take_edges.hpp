@@ -17,7 +17,8 @@
 // tested, where nothing follows or precedes the piece to pay for a cut with. Inside a take the same
 // test fails: the sub-movements of an exercise (one knee before both, one side of a toe touch) differ
 // from the rest of their segment by 0.70 to 0.94, as much as behaviours do (README, "Choosing the
-// defaults", issue 18's fourth round).
+// defaults", issue 18's fourth round); inside a take, interruptions.hpp asks in addition that the
+// behaviour around the piece be steady.
 //
 // The numbers, from the development recordings and their trimmed and shortened takes: different
 // behaviours differ by 0.7 to 1.4 in the kernel; leave-one-recording-out (make validate's (e)) over
