@@ -31,7 +31,8 @@ double unsteadiness(const KernelBand& kernel, Eigen::Index a, const Interruption
 std::pair<Eigen::Index, Eigen::Index> interruption(const KernelBand& kernel, Eigen::Index s, Eigen::Index e, const InterruptionClips& c) {
     const Eigen::Index flank = c.flank;
     std::pair<Eigen::Index, Eigen::Index> found{-1, -1};
-    if (e - s < 2 * flank + c.shortest) return found;
+    // Nothing to test where no piece fits the segment, or the band, with both flanks.
+    if (2 * flank + c.shortest > std::min<Eigen::Index>(e - s, kernel.width)) return found;
     std::vector<double> unsteady(static_cast<std::size_t>(e - flank - s + 1));
     for (Eigen::Index a = s; a + flank <= e; ++a) unsteady[static_cast<std::size_t>(a - s)] = unsteadiness(kernel, a, c);
     const auto steady_from = [&](Eigen::Index a) { return unsteady[static_cast<std::size_t>(a - s)] < c.steady; };
