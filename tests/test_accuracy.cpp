@@ -227,6 +227,15 @@ derived::Summary derived_summary(const std::string& name, const std::vector<deri
     return derived::summarize(cases.front(), derived::score(cases, mocapseg::Options{}).front());
 }
 
+// The same, checked against its measured mean A and F1 at 0.5 s less 0.01.
+derived::Summary check_measured(const std::string& name, const std::vector<derived::Take>& takes, double accuracy, double f1) {
+    const derived::Summary s = derived_summary(name, takes);
+    INFO(name << ": A " << s.mean_accuracy << ", F1 " << s.mean_f1 << ", first/last found " << s.all_edge_found);
+    CHECK(s.mean_accuracy >= accuracy - 0.01);
+    CHECK(s.mean_f1 >= f1 - 0.01);
+    return s;
+}
+
 }  // namespace
 
 TEST_CASE("kernel method on trimmed takes and shortened behaviours keeps its measured accuracy, with no false cut within 1 s of a splice") {
@@ -246,25 +255,11 @@ TEST_CASE("kernel method on trimmed takes and shortened behaviours keeps its mea
     // Measured with the defaults; only the take-edge stage's contrast and shortest piece and the
     // interruption stage's flank were chosen with the derived sets (leave-one-recording-out: README,
     // "Choosing the defaults").
-    const derived::Summary a = derived_summary("trimmed 1.5 s", trimmed_15);
-    INFO("trimmed 1.5 s: A " << a.mean_accuracy << ", F1 " << a.mean_f1 << ", first/last found " << a.all_edge_found);
-    CHECK(a.mean_accuracy >= 0.954 - 0.01);
-    CHECK(a.mean_f1 >= 0.972 - 0.01);
-    CHECK(a.all_edge_found == 8);
-    const derived::Summary a1 = derived_summary("trimmed 1 s", trimmed_1);
-    INFO("trimmed 1 s: A " << a1.mean_accuracy << ", F1 " << a1.mean_f1 << ", first/last found " << a1.all_edge_found);
-    CHECK(a1.mean_accuracy >= 0.938 - 0.01);
-    CHECK(a1.mean_f1 >= 0.917 - 0.01);
-    CHECK(a1.all_edge_found >= 7);
+    CHECK(check_measured("trimmed 1.5 s", trimmed_15, 0.954, 0.972).all_edge_found == 8);
+    CHECK(check_measured("trimmed 1 s", trimmed_1, 0.938, 0.917).all_edge_found >= 7);
     // With the interruption stage, 86_01's jump and punch between two walks are found at 1.5 and 2 s.
-    const derived::Summary b15 = derived_summary("shortened to 1.5 s", shortened_15);
-    INFO("shortened to 1.5 s: A " << b15.mean_accuracy << ", F1 " << b15.mean_f1);
-    CHECK(b15.mean_accuracy >= 0.954 - 0.01);
-    CHECK(b15.mean_f1 >= 0.906 - 0.01);
-    const derived::Summary b = derived_summary("shortened to 2 s", shortened);
-    INFO("shortened to 2 s: A " << b.mean_accuracy << ", F1 " << b.mean_f1);
-    CHECK(b.mean_accuracy >= 0.951 - 0.01);
-    CHECK(b.mean_f1 >= 0.907 - 0.01);
+    check_measured("shortened to 1.5 s", shortened_15, 0.954, 0.906);
+    check_measured("shortened to 2 s", shortened, 0.951, 0.907);
     const derived::Summary c = derived_summary("splice controls", controls);
     CHECK(c.false_near_marks == 0);
 }
@@ -281,17 +276,7 @@ TEST_CASE("kernel method on the four and their trimmed takes played at 0.8 and 1
     }
     // Measured with the defaults (make validate). At 0.8 the take-edge stage cuts off 13_29's last
     // 1.5 s, where the subject rises from the last squat and stops (README, "Choosing the defaults").
-    const derived::Summary s = derived_summary("tempo 0.8", slow);
-    INFO("tempo 0.8: A " << s.mean_accuracy << ", F1 " << s.mean_f1);
-    CHECK(s.mean_accuracy >= 0.939 - 0.01);
-    CHECK(s.mean_f1 >= 0.904 - 0.01);
-    const derived::Summary f = derived_summary("tempo 1.25", fast);
-    INFO("tempo 1.25: A " << f.mean_accuracy << ", F1 " << f.mean_f1);
-    CHECK(f.mean_accuracy >= 0.972 - 0.01);
-    CHECK(f.mean_f1 >= 0.972 - 0.01);
-    const derived::Summary t = derived_summary("trimmed 1.5 s at tempo 1.25", trimmed_fast);
-    INFO("trimmed 1.5 s at tempo 1.25: A " << t.mean_accuracy << ", F1 " << t.mean_f1 << ", first/last found " << t.all_edge_found);
-    CHECK(t.mean_accuracy >= 0.941 - 0.01);
-    CHECK(t.mean_f1 >= 0.875 - 0.01);
-    CHECK(t.all_edge_found >= 7);
+    check_measured("tempo 0.8", slow, 0.939, 0.904);
+    check_measured("tempo 1.25", fast, 0.972, 0.972);
+    CHECK(check_measured("trimmed 1.5 s at tempo 1.25", trimmed_fast, 0.941, 0.875).all_edge_found >= 7);
 }

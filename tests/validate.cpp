@@ -284,9 +284,14 @@ int main() {
         }
         return true;
     };
-    std::vector<double> consistent;
-    for (const double penalty : low_penalties)
-        if (same_at_every_rate(with_penalty(penalty).options)) consistent.push_back(penalty);
+    // The candidates of `all` whose options keep that promise, in order.
+    const auto at_every_rate = [&](const auto& all, const auto& options_of) {
+        std::decay_t<decltype(all)> kept;
+        for (const auto& candidate : all)
+            if (same_at_every_rate(options_of(candidate))) kept.push_back(candidate);
+        return kept;
+    };
+    const std::vector<double> consistent = at_every_rate(low_penalties, [&](double penalty) { return with_penalty(penalty).options; });
     std::printf("\nPenalties whose cuts on the four recordings are the same at 120, 60 and 30 fps (within 0.25 s):");
     for (const double penalty : consistent) std::printf(" %g", penalty);
     std::printf("%s\n", consistent.empty() ? " none" : "");
@@ -362,13 +367,12 @@ int main() {
         return s;
     };
     // As for (d): a candidate whose cuts differ at 120, 60 and 30 fps on one of the four is not chosen.
-    std::vector<Edge> edges;
-    std::string candidates;
+    std::vector<Edge> grid;
     for (const double shortest : {1.25, 1.5, 1.75})
-        for (const double contrast : {0.4, 0.45, 0.5, 0.6}) {
-            if (same_at_every_rate(with_edges({shortest, contrast}).options))
-                edges.push_back({shortest, contrast}), candidates += " " + as_written(shortest) + " s / " + as_written(contrast);
-        }
+        for (const double contrast : {0.4, 0.45, 0.5, 0.6}) grid.push_back({shortest, contrast});
+    const std::vector<Edge> edges = at_every_rate(grid, [&](Edge edge) { return with_edges(edge).options; });
+    std::string candidates;
+    for (const Edge& edge : edges) candidates += " " + as_written(edge.shortest) + " s / " + as_written(edge.contrast);
     if (edges.empty()) {
         std::printf("\nTargets (e): no take-edge setting keeps the cuts of the four recordings at 120, 60 and 30 fps\nNOT MET\n");
         return 1;
@@ -389,10 +393,10 @@ int main() {
         s.options.interruptions.flank = flank;
         return s;
     };
-    std::vector<double> flanks;
+    const std::vector<double> flanks =
+        at_every_rate(std::vector<double>{3.0, 3.5, 4.0, 4.5, 5.0}, [&](double flank) { return with_flank(flank).options; });
     std::string flank_candidates;
-    for (const double flank : {3.0, 3.5, 4.0, 4.5, 5.0})
-        if (same_at_every_rate(with_flank(flank).options)) flanks.push_back(flank), flank_candidates += " " + as_written(flank) + " s";
+    for (const double flank : flanks) flank_candidates += " " + as_written(flank) + " s";
     if (flanks.empty()) {
         std::printf("\nTargets (f): no interruption flank keeps the cuts of the four recordings at 120, 60 and 30 fps\nNOT MET\n");
         return 1;
