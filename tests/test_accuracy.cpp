@@ -238,6 +238,20 @@ derived::Summary check_measured(const std::string& name, const std::vector<deriv
 
 }  // namespace
 
+TEST_CASE("kernel method keeps the four development recordings' cuts at a quarter less and a quarter more penalty") {
+    MOCAPSEG_REQUIRE_DEVELOPMENT_DATA();
+    // At 0.9375 s the search sets off 14_14's last 2.5 s (the subject stops twisting); the take-edge
+    // stage joins them again, as they recur in the twist before them (README, "Choosing the defaults").
+    for (const double penalty : {0.9375, 1.5625}) {
+        INFO("penalty " << penalty);
+        mocapseg::Options options;
+        options.change_points.penalty = penalty;
+        check_table(evaluate_files(development_files(), development_truth(), options),
+                    {{"86_01", 0.9924, 1.0}, {"86_09", 0.9239, 0.889}, {"13_29", 0.9819, 1.0}, {"14_14", 0.9968, 1.0}},
+                    {"mean", 0.9737, 0.972});
+    }
+}
+
 TEST_CASE("kernel method on trimmed takes and shortened behaviours keeps its measured accuracy, with no false cut within 1 s of a splice") {
     MOCAPSEG_REQUIRE_DEVELOPMENT_DATA();
     const std::vector<derived::Take> four =

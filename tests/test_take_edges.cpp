@@ -68,3 +68,30 @@ TEST_CASE("a piece is compared only with the stretches the kernel band holds wit
     CHECK(mocapseg::split_take_edges(pieces({12, 60}, {0, 1}, 0.3, 24), {}, settings) == Cuts{12});
     CHECK(mocapseg::split_take_edges(pieces({12, 60}, {0, 1}, 0.3, 23), {}, settings) == Cuts{11});
 }
+
+TEST_CASE("a first or last piece the search set off, and that recurs next to it, is joined again") {
+    // A and B alternate every 6 clips (72 clips): a cut at 12 or at 60 sets off a piece whose phase the
+    // neighbouring segment repeats (discrepancy 0), so the cut goes, and the joined segment gives no
+    // cut of its own.
+    const mocapseg::KernelBand periodic = test_support::alternating(12, 6, 0.3);
+    CHECK(mocapseg::split_take_edges(periodic, {12}, settings).empty());
+    CHECK(mocapseg::split_take_edges(periodic, {60}, settings).empty());
+    CHECK(mocapseg::split_take_edges(periodic, {12, 60}, settings).empty());
+    // A cut inside the take is not the stage's: only the pieces at the two ends are judged.
+    CHECK(mocapseg::split_take_edges(periodic, {36}, settings) == Cuts{36});
+}
+
+TEST_CASE("the search's edge pieces are judged by the same contrast, and only at the lengths tested") {
+    // A 12 | B 60, kernel 0.8 between: the piece differs by 0.4, under 0.45 (joined), over 0.35 (kept).
+    const mocapseg::KernelBand close = pieces({12, 60}, {0, 1}, 0.8);
+    CHECK(mocapseg::split_take_edges(close, {12}, settings).empty());
+    CHECK(mocapseg::split_take_edges(close, {12}, {8, 20, 0.35}) == Cuts{12});
+    // At 0.3 between (1.4) the search's cut stands.
+    CHECK(mocapseg::split_take_edges(pieces({12, 60}, {0, 1}, 0.3), {12}, settings) == Cuts{12});
+    // Pieces shorter than the shortest (6 < 8) or longer than the longest (24 > 20) stay as the search
+    // left them, however alike.
+    CHECK(mocapseg::split_take_edges(pieces({6, 60}, {0, 1}, 0.8), {6}, settings) == Cuts{6});
+    CHECK(mocapseg::split_take_edges(pieces({60, 24}, {1, 0}, 0.8), {60}, settings) == Cuts{60});
+    // So does a piece whose neighbour is shorter than the shortest (A 12 | B 6 | A 54, cuts 12 and 18).
+    CHECK(mocapseg::split_take_edges(pieces({12, 6, 54}, {0, 1, 0}, 0.8), {12, 18}, settings) == Cuts{12, 18});
+}

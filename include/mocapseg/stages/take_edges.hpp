@@ -7,7 +7,11 @@
 // first (or the last) L clips of the take, for some L from `shortest` to `longest`, unlike every
 // stretch of L clips in the rest of their segment? When the least kernel discrepancy (clip_kernel.hpp)
 // between the piece and those stretches is at least `contrast`, the piece is a behaviour of its own and
-// is cut off, at the L whose least discrepancy is largest.
+// is cut off, at the L whose least discrepancy is largest. The test decides both ways: a first or last
+// piece of `shortest` to `longest` that the search set off itself, and that fails the test against the
+// segment next to it, is joined to that segment again, so the take's two ends do not hang on the
+// penalty (at a quarter less, the search sets off the last 2.5 s of 14_14's twist, where the subject
+// stops; the piece recurs in the twist before it).
 //
 //   std::vector<Eigen::Index> cuts = mocapseg::split_take_edges(kernel, placed, {12, 28, 0.5});
 //
@@ -62,7 +66,8 @@ struct TakeEdgeClips {
 
 /// `cuts` (increasing clips) with a cut added after the take's first piece and before its last when
 /// each is a behaviour of its own (see above); the start is tested first, then the end of the take's
-/// last segment as it is then. No piece or rest is shorter than `shortest`, and a piece is compared
+/// last segment as it is then. Before that, a first (last) segment of `shortest` to `longest` clips
+/// next to one of at least `shortest` loses its cut when it fails the test against that segment. No piece or rest is shorter than `shortest`, and a piece is compared
 /// only with the stretches the kernel band holds together with it. The result is increasing.
 std::vector<Eigen::Index> split_take_edges(const KernelBand& kernel, std::vector<Eigen::Index> cuts, const TakeEdgeClips& settings);
 
