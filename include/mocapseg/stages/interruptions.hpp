@@ -21,8 +21,9 @@
 // repeats every second, is. A flank is judged in at least three blocks: the two halves of A | B | A
 // are alike. In the development recordings and every derived set (30 fps and tempo 0.8 and 1.25
 // included) the pieces between two steady, alike flanks score below 0.4, but for the short behaviours
-// between two walks (0.72 to 1.02) and a clap grafted over a walk (0.95). The flank was chosen by leave-one-recording-out (make validate's
-// (f)); at 2.6 s a half-cycle of a twist played at 0.8 times its speed passes as an interruption.
+// between two walks (0.72 to 1.02) and a clap grafted over a walk (0.95). The flank was chosen by
+// leave-one-recording-out (make validate's (f)); at 2.6 s a half-cycle of a twist played at 0.8 times
+// its speed passes as an interruption.
 #include "mocapseg/detail/option_field.hpp"
 #include "mocapseg/stages/clip_kernel.hpp"
 

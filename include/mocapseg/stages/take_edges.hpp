@@ -67,8 +67,9 @@ struct TakeEdgeClips {
 /// `cuts` (increasing clips) with a cut added after the take's first piece and before its last when
 /// each is a behaviour of its own (see above); the start is tested first, then the end of the take's
 /// last segment as it is then. Before that, a first (last) segment of `shortest` to `longest` clips
-/// next to one of at least `shortest` loses its cut when it fails the test against that segment. No piece or rest is shorter than `shortest`, and a piece is compared
-/// only with the stretches the kernel band holds together with it. The result is increasing.
+/// next to one of at least `shortest` loses its cut when it fails the test against that segment. No
+/// piece or rest is shorter than `shortest`, and a piece is compared only with the stretches the kernel
+/// band holds together with it. The result is increasing.
 std::vector<Eigen::Index> split_take_edges(const KernelBand& kernel, std::vector<Eigen::Index> cuts, const TakeEdgeClips& settings);
 
 }  // namespace mocapseg
